@@ -1,0 +1,21 @@
+//! # bentofrac
+//!
+//! Coupled hydro-mechanical phase-field simulation of gas and water fracturing in
+//! saturated bentonite under initial (swelling) stress, after Guo & Fall's model; equation
+//! numbers refer to that paper. Plane strain, SI units internally, tension positive.
+//!
+//! Layers, from the bottom: [`mesh`] and [`fem`] (geometry, kernels, sparse assembly)
+//! know nothing of clay; [`material`] holds pure constitutive laws; [`model`] composes
+//! them into element assemblers; [`solver`] runs Newton and the time loop; [`linsolve`]
+//! wraps faer's sparse factorisations; [`output`] writes files; [`verify`] holds the
+//! closed-form verification problems.
+
+pub mod fem;
+pub mod linsolve;
+pub mod material;
+pub mod mesh;
+pub mod model;
+pub mod output;
+pub mod solver;
+pub mod units;
+pub mod verify;

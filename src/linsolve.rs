@@ -1,0 +1,298 @@
+//! Sparse direct solves with faer. The symbolic factorisation (ordering and elimination
+//! structure) depends only on the pattern, so it is computed once per pattern and reused
+//! by every numeric factorisation; each solve is checked for a finite, small residual
+//! because faer reports no error for a zero numeric pivot.
+
+use crate::fem::{SparsePattern, SparseSystem};
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::{Llt, Lu, SymbolicLlt, SymbolicLu};
+use faer::sparse::SparseColMatRef;
+use faer::{ColMut, Side};
+use std::fmt;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::time::Instant;
+
+/// Seconds spent in each phase, and how often each ran.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SolveStats {
+    pub symbolic_s: f64,
+    pub numeric_s: f64,
+    pub solve_s: f64,
+    pub n_symbolic: usize,
+    pub n_numeric: usize,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum SolveError {
+    Factorisation(String),
+    /// The solution has non-finite entries or does not satisfy the system.
+    BadSolution {
+        relative_residual: f64,
+    },
+}
+
+impl fmt::Display for SolveError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SolveError::Factorisation(m) => write!(f, "sparse factorisation failed: {m}"),
+            SolveError::BadSolution { relative_residual } => {
+                write!(f, "linear solve is singular or ill-conditioned (relative residual {relative_residual:.3e})")
+            }
+        }
+    }
+}
+
+impl std::error::Error for SolveError {}
+
+/// Which factorisation a solver uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// General sparse LU (the coupled HM system).
+    Lu,
+    /// Sparse Cholesky for symmetric positive definite systems (the phase field).
+    Cholesky,
+}
+
+enum Symbolic {
+    Lu(SymbolicLu<usize>),
+    Llt(SymbolicLlt<usize>),
+}
+
+/// A direct solver bound to whatever pattern it last saw.
+pub struct DirectSolver {
+    method: Method,
+    symbolic: Option<(u64, Symbolic)>,
+    pub stats: SolveStats,
+    residual: Vec<f64>,
+    row_scale: Vec<f64>,
+    col_scale: Vec<f64>,
+    scaled: Vec<f64>,
+    scaled_rhs: Vec<f64>,
+}
+
+/// Largest accepted ‖A x − b‖ / ‖b‖.
+const MAX_RELATIVE_RESIDUAL: f64 = 1e-6;
+
+impl DirectSolver {
+    pub fn new(method: Method) -> Self {
+        Self {
+            method,
+            symbolic: None,
+            stats: SolveStats::default(),
+            residual: Vec::new(),
+            row_scale: Vec::new(),
+            col_scale: Vec::new(),
+            scaled: Vec::new(),
+            scaled_rhs: Vec::new(),
+        }
+    }
+
+    /// Solves A x = b for the assembled system, writing x into `x`.
+    ///
+    /// LU factorises the equilibrated matrix R A C (rows, then columns scaled to unit
+    /// largest entry): displacement and pressure rows differ by many orders of magnitude
+    /// in SI units, and pivoting on the raw values loses accuracy. Cholesky keeps the
+    /// matrix as it is, since a symmetric matrix must stay symmetric.
+    pub fn solve(
+        &mut self,
+        p: &SparsePattern,
+        sys: &SparseSystem,
+        x: &mut [f64],
+    ) -> Result<(), SolveError> {
+        let n = p.n();
+        if self.symbolic.as_ref().map(|(id, _)| *id) != Some(p.id()) {
+            let t = Instant::now();
+            let a = sys.matrix(p);
+            let factorisation_error =
+                |e: faer::sparse::FaerError| SolveError::Factorisation(format!("{e:?}"));
+            let sym = match self.method {
+                Method::Lu => {
+                    Symbolic::Lu(SymbolicLu::try_new(a.symbolic()).map_err(factorisation_error)?)
+                }
+                Method::Cholesky => Symbolic::Llt(
+                    SymbolicLlt::try_new(a.symbolic(), Side::Lower).map_err(factorisation_error)?,
+                ),
+            };
+            self.symbolic = Some((p.id(), sym));
+            self.stats.symbolic_s += t.elapsed().as_secs_f64();
+            self.stats.n_symbolic += 1;
+        }
+        let t = Instant::now();
+        self.equilibrate(p, sys);
+        let a = SparseColMatRef::new(p.symbolic().as_ref(), &self.scaled);
+        let rhs = &mut self.scaled_rhs;
+        rhs.clear();
+        rhs.extend(sys.rhs.iter().zip(&self.row_scale).map(|(b, r)| b * r));
+        let sym = &self.symbolic.as_ref().expect("symbolic factorisation").1;
+        match sym {
+            Symbolic::Lu(s) => {
+                // faer panics on an exactly zero pivot instead of returning an error.
+                let lu = catch_unwind(AssertUnwindSafe(|| Lu::try_new_with_symbolic(s.clone(), a)))
+                    .map_err(|_| SolveError::Factorisation("zero pivot (singular matrix)".into()))?
+                    .map_err(|e| SolveError::Factorisation(format!("{e:?}")))?;
+                self.stats.numeric_s += t.elapsed().as_secs_f64();
+                let t = Instant::now();
+                lu.solve_in_place(ColMut::from_slice_mut(rhs));
+                self.stats.solve_s += t.elapsed().as_secs_f64();
+            }
+            Symbolic::Llt(s) => {
+                let llt = catch_unwind(AssertUnwindSafe(|| {
+                    Llt::try_new_with_symbolic(s.clone(), a, Side::Lower)
+                }))
+                .map_err(|_| {
+                    SolveError::Factorisation(
+                        "Cholesky failed (matrix not positive definite)".into(),
+                    )
+                })?
+                .map_err(|e| SolveError::Factorisation(format!("{e:?}")))?;
+                self.stats.numeric_s += t.elapsed().as_secs_f64();
+                let t = Instant::now();
+                llt.solve_in_place(ColMut::from_slice_mut(rhs));
+                self.stats.solve_s += t.elapsed().as_secs_f64();
+            }
+        }
+        self.stats.n_numeric += 1;
+        for i in 0..n {
+            x[i] = self.col_scale[i] * rhs[i];
+        }
+        self.check(p, sys, x)
+    }
+
+    /// Fills `scaled` with R A C and the scale vectors (identity for Cholesky).
+    fn equilibrate(&mut self, p: &SparsePattern, sys: &SparseSystem) {
+        let n = p.n();
+        let (cp, ri) = (p.symbolic().col_ptr(), p.symbolic().row_idx());
+        self.row_scale.clear();
+        self.col_scale.clear();
+        self.scaled.clear();
+        if self.method == Method::Cholesky {
+            self.row_scale.resize(n, 1.0);
+            self.col_scale.resize(n, 1.0);
+            self.scaled.extend_from_slice(&sys.values);
+            return;
+        }
+        self.row_scale.resize(n, 0.0);
+        for c in 0..n {
+            for k in cp[c]..cp[c + 1] {
+                let r = &mut self.row_scale[ri[k]];
+                *r = r.max(sys.values[k].abs());
+            }
+        }
+        for r in &mut self.row_scale {
+            *r = if *r > 0.0 { 1.0 / *r } else { 1.0 };
+        }
+        self.col_scale.resize(n, 0.0);
+        for c in 0..n {
+            let m = (cp[c]..cp[c + 1])
+                .map(|k| (sys.values[k] * self.row_scale[ri[k]]).abs())
+                .fold(0.0, f64::max);
+            self.col_scale[c] = if m > 0.0 { 1.0 / m } else { 1.0 };
+        }
+        for c in 0..n {
+            for k in cp[c]..cp[c + 1] {
+                self.scaled
+                    .push(self.row_scale[ri[k]] * sys.values[k] * self.col_scale[c]);
+            }
+        }
+    }
+
+    /// Accepts x when it is finite and ‖R (A x − b)‖ ≤ tol ‖R b‖ (the equilibrated system).
+    fn check(
+        &mut self,
+        p: &SparsePattern,
+        sys: &SparseSystem,
+        x: &[f64],
+    ) -> Result<(), SolveError> {
+        if !x.iter().all(|v| v.is_finite()) {
+            return Err(SolveError::BadSolution {
+                relative_residual: f64::INFINITY,
+            });
+        }
+        let bnorm = sys
+            .rhs
+            .iter()
+            .zip(&self.row_scale)
+            .map(|(b, r)| (b * r).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        if bnorm == 0.0 {
+            return Ok(());
+        }
+        self.residual.resize(x.len(), 0.0);
+        sys.mul(p, x, &mut self.residual);
+        let rel = self
+            .residual
+            .iter()
+            .zip(&sys.rhs)
+            .zip(&self.row_scale)
+            .map(|((ax, b), r)| ((ax - b) * r).powi(2))
+            .sum::<f64>()
+            .sqrt()
+            / bnorm;
+        if rel.is_finite() && rel <= MAX_RELATIVE_RESIDUAL {
+            Ok(())
+        } else {
+            Err(SolveError::BadSolution {
+                relative_residual: rel,
+            })
+        }
+    }
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn laplacian(n: usize) -> (SparsePattern, SparseSystem) {
+        let els: Vec<Vec<usize>> = (0..n - 1).map(|i| vec![i, i + 1]).collect();
+        let p = SparsePattern::new(n, els.iter().map(|v| v.as_slice()));
+        let mut s = SparseSystem::new(&p);
+        for (e, d) in els.iter().enumerate() {
+            s.add_element(&p, e, d, &[1.0, -1.0, -1.0, 1.0], &[0.5, 0.5]);
+        }
+        s.constrain_row(&p, 0, 0.0);
+        (p, s)
+    }
+
+    #[test]
+    fn symbolic_reused_and_solution_checked() {
+        for method in [Method::Lu, Method::Cholesky] {
+            let (p, mut s) = laplacian(50);
+            if method == Method::Cholesky {
+                // Symmetric elimination of the constrained dof for Cholesky.
+                let k = p.slot(1, 0).unwrap();
+                s.values[k] = 0.0;
+            }
+            let mut solver = DirectSolver::new(method);
+            let mut x = vec![0.0; 50];
+            solver.solve(&p, &s, &mut x).unwrap();
+            solver.solve(&p, &s, &mut x).unwrap();
+            assert_eq!(solver.stats.n_symbolic, 1);
+            assert_eq!(solver.stats.n_numeric, 2);
+            // Chain pinned at 0: each spring carries the load beyond it (1 per node, ½ at the end).
+            assert!(x[0].abs() < 1e-12);
+            for i in 0..49 {
+                let beyond = (48 - i) as f64 + 0.5;
+                assert!(
+                    (x[i + 1] - x[i] - beyond).abs() < 1e-9,
+                    "{method:?} spring {i}"
+                );
+            }
+            assert!(x.iter().all(|v| v.is_finite()));
+        }
+    }
+
+    #[test]
+    fn singular_system_is_reported() {
+        let (p, mut s) = laplacian(10);
+        // Remove the constraint: a floating bar with net load is singular.
+        s.values.fill(0.0);
+        let mut x = vec![0.0; 10];
+        let err = DirectSolver::new(Method::Lu).solve(&p, &s, &mut x);
+        assert!(err.is_err(), "{err:?}");
+    }
+}

@@ -1,0 +1,4 @@
+//! Verification problems with closed-form solutions, shared by the tests, the CLI's
+//! `verify` command and the benchmarks.
+
+pub mod terzaghi;
