@@ -36,7 +36,10 @@ impl fmt::Display for SolveError {
         match self {
             SolveError::Factorisation(m) => write!(f, "sparse factorisation failed: {m}"),
             SolveError::BadSolution { relative_residual } => {
-                write!(f, "linear solve is singular or ill-conditioned (relative residual {relative_residual:.3e})")
+                write!(
+                    f,
+                    "linear solve is singular or ill-conditioned (relative residual {relative_residual:.3e})"
+                )
             }
         }
     }
@@ -93,25 +96,17 @@ impl DirectSolver {
     /// largest entry): displacement and pressure rows differ by many orders of magnitude
     /// in SI units, and pivoting on the raw values loses accuracy. Cholesky keeps the
     /// matrix as it is, since a symmetric matrix must stay symmetric.
-    pub fn solve(
-        &mut self,
-        p: &SparsePattern,
-        sys: &SparseSystem,
-        x: &mut [f64],
-    ) -> Result<(), SolveError> {
+    pub fn solve(&mut self, p: &SparsePattern, sys: &SparseSystem, x: &mut [f64]) -> Result<(), SolveError> {
         let n = p.n();
         if self.symbolic.as_ref().map(|(id, _)| *id) != Some(p.id()) {
             let t = Instant::now();
             let a = sys.matrix(p);
-            let factorisation_error =
-                |e: faer::sparse::FaerError| SolveError::Factorisation(format!("{e:?}"));
+            let factorisation_error = |e: faer::sparse::FaerError| SolveError::Factorisation(format!("{e:?}"));
             let sym = match self.method {
-                Method::Lu => {
-                    Symbolic::Lu(SymbolicLu::try_new(a.symbolic()).map_err(factorisation_error)?)
+                Method::Lu => Symbolic::Lu(SymbolicLu::try_new(a.symbolic()).map_err(factorisation_error)?),
+                Method::Cholesky => {
+                    Symbolic::Llt(SymbolicLlt::try_new(a.symbolic(), Side::Lower).map_err(factorisation_error)?)
                 }
-                Method::Cholesky => Symbolic::Llt(
-                    SymbolicLlt::try_new(a.symbolic(), Side::Lower).map_err(factorisation_error)?,
-                ),
             };
             self.symbolic = Some((p.id(), sym));
             self.stats.symbolic_s += t.elapsed().as_secs_f64();
@@ -139,11 +134,7 @@ impl DirectSolver {
                 let llt = catch_unwind(AssertUnwindSafe(|| {
                     Llt::try_new_with_symbolic(s.clone(), a, Side::Lower)
                 }))
-                .map_err(|_| {
-                    SolveError::Factorisation(
-                        "Cholesky failed (matrix not positive definite)".into(),
-                    )
-                })?
+                .map_err(|_| SolveError::Factorisation("Cholesky failed (matrix not positive definite)".into()))?
                 .map_err(|e| SolveError::Factorisation(format!("{e:?}")))?;
                 self.stats.numeric_s += t.elapsed().as_secs_f64();
                 let t = Instant::now();
@@ -197,12 +188,7 @@ impl DirectSolver {
     }
 
     /// Accepts x when it is finite and ‖R (A x − b)‖ ≤ tol ‖R b‖ (the equilibrated system).
-    fn check(
-        &mut self,
-        p: &SparsePattern,
-        sys: &SparseSystem,
-        x: &[f64],
-    ) -> Result<(), SolveError> {
+    fn check(&mut self, p: &SparsePattern, sys: &SparseSystem, x: &[f64]) -> Result<(), SolveError> {
         if !x.iter().all(|v| v.is_finite()) {
             return Err(SolveError::BadSolution {
                 relative_residual: f64::INFINITY,
@@ -232,9 +218,7 @@ impl DirectSolver {
         if rel.is_finite() && rel <= MAX_RELATIVE_RESIDUAL {
             Ok(())
         } else {
-            Err(SolveError::BadSolution {
-                relative_residual: rel,
-            })
+            Err(SolveError::BadSolution { relative_residual: rel })
         }
     }
 }
@@ -252,7 +236,7 @@ mod tests {
         let p = SparsePattern::new(n, els.iter().map(|v| v.as_slice()));
         let mut s = SparseSystem::new(&p);
         for (e, d) in els.iter().enumerate() {
-            s.add_element(&p, e, d, &[1.0, -1.0, -1.0, 1.0], &[0.5, 0.5]);
+            s.add_element(&p, e, d, &[1.0, -1.0, -1.0, 1.0], &[0.5, 0.5], &[0.5, 0.5]);
         }
         s.constrain_row(&p, 0, 0.0);
         (p, s)
@@ -277,10 +261,7 @@ mod tests {
             assert!(x[0].abs() < 1e-12);
             for i in 0..49 {
                 let beyond = (48 - i) as f64 + 0.5;
-                assert!(
-                    (x[i + 1] - x[i] - beyond).abs() < 1e-9,
-                    "{method:?} spring {i}"
-                );
+                assert!((x[i + 1] - x[i] - beyond).abs() < 1e-9, "{method:?} spring {i}");
             }
             assert!(x.iter().all(|v| v.is_finite()));
         }

@@ -50,10 +50,7 @@ impl Rect {
         Self { x0, x1, y0, y1 }
     }
     pub fn contains(&self, p: [f64; 2], tol: f64) -> bool {
-        p[0] >= self.x0 - tol
-            && p[0] <= self.x1 + tol
-            && p[1] >= self.y0 - tol
-            && p[1] <= self.y1 + tol
+        p[0] >= self.x0 - tol && p[0] <= self.x1 + tol && p[1] >= self.y0 - tol && p[1] <= self.y1 + tol
     }
 }
 
@@ -223,12 +220,7 @@ impl Mesh {
                 elems.push([id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
             }
         }
-        Mesh {
-            xs,
-            ys,
-            nodes,
-            elems,
-        }
+        Mesh { xs, ys, nodes, elems }
     }
 
     /// A uniform `nx × ny` mesh of `[0, w] × [0, h]`.
@@ -323,41 +315,33 @@ impl Mesh {
 
     /// Elements inside a rectangle; its edges must be mesh lines.
     pub fn elems_in(&self, r: &Rect) -> Result<Vec<usize>, MeshError> {
-        let (i0, i1) =
-            Mesh::line_range(&self.xs, r.x0, r.x1).map_err(|c| MeshError::NotAligned {
-                rect: *r,
-                coordinate: c,
-                axis: 'x',
-            })?;
-        let (j0, j1) =
-            Mesh::line_range(&self.ys, r.y0, r.y1).map_err(|c| MeshError::NotAligned {
-                rect: *r,
-                coordinate: c,
-                axis: 'y',
-            })?;
+        let (i0, i1) = Mesh::line_range(&self.xs, r.x0, r.x1).map_err(|c| MeshError::NotAligned {
+            rect: *r,
+            coordinate: c,
+            axis: 'x',
+        })?;
+        let (j0, j1) = Mesh::line_range(&self.ys, r.y0, r.y1).map_err(|c| MeshError::NotAligned {
+            rect: *r,
+            coordinate: c,
+            axis: 'y',
+        })?;
         let nx = self.nx();
-        Ok((j0..j1)
-            .flat_map(|j| (i0..i1).map(move |i| j * nx + i))
-            .collect())
+        Ok((j0..j1).flat_map(|j| (i0..i1).map(move |i| j * nx + i)).collect())
     }
 
     /// Nodes inside or on a rectangle; its edges must be mesh lines.
     pub fn nodes_in(&self, r: &Rect) -> Result<Vec<usize>, MeshError> {
-        let (i0, i1) =
-            Mesh::line_range(&self.xs, r.x0, r.x1).map_err(|c| MeshError::NotAligned {
-                rect: *r,
-                coordinate: c,
-                axis: 'x',
-            })?;
-        let (j0, j1) =
-            Mesh::line_range(&self.ys, r.y0, r.y1).map_err(|c| MeshError::NotAligned {
-                rect: *r,
-                coordinate: c,
-                axis: 'y',
-            })?;
-        Ok((j0..=j1)
-            .flat_map(|j| (i0..=i1).map(move |i| self.id(i, j)))
-            .collect())
+        let (i0, i1) = Mesh::line_range(&self.xs, r.x0, r.x1).map_err(|c| MeshError::NotAligned {
+            rect: *r,
+            coordinate: c,
+            axis: 'x',
+        })?;
+        let (j0, j1) = Mesh::line_range(&self.ys, r.y0, r.y1).map_err(|c| MeshError::NotAligned {
+            rect: *r,
+            coordinate: c,
+            axis: 'y',
+        })?;
+        Ok((j0..=j1).flat_map(|j| (i0..=i1).map(move |i| self.id(i, j))).collect())
     }
 
     /// Element extents `(hx, hy)` along the axes.
@@ -392,11 +376,7 @@ fn axis_length(axis: char, segs: &[AxisSegment]) -> Result<f64, MeshError> {
     }
     let positive = |v: f64| v.is_finite() && v > 0.0;
     for (index, s) in segs.iter().enumerate() {
-        for (key, value) in [
-            ("length", s.length),
-            ("size", s.size),
-            ("grade_to", s.end_size()),
-        ] {
+        for (key, value) in [("length", s.length), ("size", s.size), ("grade_to", s.end_size())] {
             if !positive(value) {
                 return Err(MeshError::BadSegment {
                     axis,
@@ -434,9 +414,7 @@ fn axis_coordinates(segs: &[AxisSegment], cuts: &[f64]) -> Vec<f64> {
         let k = starts.iter().rposition(|&s| s <= mid).unwrap_or(0);
         let seg = &segs[k];
         // Element size varies linearly with position along a geometric grading.
-        let size_at = |x: f64| {
-            seg.size + (seg.end_size() - seg.size) * ((x - starts[k]) / seg.length).clamp(0.0, 1.0)
-        };
+        let size_at = |x: f64| seg.size + (seg.end_size() - seg.size) * ((x - starts[k]) / seg.length).clamp(0.0, 1.0);
         let (ha, hb) = (size_at(a), size_at(b));
         let len = b - a;
         let count = if ((hb - ha) / ha).abs() < 1e-9 {
@@ -501,11 +479,7 @@ mod tests {
         let h: Vec<f64> = xs.windows(2).map(|w| w[1] - w[0]).collect();
         assert!(h.windows(2).all(|w| w[1] < w[0]));
         assert!((h[0] / 2e-3 - 1.0).abs() < 0.15, "first {}", h[0]);
-        assert!(
-            (h[h.len() - 1] / 0.25e-3 - 1.0).abs() < 0.15,
-            "last {}",
-            h[h.len() - 1]
-        );
+        assert!((h[h.len() - 1] / 0.25e-3 - 1.0).abs() < 0.15, "last {}", h[h.len() - 1]);
         assert!((xs[xs.len() - 1] - 0.019875).abs() < 1e-15);
     }
 
@@ -536,10 +510,7 @@ mod tests {
     fn misaligned_rectangle_is_rejected() {
         let m = Mesh::uniform(1.0, 1.0, 4, 4);
         let err = m.elems_in(&Rect::new(0.0, 0.3, 0.0, 0.5)).unwrap_err();
-        assert!(
-            matches!(err, MeshError::NotAligned { axis: 'x', .. }),
-            "{err}"
-        );
+        assert!(matches!(err, MeshError::NotAligned { axis: 'x', .. }), "{err}");
     }
 
     #[test]
@@ -552,10 +523,7 @@ mod tests {
         );
         let mut s = paper_like();
         s.zones[0].x1 = 0.03;
-        assert!(matches!(
-            Mesh::build(&s),
-            Err(MeshError::ZoneOutside { index: 0, .. })
-        ));
+        assert!(matches!(Mesh::build(&s), Err(MeshError::ZoneOutside { index: 0, .. })));
     }
 
     #[test]

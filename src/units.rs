@@ -185,9 +185,7 @@ impl RawQuantity {
             RawQuantity::Text(text) => parse_quantity(text, dim),
             RawQuantity::Number(x) if x.is_nan() => Err(self.error(dim, "NaN is not a quantity")),
             RawQuantity::Number(x) if *x == f64::INFINITY => Ok(Value::Infinite),
-            RawQuantity::Number(x) if x.is_infinite() => {
-                Err(self.error(dim, "negative infinity is not a quantity"))
-            }
+            RawQuantity::Number(x) if x.is_infinite() => Err(self.error(dim, "negative infinity is not a quantity")),
             RawQuantity::Number(x) => Ok(Value::Finite(*x)),
         }
     }
@@ -196,9 +194,7 @@ impl RawQuantity {
     pub fn finite_si(&self, dim: Dimension) -> Result<f64, UnitError> {
         match self.to_si(dim)? {
             Value::Finite(x) => Ok(x),
-            Value::Infinite => {
-                Err(self.error(dim, "infinite is not allowed here; give a finite value"))
-            }
+            Value::Infinite => Err(self.error(dim, "infinite is not allowed here; give a finite value")),
         }
     }
 
@@ -225,9 +221,7 @@ pub fn parse_quantity(text: &str, dim: Dimension) -> Result<Value, UnitError> {
     };
     let trimmed = text.trim();
     if trimmed.is_empty() {
-        return Err(error(
-            "empty; expected a number and a unit, e.g. \"5.8 MPa\"".into(),
-        ));
+        return Err(error("empty; expected a number and a unit, e.g. \"5.8 MPa\"".into()));
     }
     let (number, unit) = scan_number(trimmed).map_err(error)?;
     let unit = unit.trim();
@@ -237,10 +231,7 @@ pub fn parse_quantity(text: &str, dim: Dimension) -> Result<Value, UnitError> {
             Dimension::Dimensionless => "expected no unit or %".to_string(),
             _ => format!("expected {}", dim.si_unit()),
         };
-        return Err(error(format!(
-            "found {} in '{unit}', {expected}",
-            describe(scale.dims)
-        )));
+        return Err(error(format!("found {} in '{unit}', {expected}", describe(scale.dims))));
     }
     match number {
         Number::Infinite => Ok(Value::Infinite),
@@ -295,12 +286,7 @@ fn scan_number(text: &str) -> Result<(Number, &str), String> {
     if word == "nan" {
         return Err("NaN is not a quantity".into());
     }
-    let digits = |from: usize| {
-        from + bytes[from..]
-            .iter()
-            .take_while(|b| b.is_ascii_digit())
-            .count()
-    };
+    let digits = |from: usize| from + bytes[from..].iter().take_while(|b| b.is_ascii_digit()).count();
     let int_end = digits(i);
     let int = &text[i..int_end];
     let mut frac = "";
@@ -311,9 +297,7 @@ fn scan_number(text: &str) -> Result<(Number, &str), String> {
         end = frac_end;
     }
     if int.is_empty() && frac.is_empty() {
-        return Err(
-            "no number; expected a number and a unit, e.g. \"5.8 MPa\", or \"infinite\"".into(),
-        );
+        return Err("no number; expected a number and a unit, e.g. \"5.8 MPa\", or \"infinite\"".into());
     }
     let mut exp: i64 = 0;
     if matches!(bytes.get(end), Some(b'e' | b'E')) {
@@ -325,9 +309,9 @@ fn scan_number(text: &str) -> Result<(Number, &str), String> {
         let exp_end = digits(j);
         // `5 e` or `5em` is not an exponent; leave it to the unit parser to reject.
         if exp_end > j {
-            let magnitude = text[j..exp_end].bytes().fold(0i64, |acc, b| {
-                (acc * 10 + i64::from(b - b'0')).min(1_000_000)
-            });
+            let magnitude = text[j..exp_end]
+                .bytes()
+                .fold(0i64, |acc, b| (acc * 10 + i64::from(b - b'0')).min(1_000_000));
             exp = if exp_negative { -magnitude } else { magnitude };
             end = exp_end;
         }
@@ -417,8 +401,8 @@ const PREFIXES: [(char, i64); 10] = [
 
 /// Common symbols offered when a symbol is unknown.
 const SUGGESTIONS: [&str; 23] = [
-    "m", "mm", "cm", "km", "um", "nm", "s", "ms", "min", "h", "d", "Pa", "kPa", "MPa", "GPa",
-    "bar", "g", "kg", "J", "N", "kN", "K", "mol",
+    "m", "mm", "cm", "km", "um", "nm", "s", "ms", "min", "h", "d", "Pa", "kPa", "MPa", "GPa", "bar", "g", "kg", "J",
+    "N", "kN", "K", "mol",
 ];
 
 const MAX_EXPONENT: i32 = 12;
@@ -458,10 +442,7 @@ fn unknown_symbol(symbol: &str) -> String {
     let quoted: Vec<String> = candidates.iter().map(|c| format!("'{c}'")).collect();
     match quoted.len() {
         0 => format!("unknown unit '{symbol}'"),
-        _ => format!(
-            "unknown unit '{symbol}' (did you mean {}?)",
-            quoted.join(" or ")
-        ),
+        _ => format!("unknown unit '{symbol}' (did you mean {}?)", quoted.join(" or ")),
     }
 }
 
@@ -472,15 +453,10 @@ fn nearest_known(symbol: &str) -> Vec<String> {
     let scored = SUGGESTIONS.iter().map(|c| {
         let cand: Vec<char> = c.chars().collect();
         let cand_lower: Vec<char> = c.to_lowercase().chars().collect();
-        let key = (
-            edit_distance(&lower, &cand_lower),
-            edit_distance(&chars, &cand),
-        );
+        let key = (edit_distance(&lower, &cand_lower), edit_distance(&chars, &cand));
         (key, *c)
     });
-    let plausible: Vec<_> = scored
-        .filter(|((ci, _), _)| *ci <= 2 && *ci < chars.len())
-        .collect();
+    let plausible: Vec<_> = scored.filter(|((ci, _), _)| *ci <= 2 && *ci < chars.len()).collect();
     let Some(best) = plausible.iter().map(|(k, _)| *k).min() else {
         return Vec::new();
     };
@@ -582,9 +558,9 @@ fn tokenize(unit: &str) -> Result<Vec<Tok>, String> {
                 if chars.get(end) == Some(&'.') {
                     return Err("exponents must be integers".into());
                 }
-                let magnitude = chars[i..end].iter().fold(0i64, |acc, d| {
-                    (acc * 10 + i64::from(*d as u8 - b'0')).min(1000)
-                });
+                let magnitude = chars[i..end]
+                    .iter()
+                    .fold(0i64, |acc, d| (acc * 10 + i64::from(*d as u8 - b'0')).min(1000));
                 toks.push(Tok::Pow(exponent(negative, magnitude)?));
                 i = end;
             }
@@ -627,17 +603,10 @@ fn tokenize(unit: &str) -> Result<Vec<Tok>, String> {
                 toks.push(Tok::Sym("%".into()));
                 i += 1;
             }
-            '°' => {
-                return Err(
-                    "temperatures must be absolute, in K (°C and °F are not supported)".into(),
-                )
-            }
+            '°' => return Err("temperatures must be absolute, in K (°C and °F are not supported)".into()),
             _ if c.is_ascii_digit() || c == '.' => {
                 let start = i;
-                while chars
-                    .get(i)
-                    .is_some_and(|c| c.is_ascii_digit() || *c == '.')
-                {
+                while chars.get(i).is_some_and(|c| c.is_ascii_digit() || *c == '.') {
                     i += 1;
                 }
                 let number: String = chars[start..i].iter().collect();
@@ -708,9 +677,7 @@ impl Parser {
                 match self.peek() {
                     Some(Tok::Close) if count > 0 => self.pos += 1,
                     Some(Tok::Close) => return Err("empty parentheses".into()),
-                    Some(Tok::Open) => {
-                        return Err("only one level of parentheses is supported".into())
-                    }
+                    Some(Tok::Open) => return Err("only one level of parentheses is supported".into()),
                     Some(Tok::Div) => return Err("'/' inside parentheses is not supported".into()),
                     _ => return Err("missing ')'".into()),
                 }
@@ -734,11 +701,7 @@ fn parse_unit(unit: &str) -> Result<Scale, String> {
     match p.peek() {
         None => return Ok(numerator),
         Some(Tok::Div) => p.pos += 1,
-        Some(Tok::Open) => {
-            return Err(format!(
-                "parentheses are only allowed after '/'; {PAREN_HINT}"
-            ))
-        }
+        Some(Tok::Open) => return Err(format!("parentheses are only allowed after '/'; {PAREN_HINT}")),
         _ => return Err("unmatched ')'".into()),
     }
     let denominator = p.denominator()?;
@@ -769,10 +732,7 @@ fn describe(dims: Dims) -> String {
         return format!("{} (a {})", dim.si_unit(), dim.name());
     }
     const ORDER: [(usize, &str); 5] = [(KG, "kg"), (M, "m"), (S, "s"), (K, "K"), (MOL, "mol")];
-    let base: Vec<String> = ORDER
-        .iter()
-        .filter_map(|(i, sym)| term(sym, dims[*i]))
-        .collect();
+    let base: Vec<String> = ORDER.iter().filter_map(|(i, sym)| term(sym, dims[*i])).collect();
     let base_weight: i32 = dims.iter().map(|e| e.abs()).sum();
     let pascals = dims[KG];
     if pascals != 0 {
@@ -964,9 +924,7 @@ mod tests {
         assert!(e.reason.contains("unknown unit 'Mpa'"), "{e}");
         assert!(e.reason.contains("did you mean 'MPa'?"), "{e}");
         assert!(err("5.8 gpa", Pressure).reason.contains("'GPa'"));
-        assert!(err("1 Pas", Viscosity)
-            .reason
-            .contains("did you mean 'Pa s'?"));
+        assert!(err("1 Pas", Viscosity).reason.contains("did you mean 'Pa s'?"));
         assert!(err("1 hr", Time).reason.contains("did you mean 'h'?"));
         let e = err("1 furlong", Length);
         assert_eq!(e.reason, "unknown unit 'furlong'");
@@ -1031,27 +989,20 @@ mod tests {
         assert_eq!(raw["e"].to_si(Length), Ok(Value::Infinite));
         assert_eq!(raw["f"].to_si(Length), Ok(Value::Infinite));
         assert_eq!(raw["g"].finite_si(Pressure), Ok(-3.0));
-        let back: BTreeMap<String, RawQuantity> =
-            serde_yaml::from_str(&serde_yaml::to_string(&raw).unwrap()).unwrap();
+        let back: BTreeMap<String, RawQuantity> = serde_yaml::from_str(&serde_yaml::to_string(&raw).unwrap()).unwrap();
         assert_eq!(back, raw);
         assert!(serde_yaml::from_str::<RawQuantity>("[1, 2]").is_err());
     }
 
     #[test]
     fn finite_si_rejects_infinity_and_nan() {
-        let e = RawQuantity::Text("inf".into())
-            .finite_si(Length)
-            .unwrap_err();
+        let e = RawQuantity::Text("inf".into()).finite_si(Length).unwrap_err();
         assert!(e.reason.contains("infinite is not allowed"), "{e}");
-        let e = RawQuantity::Number(f64::INFINITY)
-            .finite_si(Length)
-            .unwrap_err();
+        let e = RawQuantity::Number(f64::INFINITY).finite_si(Length).unwrap_err();
         assert_eq!(e.text, "inf");
         let e = RawQuantity::Number(f64::NAN).to_si(Length).unwrap_err();
         assert!(e.reason.contains("NaN"));
-        assert!(RawQuantity::Number(f64::NEG_INFINITY)
-            .to_si(Length)
-            .is_err());
+        assert!(RawQuantity::Number(f64::NEG_INFINITY).to_si(Length).is_err());
         let boxed: Box<dyn std::error::Error> = Box::new(e);
         assert!(boxed.to_string().contains("is not a length"));
     }

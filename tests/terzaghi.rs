@@ -26,10 +26,7 @@ fn pressure_within_one_percent_of_load() {
     let (profiles, steps) = c.run(&TIMES);
     assert_eq!(profiles.len(), TIMES.len());
     let err = c.max_error(&profiles, &DEPTHS);
-    println!(
-        "40 elements, {} steps: max |p - p_exact| / P = {err:.3e}",
-        steps.len()
-    );
+    println!("40 elements, {} steps: max |p - p_exact| / P = {err:.3e}", steps.len());
     assert!(err < 0.01, "error {err}");
     // The model is linear: one Newton correction per step.
     assert!(steps.iter().all(|s| s.newton.iterations == 1));

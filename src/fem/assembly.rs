@@ -41,10 +41,7 @@ impl SparsePattern {
             col_ptr.push(row_idx.len());
         }
         drop(cols);
-        assert!(
-            row_idx.len() < u32::MAX as usize,
-            "pattern too large for u32 slots"
-        );
+        assert!(row_idx.len() < u32::MAX as usize, "pattern too large for u32 slots");
         let find = |r: usize, c: usize| -> usize {
             let (a, b) = (col_ptr[c], col_ptr[c + 1]);
             a + row_idx[a..b].binary_search(&r).expect("entry in pattern")
@@ -87,10 +84,7 @@ impl SparsePattern {
     pub fn slot(&self, row: usize, col: usize) -> Option<usize> {
         let cp = self.symbolic.col_ptr();
         let (a, b) = (cp[col], cp[col + 1]);
-        self.symbolic.row_idx()[a..b]
-            .binary_search(&row)
-            .ok()
-            .map(|k| a + k)
+        self.symbolic.row_idx()[a..b].binary_search(&row).ok().map(|k| a + k)
     }
 
     #[inline]
@@ -125,20 +119,17 @@ impl SparseSystem {
         self.scale.fill(0.0);
     }
 
-    /// Adds element `e`'s row-major matrix `k` (ne × ne) and vector `r` (ne).
+    /// Adds element `e`'s row-major matrix `k` (ne × ne), vector `r` (ne) and the
+    /// magnitude `rref` of the terms that make up `r` (the residual's reference scale).
     #[inline]
-    pub fn add_element(
-        &mut self,
-        p: &SparsePattern,
-        e: usize,
-        dofs: &[usize],
-        k: &[f64],
-        r: &[f64],
-    ) {
+    pub fn add_element(&mut self, p: &SparsePattern, e: usize, dofs: &[usize], k: &[f64], r: &[f64], rref: &[f64]) {
         for (slot, v) in p.element_slots(e).iter().zip(k) {
             self.values[*slot as usize] += v;
         }
-        self.add_vector(dofs, r);
+        for ((&d, &v), &m) in dofs.iter().zip(r).zip(rref) {
+            self.rhs[d] += v;
+            self.scale[d] += m;
+        }
     }
 
     /// Adds a vector contribution (e.g. a residual part without tangent).
@@ -157,9 +148,7 @@ impl SparseSystem {
             for (j, &cj) in dofs.iter().enumerate() {
                 let v = k[i * m + j];
                 if v != 0.0 {
-                    let s = p
-                        .slot(ri, cj)
-                        .expect("boundary coupling outside the element pattern");
+                    let s = p.slot(ri, cj).expect("boundary coupling outside the element pattern");
                     self.values[s] += v;
                 }
             }
@@ -216,7 +205,7 @@ mod tests {
         let mut s = SparseSystem::new(&p);
         let k = [1.0, -1.0, -1.0, 1.0];
         for (e, d) in els.iter().enumerate() {
-            s.add_element(&p, e, d, &k, &[0.5, 0.5]);
+            s.add_element(&p, e, d, &k, &[0.5, 0.5], &[0.5, 0.5]);
         }
         assert_eq!(s.values[p.slot(1, 1).unwrap()], 2.0);
         assert_eq!(s.values[p.slot(0, 1).unwrap()], -1.0);

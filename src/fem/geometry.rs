@@ -36,10 +36,7 @@ impl ElementGeometry {
             let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
             assert!(det > 0.0, "inverted or degenerate element: det J = {det}");
             // Inverse transpose maps reference gradients to physical ones.
-            let inv = [
-                [j[1][1] / det, -j[0][1] / det],
-                [-j[1][0] / det, j[0][0] / det],
-            ];
+            let inv = [[j[1][1] / det, -j[0][1] / det], [-j[1][0] / det, j[0][0] / det]];
             for a in 0..4 {
                 g.grad[q][a][0] = dn[a][0] * inv[0][0] + dn[a][1] * inv[1][0];
                 g.grad[q][a][1] = dn[a][0] * inv[0][1] + dn[a][1] * inv[1][1];

@@ -10,10 +10,8 @@
 
 use crate::fem::{DofMap, Field, MeshGeometry, SparsePattern, SparseSystem};
 use crate::material::elasticity::{Elastic, Sym2};
-use crate::mesh::{Mesh, Side};
-use crate::model::boundary::{
-    normal_component, spring_edge, Boundaries, FlowBc, MechanicalBc, Stiffness,
-};
+use crate::mesh::{Mesh, Rect, Side};
+use crate::model::boundary::{normal_component, spring_edge, Boundaries, FlowBc, MechanicalBc, Stiffness};
 use crate::solver::newton::{GroupNorm, NonlinearProblem};
 
 /// Pressure stabilisation of the equal-order Q4P4 element.
@@ -61,7 +59,19 @@ pub struct BiotSetup {
     /// Water mass source per element, kg/(m³ s).
     pub elem_source: Vec<f64>,
     pub boundaries: Boundaries,
+    /// Rectangles whose nodes hold a fixed pore pressure, Pa.
+    pub fixed_pressure: Vec<(Rect, f64)>,
+    /// Any further nodal Dirichlet values.
+    pub nodal: Vec<NodalValue>,
     pub stabilisation: Stabilisation,
+}
+
+/// A prescribed value of one field at one node.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NodalValue {
+    pub node: usize,
+    pub field: Field,
+    pub value: f64,
 }
 
 /// Assembled-once structures of a Biot problem: geometry, dofs, pattern, constraints.
@@ -91,6 +101,8 @@ const NF: usize = 3;
 const OFF_P: usize = 2;
 
 impl BiotProblem {
+    /// Panics if a fixed-pressure zone is not aligned with the mesh (zones are declared to
+    /// the mesh builder, which makes them aligned).
     pub fn new(setup: BiotSetup) -> Self {
         let mesh = &setup.mesh;
         assert_eq!(setup.elem_material.len(), mesh.n_elems());
@@ -153,6 +165,18 @@ impl BiotProblem {
         }
         for fp in &setup.boundaries.points {
             constraints.push((dofs.dof(mesh.corner(fp.corner), fp.component), fp.value));
+        }
+        for (rect, p) in &setup.fixed_pressure {
+            let nodes = mesh
+                .nodes_in(rect)
+                .unwrap_or_else(|e| panic!("fixed-pressure zone: {e}"));
+            constraints.extend(nodes.iter().map(|&n| (dofs.dof(n, OFF_P), *p)));
+        }
+        for nv in &setup.nodal {
+            let off = dofs
+                .offset(nv.field)
+                .unwrap_or_else(|| panic!("field {} is not solved for", nv.field.name()));
+            constraints.push((dofs.dof(nv.node, off), nv.value));
         }
         constraints.sort_by_key(|c| c.0);
         constraints.dedup_by_key(|c| c.0);
@@ -221,11 +245,7 @@ impl BiotProblem {
 
     /// One backward-Euler step from `x_n` over `dt`, as a nonlinear problem.
     pub fn step<'a>(&'a self, x_n: &'a [f64], dt: f64) -> BiotStep<'a> {
-        BiotStep {
-            problem: self,
-            x_n,
-            dt,
-        }
+        BiotStep { problem: self, x_n, dt }
     }
 }
 
@@ -267,6 +287,7 @@ impl NonlinearProblem for BiotStep<'_> {
         sys.clear();
         let mut k = [0.0; 144];
         let mut r = [0.0; 12];
+        let mut rref = [0.0; 12];
         for (e, d) in pb.elem_dofs.iter().enumerate() {
             let m = &s.materials[s.elem_material[e]];
             let input = ElementInput {
@@ -282,23 +303,15 @@ impl NonlinearProblem for BiotStep<'_> {
                 xe[i] = x[d[i]];
                 xn[i] = self.x_n[d[i]];
             }
-            biot_element(&pb.geometry.elems[e], &input, &xe, &xn, &mut k, &mut r);
-            sys.add_element(&pb.pattern, e, d, &k, &r);
+            biot_element(&pb.geometry.elems[e], &input, &xe, &xn, &mut k, &mut r, &mut rref);
+            sys.add_element(&pb.pattern, e, d, &k, &r, &rref);
         }
         let (mut re, mut ke) = ([0.0; 4], [0.0; 16]);
         for edge in &pb.edges {
             let [a, b] = edge.nodes;
             let dofs = [NF * a, NF * a + 1, NF * b, NF * b + 1];
             let u = [x[dofs[0]], x[dofs[1]], x[dofs[2]], x[dofs[3]]];
-            spring_edge(
-                edge.length,
-                edge.normal,
-                edge.pressure,
-                edge.kn,
-                &u,
-                &mut re,
-                &mut ke,
-            );
+            spring_edge(edge.length, edge.normal, edge.pressure, edge.kn, &u, &mut re, &mut ke);
             sys.add_dense(&pb.pattern, &dofs, &ke, &re);
         }
         // Residual norms per field group before the constrained rows are replaced.
@@ -339,7 +352,9 @@ pub struct ElementInput<'a> {
 }
 
 /// Residual `r` and tangent `k` (row-major 12 × 12) of one Q4P4 element; local dof
-/// order per node (u_x, u_y, p).
+/// order per node (u_x, u_y, p). `rref` receives the sum of the magnitudes of the terms
+/// of each residual row, including the stored fluid S·p, so that "converged" means small
+/// compared with the stresses and fluid volumes present even when they balance exactly.
 pub fn biot_element(
     g: &crate::fem::ElementGeometry,
     inp: &ElementInput,
@@ -347,9 +362,11 @@ pub fn biot_element(
     xn: &[f64; 12],
     k: &mut [f64; 144],
     r: &mut [f64; 12],
+    rref: &mut [f64; 12],
 ) {
     k.fill(0.0);
     r.fill(0.0);
+    rref.fill(0.0);
     let m = inp.mat;
     let (lam, mu) = (m.elastic.lambda, m.elastic.mu);
     let storage = m.storage();
@@ -377,19 +394,18 @@ pub fn biot_element(
         // σ' = C : ε̃ with ε̃ = ε + ε0 (Eq. 47).
         let (tx, ty, txy) = (exx + inp.eps0.xx, eyy + inp.eps0.yy, exy + inp.eps0.xy);
         let tr = tx + ty;
-        let (sxx, syy, sxy) = (
-            lam * tr + 2.0 * mu * tx,
-            lam * tr + 2.0 * mu * ty,
-            2.0 * mu * txy,
-        );
+        let (sxx, syy, sxy) = (lam * tr + 2.0 * mu * tx, lam * tr + 2.0 * mu * ty, 2.0 * mu * txy);
         for a in 0..4 {
             let (ax, ay) = (dn[a][0], dn[a][1]);
             let (ia, ja, pa) = (NF * a, NF * a + 1, NF * a + OFF_P);
+            let flux = dt * mob * (ax * gpx + ay * gpy);
             r[ia] += w * (ax * sxx + ay * sxy - p * ax);
             r[ja] += w * (ay * syy + ax * sxy - p * ay);
-            r[pa] += w
-                * (n[a] * (div_inc + storage * dp - dt * inp.source)
-                    + dt * mob * (ax * gpx + ay * gpy));
+            r[pa] += w * (n[a] * (div_inc + storage * dp - dt * inp.source) + flux);
+            rref[ia] += w * ((ax * sxx).abs() + (ay * sxy).abs() + (p * ax).abs());
+            rref[ja] += w * ((ay * syy).abs() + (ax * sxy).abs() + (p * ay).abs());
+            rref[pa] +=
+                w * (n[a] * (div_inc.abs() + storage * (dp.abs() + p.abs()) + (dt * inp.source).abs()) + flux.abs());
             mvec[a] += w * n[a];
             for b in 0..4 {
                 let (bx, by) = (dn[b][0], dn[b][1]);
@@ -419,6 +435,7 @@ pub fn biot_element(
                 let (pa, pb) = (NF * a + OFF_P, NF * b + OFF_P);
                 k[pa * 12 + pb] += s;
                 r[pa] += s * (x[pb] - xn[pb]);
+                rref[pa] += (s * (x[pb] - xn[pb])).abs();
             }
         }
     }
@@ -432,12 +449,7 @@ mod tests {
     /// The tangent is the exact derivative of the residual (finite differences).
     #[test]
     fn element_tangent_matches_finite_differences() {
-        let g = ElementGeometry::new(&[
-            [0.0, 0.0],
-            [1.1e-3, 0.1e-3],
-            [1.2e-3, 0.9e-3],
-            [-0.1e-3, 1.0e-3],
-        ]);
+        let g = ElementGeometry::new(&[[0.0, 0.0], [1.1e-3, 0.1e-3], [1.2e-3, 0.9e-3], [-0.1e-3, 1.0e-3]]);
         let mat = PoroMaterial {
             elastic: Elastic::from_young_poisson(307e6, 0.4),
             porosity: 0.044,
@@ -465,16 +477,16 @@ mod tests {
                 xn[i] = 0.5e-6 * s;
             }
         }
-        let (mut k, mut r) = ([0.0; 144], [0.0; 12]);
-        biot_element(&g, &inp, &x, &xn, &mut k, &mut r);
+        let (mut k, mut r, mut rref) = ([0.0; 144], [0.0; 12], [0.0; 12]);
+        biot_element(&g, &inp, &x, &xn, &mut k, &mut r, &mut rref);
         for j in 0..12 {
             let h = if j % 3 == 2 { 1.0 } else { 1e-10 };
             let (mut xp, mut xm) = (x, x);
             xp[j] += h;
             xm[j] -= h;
             let (mut kp, mut rp, mut rm) = ([0.0; 144], [0.0; 12], [0.0; 12]);
-            biot_element(&g, &inp, &xp, &xn, &mut kp, &mut rp);
-            biot_element(&g, &inp, &xm, &xn, &mut kp, &mut rm);
+            biot_element(&g, &inp, &xp, &xn, &mut kp, &mut rp, &mut rref);
+            biot_element(&g, &inp, &xm, &xn, &mut kp, &mut rm, &mut rref);
             for i in 0..12 {
                 let fd = (rp[i] - rm[i]) / (2.0 * h);
                 let scale = k[i * 12 + j]

@@ -106,8 +106,7 @@ pub fn spring_edge(
                 r[2 * a + i] += w * n[a] * (pressure + kn * un) * normal[i];
                 for b in 0..2 {
                     for j in 0..2 {
-                        k[(2 * a + i) * 4 + 2 * b + j] +=
-                            w * kn * n[a] * n[b] * normal[i] * normal[j];
+                        k[(2 * a + i) * 4 + 2 * b + j] += w * kn * n[a] * n[b] * normal[i] * normal[j];
                     }
                 }
             }

@@ -50,12 +50,7 @@ pub struct NamedField<'a> {
 ///
 /// A cell referring to a missing point is also `InvalidInput`. The file is built in
 /// memory and written with [`write_atomic`], so readers never see a partial file.
-pub fn write_vtu(
-    path: &Path,
-    mesh: &VtuMesh,
-    point_data: &[NamedField],
-    cell_data: &[NamedField],
-) -> io::Result<()> {
+pub fn write_vtu(path: &Path, mesh: &VtuMesh, point_data: &[NamedField], cell_data: &[NamedField]) -> io::Result<()> {
     let (np, nc) = (mesh.points.len(), mesh.cells.len());
     check_lengths("point", point_data, np, "points")?;
     check_lengths("cell", cell_data, nc, "cells")?;
@@ -88,10 +83,7 @@ pub fn write_vtu(
         "byte_order=\"LittleEndian\" header_type=\"UInt32\">\n",
         "  <UnstructuredGrid>\n"
     ));
-    let _ = writeln!(
-        out,
-        "    <Piece NumberOfPoints=\"{np}\" NumberOfCells=\"{nc}\">"
-    );
+    let _ = writeln!(out, "    <Piece NumberOfPoints=\"{np}\" NumberOfCells=\"{nc}\">");
     write_fields(&mut out, "PointData", point_data)?;
     write_fields(&mut out, "CellData", cell_data)?;
 
@@ -194,10 +186,7 @@ fn array_start<'o>(
         xml_escape_into(out, name);
         out.push('"');
     }
-    let _ = write!(
-        out,
-        " NumberOfComponents=\"{comps}\" format=\"binary\">\n          "
-    );
+    let _ = write!(out, " NumberOfComponents=\"{comps}\" format=\"binary\">\n          ");
     let mut enc = Base64::new(out);
     enc.push(&header.to_le_bytes());
     Ok(enc)
@@ -264,8 +253,7 @@ impl<'o> Base64<'o> {
     fn quad(&mut self, c: &[u8]) {
         let n = (u32::from(c[0]) << 16) | (u32::from(c[1]) << 8) | u32::from(c[2]);
         for shift in [18, 12, 6, 0] {
-            self.out
-                .push(char::from(B64_ALPHABET[(n >> shift) as usize & 63]));
+            self.out.push(char::from(B64_ALPHABET[(n >> shift) as usize & 63]));
         }
     }
 
@@ -273,11 +261,7 @@ impl<'o> Base64<'o> {
     fn finish(self) -> &'o mut String {
         // Bytes past `npending` are stale leftovers of earlier groups; never encode them.
         let a = self.pending[0];
-        let b = if self.npending == 2 {
-            self.pending[1]
-        } else {
-            0
-        };
+        let b = if self.npending == 2 { self.pending[1] } else { 0 };
         let n = (u32::from(a) << 16) | (u32::from(b) << 8);
         let sym = |shift: u32| char::from(B64_ALPHABET[(n >> shift) as usize & 63]);
         match self.npending {
@@ -358,10 +342,7 @@ impl PvdCollection {
         ));
         for (time, file) in &self.steps {
             // `{:?}` is the shortest round-trip form and uses an exponent for tiny/huge values.
-            let _ = write!(
-                out,
-                "    <DataSet timestep=\"{time:?}\" group=\"\" part=\"0\" file=\""
-            );
+            let _ = write!(out, "    <DataSet timestep=\"{time:?}\" group=\"\" part=\"0\" file=\"");
             xml_escape_into(&mut out, file);
             out.push_str("\"/>\n");
         }
@@ -422,13 +403,10 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
         }
     };
 
-    let written = file
-        .write_all(bytes)
-        .and_then(|()| file.sync_all())
-        .and_then(|()| {
-            drop(file);
-            fs::rename(&tmp, path)
-        });
+    let written = file.write_all(bytes).and_then(|()| file.sync_all()).and_then(|()| {
+        drop(file);
+        fs::rename(&tmp, path)
+    });
     if let Err(e) = written {
         let _ = fs::remove_file(&tmp);
         return Err(e);
@@ -456,8 +434,7 @@ mod tests {
 
     impl TempDir {
         fn new(tag: &str) -> Self {
-            let p =
-                std::env::temp_dir().join(format!("bentofrac-vtu-{}-{tag}", std::process::id()));
+            let p = std::env::temp_dir().join(format!("bentofrac-vtu-{}-{tag}", std::process::id()));
             let _ = fs::remove_dir_all(&p);
             fs::create_dir_all(&p).unwrap();
             TempDir(p)
@@ -498,10 +475,7 @@ mod tests {
         let mut out = Vec::new();
         for q in s.chunks(4) {
             let pad = q.iter().filter(|&&c| c == b'=').count();
-            let n = q[..4 - pad]
-                .iter()
-                .fold(0u32, |acc, &c| (acc << 6) | val(c))
-                << (6 * pad);
+            let n = q[..4 - pad].iter().fold(0u32, |acc, &c| (acc << 6) | val(c)) << (6 * pad);
             // Strict RFC 4648: bits left over before the padding must be zero.
             let unused = [0, 0xFF, 0xFFFF][pad];
             assert_eq!(n & unused, 0, "non-canonical base64 group {q:?}");
@@ -548,11 +522,7 @@ mod tests {
             }
             let gt = rest[lt..].find('>').unwrap() + lt;
             let tag = &rest[lt + 1..gt];
-            assert_eq!(
-                tag.matches('"').count() % 2,
-                0,
-                "unbalanced quotes in <{tag}>"
-            );
+            assert_eq!(tag.matches('"').count() % 2, 0, "unbalanced quotes in <{tag}>");
             assert!(!tag.contains('<'), "raw '<' in <{tag}>");
             if let Some(name) = tag.strip_prefix('/') {
                 assert_eq!(stack.pop(), Some(name), "mismatched </{name}>");
@@ -574,14 +544,12 @@ mod tests {
         fn f64s(&self) -> Vec<f64> {
             assert_eq!(self.attrs["type"], "Float64");
             let c = self.bytes.chunks_exact(8);
-            c.map(|b| f64::from_le_bytes(b.try_into().unwrap()))
-                .collect()
+            c.map(|b| f64::from_le_bytes(b.try_into().unwrap())).collect()
         }
         fn i64s(&self) -> Vec<i64> {
             assert_eq!(self.attrs["type"], "Int64");
             let c = self.bytes.chunks_exact(8);
-            c.map(|b| i64::from_le_bytes(b.try_into().unwrap()))
-                .collect()
+            c.map(|b| i64::from_le_bytes(b.try_into().unwrap())).collect()
         }
     }
 
@@ -631,14 +599,7 @@ mod tests {
     }
 
     /// 2x1 Q4 elements on [0,2]x[0,1]: nodes 0-1-2 bottom, 3-4-5 top.
-    const POINTS: [[f64; 2]; 6] = [
-        [0.0, 0.0],
-        [1.0, 0.0],
-        [2.0, 0.0],
-        [0.0, 1.0],
-        [1.0, 1.0],
-        [2.0, 1.0],
-    ];
+    const POINTS: [[f64; 2]; 6] = [[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [0.0, 1.0], [1.0, 1.0], [2.0, 1.0]];
     const CELLS: [[usize; 4]; 2] = [[0, 1, 4, 3], [1, 2, 5, 4]];
 
     #[test]
@@ -693,9 +654,7 @@ mod tests {
         let tmp = TempDir::new("roundtrip");
         let path = tmp.0.join("x.vtu");
         let temp: Vec<f64> = vec![0.5, -1.25, 3.0e-300, f64::NAN, f64::INFINITY, -0.0];
-        let disp: Vec<[f64; 2]> = (0..6)
-            .map(|i| [i as f64 * 0.1, -(i as f64) / 3.0])
-            .collect();
+        let disp: Vec<[f64; 2]> = (0..6).map(|i| [i as f64 * 0.1, -(i as f64) / 3.0]).collect();
         let damage = [0.25, f64::NEG_INFINITY];
         let mesh = VtuMesh {
             points: &POINTS,
@@ -737,10 +696,7 @@ mod tests {
 
         let t = &v.arrays["PointData/temperature"];
         assert_eq!(t.attrs["NumberOfComponents"], "1");
-        assert!(
-            same_bits(&t.f64s(), &temp),
-            "NaN/inf must be kept bit-exact"
-        );
+        assert!(same_bits(&t.f64s(), &temp), "NaN/inf must be kept bit-exact");
 
         let u = &v.arrays["PointData/u <x&y> \"disp\""];
         assert_eq!(u.attrs["NumberOfComponents"], "3");
@@ -792,10 +748,7 @@ mod tests {
         };
         let e = write_vtu(&path, &bad, &[], &[]).unwrap_err();
         assert_eq!(e.kind(), io::ErrorKind::InvalidInput);
-        assert!(
-            entries(&tmp.0).is_empty(),
-            "nothing may be written on error"
-        );
+        assert!(entries(&tmp.0).is_empty(), "nothing may be written on error");
     }
 
     #[test]
@@ -852,10 +805,7 @@ mod tests {
         let v = parse_vtu(&fs::read_to_string(&path).unwrap());
         assert_eq!((v.points, v.cells), (200_000, cells.len()));
         assert!(same_bits(&v.arrays["PointData/s"].f64s(), &s));
-        assert_eq!(
-            v.arrays["Cells/offsets"].i64s().last(),
-            Some(&(4 * cells.len() as i64))
-        );
+        assert_eq!(v.arrays["Cells/offsets"].i64s().last(), Some(&(4 * cells.len() as i64)));
     }
 
     #[test]
@@ -874,14 +824,7 @@ mod tests {
             };
             fs::write(&file, b"").unwrap();
             pvd.add(t, &file).unwrap();
-            expect.push((
-                t,
-                file.strip_prefix(&out)
-                    .unwrap()
-                    .to_str()
-                    .unwrap()
-                    .to_string(),
-            ));
+            expect.push((t, file.strip_prefix(&out).unwrap().to_str().unwrap().to_string()));
 
             let xml = fs::read_to_string(out.join("run.pvd")).unwrap();
             assert_well_formed(&xml);
@@ -895,9 +838,7 @@ mod tests {
                 .collect();
             assert_eq!(got, expect, "after add #{k}");
         }
-        assert!(fs::read_to_string(out.join("run.pvd"))
-            .unwrap()
-            .contains("a&amp;b.vtu"));
+        assert!(fs::read_to_string(out.join("run.pvd")).unwrap().contains("a&amp;b.vtu"));
         assert_eq!(entries(&out), ["a&b.vtu", "run.pvd", "steps"]);
 
         let e = pvd.add(f64::NAN, &out.join("x.vtu")).unwrap_err();
@@ -909,22 +850,10 @@ mod tests {
     #[test]
     fn pvd_file_names_relative_only_inside_folder() {
         let cwd = std::env::current_dir().unwrap();
-        assert_eq!(
-            pvd_file_name(Path::new("out/s/a.vtu"), Path::new("out")),
-            "s/a.vtu"
-        );
-        assert_eq!(
-            pvd_file_name(Path::new("out/a.vtu"), Path::new("")),
-            "out/a.vtu"
-        );
-        assert_eq!(
-            pvd_file_name(&cwd.join("out/a.vtu"), Path::new("out")),
-            "a.vtu"
-        );
-        assert_eq!(
-            pvd_file_name(Path::new("out/a.vtu"), &cwd.join("out")),
-            "a.vtu"
-        );
+        assert_eq!(pvd_file_name(Path::new("out/s/a.vtu"), Path::new("out")), "s/a.vtu");
+        assert_eq!(pvd_file_name(Path::new("out/a.vtu"), Path::new("")), "out/a.vtu");
+        assert_eq!(pvd_file_name(&cwd.join("out/a.vtu"), Path::new("out")), "a.vtu");
+        assert_eq!(pvd_file_name(Path::new("out/a.vtu"), &cwd.join("out")), "a.vtu");
         let outside = pvd_file_name(Path::new("other/a.vtu"), Path::new("out"));
         assert_eq!(Path::new(&outside), cwd.join("other/a.vtu"));
         let up = pvd_file_name(Path::new("out/../a.vtu"), Path::new("out"));

@@ -116,9 +116,7 @@ pub fn solve(
     loop {
         let norms = problem.assemble(x, sys);
         let rel: Vec<f64> = norms.iter().map(GroupNorm::relative).collect();
-        let finite = norms
-            .iter()
-            .all(|n| n.residual.is_finite() && n.scale.is_finite());
+        let finite = norms.iter().all(|n| n.residual.is_finite() && n.scale.is_finite());
         report.history.push(rel.clone());
         if !finite {
             return Err(NewtonError::NonFinite(report));

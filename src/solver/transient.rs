@@ -8,22 +8,14 @@ use crate::solver::newton::{self, NewtonError, NewtonReport, NewtonSettings};
 /// Step end times: a first step of `dt0`, then steps growing by `growth` up to `dt_max`,
 /// shortened where needed to land exactly on each of `hit` and on `t_end`.
 pub fn step_times(dt0: f64, growth: f64, dt_max: f64, t_end: f64, hit: &[f64]) -> Vec<f64> {
-    let mut marks: Vec<f64> = hit
-        .iter()
-        .copied()
-        .filter(|&t| t > 0.0 && t < t_end)
-        .collect();
+    let mut marks: Vec<f64> = hit.iter().copied().filter(|&t| t > 0.0 && t < t_end).collect();
     marks.push(t_end);
     marks.sort_by(f64::total_cmp);
     let mut times = Vec::new();
     let (mut t, mut dt) = (0.0, dt0);
     for m in marks {
         while t < m * (1.0 - 1e-12) {
-            let next = if t + dt >= m * (1.0 - 1e-9) {
-                m
-            } else {
-                t + dt
-            };
+            let next = if t + dt >= m * (1.0 - 1e-9) { m } else { t + dt };
             times.push(next);
             t = next;
             dt = (dt * growth).min(dt_max);

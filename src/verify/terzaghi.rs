@@ -114,6 +114,8 @@ impl Terzaghi {
                 top: SideBc::new(MechanicalBc::Pressure(self.load), FlowBc::Pressure(0.0)),
                 points: vec![],
             },
+            fixed_pressure: vec![],
+            nodal: vec![],
             stabilisation: self.stabilisation,
         }
     }
@@ -130,22 +132,16 @@ impl Terzaghi {
         let left = problem.setup.mesh.side_nodes(Side::Left);
         let nodes = problem.setup.mesh.nodes().to_vec();
         let mut profiles = Vec::new();
-        let records = run_biot(
-            &problem,
-            &mut x,
-            &times,
-            &NewtonSettings::default(),
-            |rec, x| {
-                if hits.iter().any(|h| (h - rec.t).abs() <= 1e-9 * h) {
-                    let (_, p) = problem.split_state(x);
-                    profiles.push(Profile {
-                        time_factor: rec.t / ts,
-                        depth: left.iter().map(|&n| self.height - nodes[n][1]).collect(),
-                        pressure: left.iter().map(|&n| p[n]).collect(),
-                    });
-                }
-            },
-        )
+        let records = run_biot(&problem, &mut x, &times, &NewtonSettings::default(), |rec, x| {
+            if hits.iter().any(|h| (h - rec.t).abs() <= 1e-9 * h) {
+                let (_, p) = problem.split_state(x);
+                profiles.push(Profile {
+                    time_factor: rec.t / ts,
+                    depth: left.iter().map(|&n| self.height - nodes[n][1]).collect(),
+                    pressure: left.iter().map(|&n| p[n]).collect(),
+                });
+            }
+        })
         .unwrap_or_else(|(t, e)| panic!("Terzaghi run failed at t = {t} s: {e}"));
         (profiles, records)
     }

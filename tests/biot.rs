@@ -1,0 +1,201 @@
+//! Verification of the u–p (Biot) element: patch test, initial-stress equilibrium and
+//! the pressure stabilisation of Eq. 68. Run: `cargo test --release --test biot`.
+
+use bentofrac::fem::Field;
+use bentofrac::material::elasticity::{Elastic, Sym2};
+use bentofrac::mesh::{AxisSegment, Corner, Mesh, MeshSpec, Rect, Side};
+use bentofrac::model::biot::{BiotProblem, BiotSetup, NodalValue, PoroMaterial, Stabilisation};
+use bentofrac::model::boundary::{Boundaries, FixedPoint, FlowBc, MechanicalBc, SideBc};
+use bentofrac::solver::newton::NewtonSettings;
+use bentofrac::solver::transient::run_biot;
+use bentofrac::verify::terzaghi::Terzaghi;
+
+fn clay() -> PoroMaterial {
+    PoroMaterial {
+        elastic: Elastic::from_young_poisson(307e6, 0.4),
+        porosity: 0.044,
+        permeability: 3.4e-21,
+        viscosity: 1e-3,
+        fluid_bulk: 2.2e9,
+        fluid_density: 1000.0,
+    }
+}
+
+fn setup(mesh: Mesh, sigma0: Sym2, boundaries: Boundaries) -> BiotSetup {
+    BiotSetup {
+        elem_material: vec![0; mesh.n_elems()],
+        elem_source: vec![0.0; mesh.n_elems()],
+        mesh,
+        materials: vec![clay()],
+        sigma0,
+        boundaries,
+        fixed_pressure: vec![],
+        nodal: vec![],
+        stabilisation: Stabilisation::Ppp,
+    }
+}
+
+/// A uniform strain imposed on the boundary of a distorted mesh is reproduced exactly
+/// inside, with a uniform stress C : ε + σ0.
+#[test]
+fn patch_test_reproduces_uniform_strain() {
+    let mut mesh = Mesh::uniform(1.0, 1.0, 4, 4);
+    let boundary: Vec<usize> = Side::ALL.iter().flat_map(|&s| mesh.side_nodes(s)).collect();
+    mesh.displace_nodes(|n, p| {
+        if boundary.contains(&n) {
+            p
+        } else {
+            let s = (n as f64 * 1.7).sin();
+            [p[0] + 0.08 * s, p[1] - 0.06 * (n as f64 * 0.9).cos()]
+        }
+    });
+    let eps = Sym2::new(1.2e-3, -0.7e-3, 0.4e-3);
+    let exact = |p: [f64; 2]| [eps.xx * p[0] + eps.xy * p[1], eps.xy * p[0] + eps.yy * p[1]];
+    let free = SideBc::new(MechanicalBc::Free, FlowBc::NoFlow);
+    let bcs = Boundaries {
+        left: free,
+        right: free,
+        bottom: free,
+        top: free,
+        points: vec![],
+    };
+    let sigma0 = Sym2::new(-5e6, -3e6, 0.5e6);
+    let mut s = setup(mesh.clone(), sigma0, bcs);
+    s.fixed_pressure = vec![(Rect::new(0.0, 1.0, 0.0, 1.0), 0.0)];
+    for &n in &boundary {
+        let u = exact(mesh.nodes()[n]);
+        s.nodal.push(NodalValue {
+            node: n,
+            field: Field::Ux,
+            value: u[0],
+        });
+        s.nodal.push(NodalValue {
+            node: n,
+            field: Field::Uy,
+            value: u[1],
+        });
+    }
+    let problem = BiotProblem::new(s);
+    let mut x = problem.initial_state(0.0);
+    run_biot(&problem, &mut x, &[1.0], &NewtonSettings::default(), |_, _| {}).unwrap();
+    let (u, _) = problem.split_state(&x);
+    for (n, p) in mesh.nodes().iter().enumerate() {
+        let e = exact(*p);
+        assert!(
+            (u[n][0] - e[0]).abs() < 1e-15 && (u[n][1] - e[1]).abs() < 1e-15,
+            "node {n}: {:?} vs {e:?}",
+            u[n]
+        );
+    }
+    let c = clay().elastic.stress(&eps).s;
+    for s in problem.element_stress(&x) {
+        for (a, b) in [
+            (s.xx, c.xx + sigma0.xx),
+            (s.yy, c.yy + sigma0.yy),
+            (s.xy, c.xy + sigma0.xy),
+        ] {
+            assert!((a - b).abs() < 1e-9 * 5e6, "{a} vs {b}");
+        }
+    }
+}
+
+/// The paper's half-domain loaded by σ0 + p0 on top, bottom and right stays where it is:
+/// the fictitious strain makes σ' = σ0 at u = 0, which the boundary pressures balance.
+#[test]
+fn initial_stress_state_is_in_equilibrium() {
+    let p0 = 1e6;
+    for (sv, sh) in [(5e6, 5e6), (3e6, 5e6), (7e6, 5e6)] {
+        let zone = Rect::new(0.0, 3e-3, 0.025 - 0.125e-3, 0.025 + 0.125e-3);
+        let mesh = Mesh::build(&MeshSpec {
+            x: vec![AxisSegment::uniform(0.025, 1e-3)],
+            y: vec![
+                AxisSegment::graded(0.025, 4e-3, 0.5e-3),
+                AxisSegment::graded(0.025, 0.5e-3, 4e-3),
+            ],
+            zones: vec![zone],
+        })
+        .unwrap();
+        let bcs = Boundaries {
+            left: SideBc::new(MechanicalBc::Symmetry, FlowBc::NoFlow),
+            right: SideBc::new(MechanicalBc::Pressure(sh + p0), FlowBc::Pressure(p0)),
+            bottom: SideBc::new(MechanicalBc::Pressure(sv + p0), FlowBc::Pressure(p0)),
+            top: SideBc::new(MechanicalBc::Pressure(sv + p0), FlowBc::Pressure(p0)),
+            points: vec![FixedPoint {
+                corner: Corner::BottomLeft,
+                component: 1,
+                value: 0.0,
+            }],
+        };
+        let problem = BiotProblem::new(setup(mesh, Sym2::new(-sh, -sv, 0.0), bcs));
+        let mut x = problem.initial_state(p0);
+        for s in problem.element_stress(&x) {
+            assert!((s.xx + sh).abs() < 1e-6 && (s.yy + sv).abs() < 1e-6 && s.xy.abs() < 1e-6);
+        }
+        run_biot(
+            &problem,
+            &mut x,
+            &[1.0, 100.0, 5000.0],
+            &NewtonSettings::default(),
+            |_, _| {},
+        )
+        .unwrap();
+        let (u, p) = problem.split_state(&x);
+        // Displacement scale of a σ0-sized load on this block: σ L / E ≈ 1 mm.
+        let umax = u.iter().map(|v| v[0].abs().max(v[1].abs())).fold(0.0, f64::max);
+        assert!(umax < 1e-12, "(σv, σh) = ({sv}, {sh}): max |u| = {umax}");
+        let dp = p.iter().map(|v| (v - p0).abs()).fold(0.0, f64::max);
+        assert!(dp < 1e-3, "max |p - p0| = {dp} Pa");
+    }
+}
+
+/// Reversals of the pressure profile with depth plus the largest rise above the undrained
+/// value, over the nodes at depth ≥ `from` · H, as a fraction of the load: zero for a
+/// monotone profile, measured after a single loading step of `dt0` (in units of H²/c).
+fn oscillation(dt0: f64, stab: Stabilisation, from: f64) -> f64 {
+    let c = Terzaghi {
+        n_elems: 20,
+        dt0,
+        stabilisation: stab,
+        ..Default::default()
+    };
+    let (profiles, _) = c.run(&[dt0]);
+    let pr = &profiles[0];
+    let keep: Vec<f64> = pr
+        .depth
+        .iter()
+        .zip(&pr.pressure)
+        .filter(|(z, _)| **z >= from * c.height - 1e-12)
+        .map(|(_, p)| *p)
+        .collect();
+    let tv: f64 = keep.windows(2).map(|w| (w[1] - w[0]).abs()).sum();
+    let net = (keep[keep.len() - 1] - keep[0]).abs();
+    let p0 = c.undrained_pressure();
+    let overshoot = keep.iter().map(|&p| (p - p0).max(0.0)).fold(0.0, f64::max);
+    ((tv - net) + overshoot) / c.load
+}
+
+/// Equal-order Q4P4 oscillates below the drained face right after loading (it violates
+/// the inf-sup condition); the PPP term of Eq. 68 removes it.
+///
+/// At c Δt / h² = 0.2 the unstabilised profile overshoots next to the drained face and
+/// the stabilised one is monotone. At c Δt / h² = 0.004 the unstabilised checkerboard
+/// reaches the bottom of the column, while with PPP the lower half stays flat; what is
+/// left with PPP there is a one-node overshoot at the drained face, the small-step limit
+/// that consistent-mass elements share whatever their stability (Vermeer & Verruijt).
+#[test]
+fn ppp_removes_early_time_oscillation() {
+    let plain = oscillation(5e-4, Stabilisation::None, 0.0);
+    let ppp = oscillation(5e-4, Stabilisation::Ppp, 0.0);
+    println!("c dt/h^2 = 0.2, whole column: unstabilised {plain:.3e}, PPP {ppp:.3e}");
+    assert!(plain > 0.05, "unstabilised Q4P4 should oscillate: {plain}");
+    assert!(ppp < 1e-3, "PPP should be monotone: {ppp}");
+
+    let plain = oscillation(1e-5, Stabilisation::None, 0.5);
+    let ppp = oscillation(1e-5, Stabilisation::Ppp, 0.5);
+    println!("c dt/h^2 = 0.004, lower half: unstabilised {plain:.3e}, PPP {ppp:.3e}");
+    assert!(
+        plain > 0.05,
+        "unstabilised checkerboard should reach the lower half: {plain}"
+    );
+    assert!(ppp < 1e-3, "PPP lower half should be flat: {ppp}");
+}
