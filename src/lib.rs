@@ -10,6 +10,11 @@
 //! wraps faer's sparse factorisations; [`output`] writes files; [`verify`] holds the
 //! closed-form verification problems.
 
+// Element kernels index several parallel arrays by node and component; index loops say
+// that more plainly than zipped iterators.
+#![allow(clippy::needless_range_loop)]
+
+pub mod bench;
 pub mod fem;
 pub mod linsolve;
 pub mod material;

@@ -4,10 +4,12 @@
 //! because faer reports no error for a zero numeric pivot.
 
 use crate::fem::{SparsePattern, SparseSystem};
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, Lu, SymbolicLlt, SymbolicLu};
+use faer::sparse::linalg::lu::{factorize_symbolic_lu, NumericLu, SymbolicLu};
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
 use faer::sparse::SparseColMatRef;
-use faer::{ColMut, Side};
+use faer::{ColMut, Conj, MatMut, Side};
 use std::fmt;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::Instant;
@@ -57,7 +59,13 @@ pub enum Method {
 }
 
 enum Symbolic {
-    Lu(SymbolicLu<usize>),
+    /// LU keeps its numeric storage and workspace between factorisations, so repeated
+    /// factorisations of one pattern do not reallocate (and page-fault) every time.
+    Lu {
+        symbolic: Box<SymbolicLu<usize>>,
+        numeric: Box<NumericLu<usize, f64>>,
+        work: MemBuffer,
+    },
     Llt(SymbolicLlt<usize>),
 }
 
@@ -103,7 +111,22 @@ impl DirectSolver {
             let a = sys.matrix(p);
             let factorisation_error = |e: faer::sparse::FaerError| SolveError::Factorisation(format!("{e:?}"));
             let sym = match self.method {
-                Method::Lu => Symbolic::Lu(SymbolicLu::try_new(a.symbolic()).map_err(factorisation_error)?),
+                Method::Lu => {
+                    let symbolic =
+                        factorize_symbolic_lu(a.symbolic(), Default::default()).map_err(factorisation_error)?;
+                    let par = faer::get_global_parallelism();
+                    let req = StackReq::any_of(&[
+                        symbolic.factorize_numeric_lu_scratch::<f64>(par, Default::default()),
+                        symbolic.solve_in_place_scratch::<f64>(1, par),
+                    ]);
+                    let work =
+                        MemBuffer::try_new(req).map_err(|_| SolveError::Factorisation("out of memory".into()))?;
+                    Symbolic::Lu {
+                        symbolic: Box::new(symbolic),
+                        numeric: Box::new(NumericLu::new()),
+                        work,
+                    }
+                }
                 Method::Cholesky => {
                     Symbolic::Llt(SymbolicLlt::try_new(a.symbolic(), Side::Lower).map_err(factorisation_error)?)
                 }
@@ -118,16 +141,32 @@ impl DirectSolver {
         let rhs = &mut self.scaled_rhs;
         rhs.clear();
         rhs.extend(sys.rhs.iter().zip(&self.row_scale).map(|(b, r)| b * r));
-        let sym = &self.symbolic.as_ref().expect("symbolic factorisation").1;
+        let sym = &mut self.symbolic.as_mut().expect("symbolic factorisation").1;
         match sym {
-            Symbolic::Lu(s) => {
+            Symbolic::Lu {
+                symbolic,
+                numeric,
+                work,
+            } => {
+                let par = faer::get_global_parallelism();
                 // faer panics on an exactly zero pivot instead of returning an error.
-                let lu = catch_unwind(AssertUnwindSafe(|| Lu::try_new_with_symbolic(s.clone(), a)))
-                    .map_err(|_| SolveError::Factorisation("zero pivot (singular matrix)".into()))?
-                    .map_err(|e| SolveError::Factorisation(format!("{e:?}")))?;
+                let lu = catch_unwind(AssertUnwindSafe(|| {
+                    symbolic
+                        .factorize_numeric_lu(numeric, a, par, MemStack::new(work), Default::default())
+                        .map(|_| ())
+                }))
+                .map_err(|_| SolveError::Factorisation("zero pivot (singular matrix)".into()))?;
+                lu.map_err(|e| SolveError::Factorisation(format!("{e:?}")))?;
                 self.stats.numeric_s += t.elapsed().as_secs_f64();
                 let t = Instant::now();
-                lu.solve_in_place(ColMut::from_slice_mut(rhs));
+                // SAFETY: `numeric` was just produced by `symbolic` for this matrix.
+                let lu = unsafe { faer::sparse::linalg::lu::LuRef::new_unchecked(symbolic, numeric) };
+                lu.solve_in_place_with_conj(
+                    Conj::No,
+                    MatMut::from_column_major_slice_mut(rhs, n, 1),
+                    par,
+                    MemStack::new(work),
+                );
                 self.stats.solve_s += t.elapsed().as_secs_f64();
             }
             Symbolic::Llt(s) => {
@@ -221,10 +260,6 @@ impl DirectSolver {
             Err(SolveError::BadSolution { relative_residual: rel })
         }
     }
-}
-
-fn norm(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
 #[cfg(test)]

@@ -2,3 +2,4 @@
 //! struct with the response and its derivatives. They know nothing of elements or meshes.
 
 pub mod elasticity;
+pub mod split;

@@ -6,6 +6,7 @@
 //! Mass (Eq. 65 in volume form, multiplied by Δt):
 //! ∫ θ [∇·(u − uₙ) + (φ/K_w)(p − pₙ)] + Δt ∫ ∇θ·(k/μ_w)∇p − Δt ∫ θ s/ρ_w
 //! + (1/2G) ∫ (θ − Πθ)((p − pₙ) − Π(p − pₙ)) = 0.
+//!
 //! Grains are incompressible and the Biot coefficient is 1.
 
 use crate::fem::{DofMap, Field, MeshGeometry, SparsePattern, SparseSystem};

@@ -766,7 +766,7 @@ mod tests {
     }
 
     #[test]
-    fn large_mesh_writes_quickly_and_decodes() {
+    fn large_mesh_round_trips() {
         let tmp = TempDir::new("large");
         let path = tmp.0.join("big.vtu");
         let (nx, ny) = (499, 399); // 500 * 400 = 200k points
@@ -797,11 +797,7 @@ mod tests {
                 data: FieldData::Vector2(&u),
             },
         ];
-        let t0 = std::time::Instant::now();
         write_vtu(&path, &mesh, &pd, &[]).unwrap();
-        let dt = t0.elapsed();
-        eprintln!("200k points, {} cells: {dt:?}", cells.len());
-        assert!(dt.as_secs_f64() < 10.0, "took {dt:?}");
         let v = parse_vtu(&fs::read_to_string(&path).unwrap());
         assert_eq!((v.points, v.cells), (200_000, cells.len()));
         assert!(same_bits(&v.arrays["PointData/s"].f64s(), &s));

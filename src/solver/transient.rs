@@ -37,7 +37,7 @@ pub struct StepRecord {
 /// holds the last good state.
 pub fn run_biot(
     problem: &BiotProblem,
-    x: &mut Vec<f64>,
+    x: &mut [f64],
     times: &[f64],
     settings: &NewtonSettings,
     mut on_step: impl FnMut(&StepRecord, &[f64]),
@@ -45,8 +45,8 @@ pub fn run_biot(
     let mut solver = DirectSolver::new(Method::Lu);
     let mut sys = SparseSystem::new(&problem.pattern);
     let mut dx = Vec::new();
-    let mut x_n = x.clone();
-    let mut trial = x.clone();
+    let mut x_n = x.to_vec();
+    let mut trial = x.to_vec();
     let mut records = Vec::with_capacity(times.len());
     let mut t = 0.0;
     for &t_next in times {

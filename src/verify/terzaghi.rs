@@ -123,6 +123,15 @@ impl Terzaghi {
     /// Runs to each requested time factor and returns the pressure profiles there, plus
     /// the accepted steps.
     pub fn run(&self, time_factors: &[f64]) -> (Vec<Profile>, Vec<StepRecord>) {
+        self.run_observed(time_factors, |_, _, _| {})
+    }
+
+    /// As [`Terzaghi::run`], calling `observe` with the state at each requested time.
+    pub fn run_observed(
+        &self,
+        time_factors: &[f64],
+        mut observe: impl FnMut(&BiotProblem, &StepRecord, &[f64]),
+    ) -> (Vec<Profile>, Vec<StepRecord>) {
         let problem = BiotProblem::new(self.setup());
         let ts = self.time_scale();
         let hits: Vec<f64> = time_factors.iter().map(|t| t * ts).collect();
@@ -134,6 +143,7 @@ impl Terzaghi {
         let mut profiles = Vec::new();
         let records = run_biot(&problem, &mut x, &times, &NewtonSettings::default(), |rec, x| {
             if hits.iter().any(|h| (h - rec.t).abs() <= 1e-9 * h) {
+                observe(&problem, rec, x);
                 let (_, p) = problem.split_state(x);
                 profiles.push(Profile {
                     time_factor: rec.t / ts,

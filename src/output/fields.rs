@@ -1,0 +1,69 @@
+//! Snapshots of a Biot state as VTU files gathered in a PVD time collection.
+
+use super::vtu::{write_vtu, FieldData, NamedField, PvdCollection, VtuMesh};
+use crate::model::biot::BiotProblem;
+use std::io;
+use std::path::{Path, PathBuf};
+
+/// Writes `fields/step_NNNN.vtu` under a folder and keeps `fields/fields.pvd` current.
+pub struct FieldWriter {
+    dir: PathBuf,
+    pvd: PvdCollection,
+    count: usize,
+}
+
+impl FieldWriter {
+    pub fn new(out: &Path) -> io::Result<Self> {
+        let dir = out.join("fields");
+        std::fs::create_dir_all(&dir)?;
+        Ok(Self {
+            pvd: PvdCollection::new(dir.join("fields.pvd")),
+            dir,
+            count: 0,
+        })
+    }
+
+    /// Nodal u and pw; element σ'xx, σ'yy, σ'xy (Pa, tension positive).
+    pub fn write(&mut self, problem: &BiotProblem, x: &[f64], t: f64) -> io::Result<()> {
+        let mesh = &problem.setup.mesh;
+        let (u, p) = problem.split_state(x);
+        let s = problem.element_stress(x);
+        let sxx: Vec<f64> = s.iter().map(|s| s.xx).collect();
+        let syy: Vec<f64> = s.iter().map(|s| s.yy).collect();
+        let sxy: Vec<f64> = s.iter().map(|s| s.xy).collect();
+        let file = self.dir.join(format!("step_{:04}.vtu", self.count));
+        write_vtu(
+            &file,
+            &VtuMesh {
+                points: mesh.nodes(),
+                cells: mesh.elems(),
+            },
+            &[
+                NamedField {
+                    name: "u",
+                    data: FieldData::Vector2(&u),
+                },
+                NamedField {
+                    name: "pw",
+                    data: FieldData::Scalar(&p),
+                },
+            ],
+            &[
+                NamedField {
+                    name: "sigma_eff_xx",
+                    data: FieldData::Scalar(&sxx),
+                },
+                NamedField {
+                    name: "sigma_eff_yy",
+                    data: FieldData::Scalar(&syy),
+                },
+                NamedField {
+                    name: "sigma_eff_xy",
+                    data: FieldData::Scalar(&sxy),
+                },
+            ],
+        )?;
+        self.count += 1;
+        self.pvd.add(t, &file)
+    }
+}
