@@ -4,7 +4,7 @@
 use crate::fem::SparseSystem;
 use crate::linsolve::{DirectSolver, Method};
 use crate::mesh::Mesh;
-use crate::model::biot::BiotProblem;
+use crate::model::hm::HmProblem;
 use crate::solver::newton::NonlinearProblem;
 use crate::verify::terzaghi::Terzaghi;
 use std::time::Instant;
@@ -31,10 +31,11 @@ pub fn biot(n: usize, repeats: usize) -> BiotBench {
     setup.elem_material = vec![0; n * n];
     setup.elem_source = vec![0.0; n * n];
     let t = Instant::now();
-    let problem = BiotProblem::new(setup);
+    let problem = HmProblem::new(setup);
+    let d = vec![0.0; problem.setup.mesh.n_nodes()];
     let pattern_s = t.elapsed().as_secs_f64();
     let x = problem.initial_state(0.0);
-    let step = problem.step(&x, 1.0);
+    let step = problem.step(&x, &d, 1.0, 1.0);
     let mut sys = SparseSystem::new(&problem.pattern);
     let mut solver = DirectSolver::new(Method::Lu);
     let mut dx = vec![0.0; x.len()];

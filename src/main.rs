@@ -81,7 +81,8 @@ fn verify_terzaghi(out: PathBuf, elements: usize) -> std::io::Result<bool> {
     let mut fields = FieldWriter::new(&out)?;
     let mut io_error = None;
     let (profiles, steps) = case.run_observed(&TIMES, |problem, rec, x| {
-        if let Err(e) = fields.write(problem, x, rec.t) {
+        let d = vec![0.0; problem.setup.mesh.n_nodes()];
+        if let Err(e) = fields.write(problem, x, &d, rec.t) {
             io_error.get_or_insert(e);
         }
     });

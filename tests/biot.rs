@@ -4,11 +4,15 @@
 use bentofrac::fem::Field;
 use bentofrac::material::elasticity::{Elastic, Sym2};
 use bentofrac::mesh::{AxisSegment, Corner, Mesh, MeshSpec, Rect, Side};
-use bentofrac::model::biot::{BiotProblem, BiotSetup, NodalValue, PoroMaterial, Stabilisation};
 use bentofrac::model::boundary::{Boundaries, FixedPoint, FlowBc, MechanicalBc, SideBc};
+use bentofrac::model::hm::{Flow, HmProblem, HmSetup, NodalValue, PoroMaterial, Stabilisation};
 use bentofrac::solver::newton::NewtonSettings;
-use bentofrac::solver::transient::run_biot;
+use bentofrac::solver::transient::run_fixed_damage;
 use bentofrac::verify::terzaghi::Terzaghi;
+
+fn zeros(p: &HmProblem) -> Vec<f64> {
+    vec![0.0; p.setup.mesh.n_nodes()]
+}
 
 fn clay() -> PoroMaterial {
     PoroMaterial {
@@ -21,8 +25,11 @@ fn clay() -> PoroMaterial {
     }
 }
 
-fn setup(mesh: Mesh, sigma0: Sym2, boundaries: Boundaries) -> BiotSetup {
-    BiotSetup {
+fn setup(mesh: Mesh, sigma0: Sym2, boundaries: Boundaries) -> HmSetup {
+    HmSetup {
+        flow: Flow::Water,
+        degradation_k: 1e-6,
+        crack_pressure: 0.0,
         elem_material: vec![0; mesh.n_elems()],
         elem_source: vec![0.0; mesh.n_elems()],
         mesh,
@@ -68,16 +75,26 @@ fn patch_test_reproduces_uniform_strain() {
             node: n,
             field: Field::Ux,
             value: u[0],
+            rate: 0.0,
         });
         s.nodal.push(NodalValue {
             node: n,
             field: Field::Uy,
             value: u[1],
+            rate: 0.0,
         });
     }
-    let problem = BiotProblem::new(s);
+    let problem = HmProblem::new(s);
     let mut x = problem.initial_state(0.0);
-    run_biot(&problem, &mut x, &[1.0], &NewtonSettings::default(), |_, _| {}).unwrap();
+    run_fixed_damage(
+        &problem,
+        &mut x,
+        &zeros(&problem),
+        &[1.0],
+        &NewtonSettings::default(),
+        |_, _| {},
+    )
+    .unwrap();
     let (u, _) = problem.split_state(&x);
     for (n, p) in mesh.nodes().iter().enumerate() {
         let e = exact(*p);
@@ -88,7 +105,7 @@ fn patch_test_reproduces_uniform_strain() {
         );
     }
     let c = clay().elastic.stress(&eps).s;
-    for s in problem.element_stress(&x) {
+    for s in problem.element_stress(&x, &zeros(&problem)) {
         for (a, b) in [
             (s.xx, c.xx + sigma0.xx),
             (s.yy, c.yy + sigma0.yy),
@@ -126,14 +143,15 @@ fn initial_stress_state_is_in_equilibrium() {
                 value: 0.0,
             }],
         };
-        let problem = BiotProblem::new(setup(mesh, Sym2::new(-sh, -sv, 0.0), bcs));
+        let problem = HmProblem::new(setup(mesh, Sym2::new(-sh, -sv, 0.0), bcs));
         let mut x = problem.initial_state(p0);
-        for s in problem.element_stress(&x) {
+        for s in problem.element_stress(&x, &zeros(&problem)) {
             assert!((s.xx + sh).abs() < 1e-6 && (s.yy + sv).abs() < 1e-6 && s.xy.abs() < 1e-6);
         }
-        run_biot(
+        run_fixed_damage(
             &problem,
             &mut x,
+            &zeros(&problem),
             &[1.0, 100.0, 5000.0],
             &NewtonSettings::default(),
             |_, _| {},

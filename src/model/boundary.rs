@@ -21,6 +21,8 @@ pub enum MechanicalBc {
     Pressure(f64),
     /// Pressure plus a normal spring: t = −P n − k_n (u·n) n.
     Spring { pressure: f64, stiffness: Stiffness },
+    /// Prescribed normal displacement u·n = value + rate · t (loading tests).
+    Displacement { value: f64, rate: f64 },
 }
 
 /// Hydraulic condition on a side, for one fluid.

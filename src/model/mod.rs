@@ -1,5 +1,6 @@
 //! Element assemblers and boundary terms of the coupled problem. They compose the pure
 //! laws of `material` on the element kernels of `fem`.
 
-pub mod biot;
 pub mod boundary;
+pub mod hm;
+pub mod phase_field;

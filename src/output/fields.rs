@@ -1,7 +1,7 @@
 //! Snapshots of a Biot state as VTU files gathered in a PVD time collection.
 
 use super::vtu::{write_vtu, FieldData, NamedField, PvdCollection, VtuMesh};
-use crate::model::biot::BiotProblem;
+use crate::model::hm::HmProblem;
 use std::io;
 use std::path::{Path, PathBuf};
 
@@ -23,11 +23,11 @@ impl FieldWriter {
         })
     }
 
-    /// Nodal u and pw; element σ'xx, σ'yy, σ'xy (Pa, tension positive).
-    pub fn write(&mut self, problem: &BiotProblem, x: &[f64], t: f64) -> io::Result<()> {
+    /// Nodal u, pw and d; element σ'xx, σ'yy, σ'xy (Pa, tension positive).
+    pub fn write(&mut self, problem: &HmProblem, x: &[f64], d: &[f64], t: f64) -> io::Result<()> {
         let mesh = &problem.setup.mesh;
         let (u, p) = problem.split_state(x);
-        let s = problem.element_stress(x);
+        let s = problem.element_stress(x, d);
         let sxx: Vec<f64> = s.iter().map(|s| s.xx).collect();
         let syy: Vec<f64> = s.iter().map(|s| s.yy).collect();
         let sxy: Vec<f64> = s.iter().map(|s| s.xy).collect();
@@ -46,6 +46,10 @@ impl FieldWriter {
                 NamedField {
                     name: "pw",
                     data: FieldData::Scalar(&p),
+                },
+                NamedField {
+                    name: "d",
+                    data: FieldData::Scalar(d),
                 },
             ],
             &[

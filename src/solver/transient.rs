@@ -2,7 +2,7 @@
 
 use crate::fem::SparseSystem;
 use crate::linsolve::{DirectSolver, Method};
-use crate::model::biot::BiotProblem;
+use crate::model::hm::HmProblem;
 use crate::solver::newton::{self, NewtonError, NewtonReport, NewtonSettings};
 
 /// Step end times: a first step of `dt0`, then steps growing by `growth` up to `dt_max`,
@@ -32,12 +32,13 @@ pub struct StepRecord {
     pub newton: NewtonReport,
 }
 
-/// Runs `problem` from state `x` (at t = 0) through `times`, calling `on_step` after
-/// every accepted step. On failure returns the time it failed at and why; `x` then
-/// holds the last good state.
-pub fn run_biot(
-    problem: &BiotProblem,
+/// Runs `problem` with a fixed phase field `d` from state `x` (at t = 0) through `times`,
+/// calling `on_step` after every accepted step. On failure returns the time it failed at
+/// and why; `x` then holds the last good state.
+pub fn run_fixed_damage(
+    problem: &HmProblem,
     x: &mut [f64],
+    d: &[f64],
     times: &[f64],
     settings: &NewtonSettings,
     mut on_step: impl FnMut(&StepRecord, &[f64]),
@@ -53,7 +54,7 @@ pub fn run_biot(
         let dt = t_next - t;
         trial.copy_from_slice(&x_n);
         let report = newton::solve(
-            &problem.step(&x_n, dt),
+            &problem.step(&x_n, d, t_next, dt),
             &mut trial,
             &mut solver,
             &mut sys,

@@ -9,10 +9,10 @@
 
 use crate::material::elasticity::{Elastic, Sym2};
 use crate::mesh::{Mesh, Side};
-use crate::model::biot::{BiotProblem, BiotSetup, PoroMaterial, Stabilisation};
 use crate::model::boundary::{Boundaries, FlowBc, MechanicalBc, SideBc};
+use crate::model::hm::{Flow, HmProblem, HmSetup, PoroMaterial, Stabilisation};
 use crate::solver::newton::NewtonSettings;
-use crate::solver::transient::{run_biot, step_times, StepRecord};
+use crate::solver::transient::{run_fixed_damage, step_times, StepRecord};
 
 /// The column and its discretisation.
 #[derive(Clone, Debug)]
@@ -98,10 +98,13 @@ impl Terzaghi {
         p0 * sum
     }
 
-    pub fn setup(&self) -> BiotSetup {
+    pub fn setup(&self) -> HmSetup {
         let mesh = Mesh::uniform(self.width, self.height, 2, self.n_elems);
         let roller = SideBc::new(MechanicalBc::Symmetry, FlowBc::NoFlow);
-        BiotSetup {
+        HmSetup {
+            flow: Flow::Water,
+            degradation_k: 1e-6,
+            crack_pressure: 0.0,
             elem_material: vec![0; mesh.n_elems()],
             elem_source: vec![0.0; mesh.n_elems()],
             mesh,
@@ -130,9 +133,10 @@ impl Terzaghi {
     pub fn run_observed(
         &self,
         time_factors: &[f64],
-        mut observe: impl FnMut(&BiotProblem, &StepRecord, &[f64]),
+        mut observe: impl FnMut(&HmProblem, &StepRecord, &[f64]),
     ) -> (Vec<Profile>, Vec<StepRecord>) {
-        let problem = BiotProblem::new(self.setup());
+        let problem = HmProblem::new(self.setup());
+        let d = vec![0.0; problem.setup.mesh.n_nodes()];
         let ts = self.time_scale();
         let hits: Vec<f64> = time_factors.iter().map(|t| t * ts).collect();
         let t_end = hits.iter().copied().fold(0.0, f64::max);
@@ -141,7 +145,7 @@ impl Terzaghi {
         let left = problem.setup.mesh.side_nodes(Side::Left);
         let nodes = problem.setup.mesh.nodes().to_vec();
         let mut profiles = Vec::new();
-        let records = run_biot(&problem, &mut x, &times, &NewtonSettings::default(), |rec, x| {
+        let records = run_fixed_damage(&problem, &mut x, &d, &times, &NewtonSettings::default(), |rec, x| {
             if hits.iter().any(|h| (h - rec.t).abs() <= 1e-9 * h) {
                 observe(&problem, rec, x);
                 let (_, p) = problem.split_state(x);

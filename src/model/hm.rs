@@ -1,0 +1,644 @@
+//! The hydro-mechanical (HM) half of the staggered scheme: displacement and, unless the
+//! flow model is `None`, a single-phase water pressure, with the phase field d frozen.
+//! Q4P4 elements with the polynomial-pressure-projection stabilisation of Eq. 68,
+//! backward Euler in time.
+//!
+//! Momentum (Eqs. 30, 64 with S_w = 1, gravity off): ∫ ∇ˢη : σ' − ∫ p ∇·η − ∫ η·t̄ = 0, with
+//! the degraded split stress σ' = g(d) σ'⁺(ε̃) + σ'⁻(ε̃) of the modified strain ε̃ = ε + ε0
+//! (Eqs. 28, 47–48); σ' = σ0 at u = 0, d = 0.
+//!
+//! Mass (Eq. 65 in volume form, multiplied by Δt):
+//! ∫ θ [∇·(u − uₙ) + (φ/K_w)(p − pₙ)] + Δt ∫ ∇θ·(k/μ_w)∇p − Δt ∫ θ s/ρ_w
+//! + (1/2G) ∫ (θ − Πθ)((p − pₙ) − Π(p − pₙ)) = 0.
+//!
+//! Grains are incompressible and the Biot coefficient is 1. For verification against
+//! Sneddon's solution a crack pressure p_c can load the phase-field crack directly: it
+//! adds p_c ∫ η·∇d, the variation of the work p_c V with V = −∫ u·∇d.
+
+use crate::fem::{DofMap, ElementGeometry, Field, MeshGeometry, SparsePattern, SparseSystem};
+use crate::material::elasticity::{Elastic, Sym2};
+use crate::material::split::{degradation, degraded_stress, DegradedStress};
+use crate::mesh::{Mesh, Rect, Side};
+use crate::model::boundary::{normal_component, spring_edge, Boundaries, FlowBc, MechanicalBc, Stiffness};
+use crate::solver::newton::{GroupNorm, NonlinearProblem};
+use nalgebra::Vector3;
+
+/// Pressure stabilisation of the equal-order Q4P4 element.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stabilisation {
+    None,
+    /// Polynomial pressure projection, Eq. 68.
+    Ppp,
+}
+
+/// Which fluid unknowns are solved for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Flow {
+    /// Pure mechanics: no pressure unknown (p ≡ 0 in the effective-stress law).
+    None,
+    /// Single-phase water (Sect. 6.1): S_w = 1, unknown p_w.
+    Water,
+}
+
+/// Material of a zone (SI units).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PoroMaterial {
+    pub elastic: Elastic,
+    pub porosity: f64,
+    /// Intrinsic permeability, m².
+    pub permeability: f64,
+    /// Water viscosity, Pa s.
+    pub viscosity: f64,
+    /// Water bulk modulus, Pa.
+    pub fluid_bulk: f64,
+    /// Water density, kg/m³ (turns mass sources into volume sources).
+    pub fluid_density: f64,
+}
+
+impl PoroMaterial {
+    /// Storage coefficient φ/K_w of this model (incompressible grains).
+    pub fn storage(&self) -> f64 {
+        self.porosity / self.fluid_bulk
+    }
+    pub fn mobility(&self) -> f64 {
+        self.permeability / self.viscosity
+    }
+}
+
+/// A prescribed value of one field at one node: value + rate · t.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NodalValue {
+    pub node: usize,
+    pub field: Field,
+    pub value: f64,
+    pub rate: f64,
+}
+
+/// Complete description of an HM problem on a mesh.
+#[derive(Clone, Debug)]
+pub struct HmSetup {
+    pub mesh: Mesh,
+    pub flow: Flow,
+    pub materials: Vec<PoroMaterial>,
+    /// Material index of each element.
+    pub elem_material: Vec<usize>,
+    /// Initial effective stress (tension positive).
+    pub sigma0: Sym2,
+    /// Water mass source per element, kg/(m³ s).
+    pub elem_source: Vec<f64>,
+    pub boundaries: Boundaries,
+    /// Rectangles whose nodes hold a fixed pore pressure, Pa.
+    pub fixed_pressure: Vec<(Rect, f64)>,
+    /// Any further nodal Dirichlet values.
+    pub nodal: Vec<NodalValue>,
+    pub stabilisation: Stabilisation,
+    /// Residual stiffness k of the degradation function, Eq. 26.
+    pub degradation_k: f64,
+    /// Pressure acting on the phase-field crack faces (verification only), Pa.
+    pub crack_pressure: f64,
+}
+
+/// A Dirichlet constraint: dof = value + rate · t.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Constraint {
+    dof: usize,
+    value: f64,
+    rate: f64,
+}
+
+/// Assembled-once structures of an HM problem: geometry, dofs, pattern, constraints.
+pub struct HmProblem {
+    pub setup: HmSetup,
+    pub geometry: MeshGeometry,
+    pub dofs: DofMap,
+    pub pattern: SparsePattern,
+    /// Fields per node (2 without flow, 3 with).
+    nf: usize,
+    elem_dofs: Vec<usize>,
+    eps0: Vec<Sym2>,
+    constraints: Vec<Constraint>,
+    edges: Vec<LoadedEdge>,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct LoadedEdge {
+    nodes: [usize; 2],
+    length: f64,
+    normal: [f64; 2],
+    pressure: f64,
+    kn: f64,
+}
+
+const OFF_P: usize = 2;
+
+impl HmProblem {
+    /// Panics on set-ups the study layer must have rejected: a fixed-pressure zone not
+    /// aligned with the mesh, or pressure conditions without a flow model.
+    pub fn new(setup: HmSetup) -> Self {
+        let mesh = &setup.mesh;
+        assert_eq!(setup.elem_material.len(), mesh.n_elems());
+        assert_eq!(setup.elem_source.len(), mesh.n_elems());
+        let fields: &[Field] = match setup.flow {
+            Flow::None => &[Field::Ux, Field::Uy],
+            Flow::Water => &[Field::Ux, Field::Uy, Field::Pw],
+        };
+        let nf = fields.len();
+        let geometry = MeshGeometry::new(mesh);
+        let dofs = DofMap::new(mesh.n_nodes(), fields);
+        let ne = 4 * nf;
+        let mut elem_dofs = vec![0; mesh.n_elems() * ne];
+        for (e, nodes) in mesh.elems().iter().enumerate() {
+            dofs.element_dofs(nodes, &mut elem_dofs[e * ne..(e + 1) * ne]);
+        }
+        let pattern = SparsePattern::new(dofs.n_dofs(), elem_dofs.chunks(ne));
+        let eps0 = setup
+            .materials
+            .iter()
+            .map(|m| m.elastic.fictitious_strain(&setup.sigma0))
+            .collect();
+
+        let fixed = |dof, value| Constraint { dof, value, rate: 0.0 };
+        let mut constraints = Vec::new();
+        let mut edges = Vec::new();
+        for side in Side::ALL {
+            let bc = setup.boundaries.side(side);
+            let nodes = mesh.side_nodes(side);
+            let c = normal_component(side);
+            let sign = side.normal()[c];
+            let (pressure, kn) = match bc.mechanical {
+                MechanicalBc::Free => (0.0, 0.0),
+                MechanicalBc::Symmetry
+                | MechanicalBc::Spring {
+                    stiffness: Stiffness::Infinite,
+                    ..
+                } => {
+                    constraints.extend(nodes.iter().map(|&n| fixed(dofs.dof(n, c), 0.0)));
+                    match bc.mechanical {
+                        MechanicalBc::Spring { pressure, .. } => (pressure, 0.0),
+                        _ => (0.0, 0.0),
+                    }
+                }
+                MechanicalBc::Pressure(p) => (p, 0.0),
+                MechanicalBc::Spring {
+                    pressure,
+                    stiffness: Stiffness::Finite(k),
+                } => (pressure, k),
+                MechanicalBc::Displacement { value, rate } => {
+                    constraints.extend(nodes.iter().map(|&n| Constraint {
+                        dof: dofs.dof(n, c),
+                        value: sign * value,
+                        rate: sign * rate,
+                    }));
+                    (0.0, 0.0)
+                }
+            };
+            if pressure != 0.0 || kn != 0.0 {
+                edges.extend(mesh.side_edges(side).iter().map(|e| LoadedEdge {
+                    nodes: e.nodes,
+                    length: e.length,
+                    normal: e.normal,
+                    pressure,
+                    kn,
+                }));
+            }
+            if let FlowBc::Pressure(p) = bc.flow {
+                assert!(
+                    setup.flow != Flow::None,
+                    "{} side: a pressure condition needs a flow model",
+                    side.name()
+                );
+                constraints.extend(nodes.iter().map(|&n| fixed(dofs.dof(n, OFF_P), p)));
+            }
+        }
+        for fp in &setup.boundaries.points {
+            constraints.push(fixed(dofs.dof(mesh.corner(fp.corner), fp.component), fp.value));
+        }
+        for (rect, p) in &setup.fixed_pressure {
+            assert!(setup.flow != Flow::None, "a fixed-pressure zone needs a flow model");
+            let nodes = mesh
+                .nodes_in(rect)
+                .unwrap_or_else(|e| panic!("fixed-pressure zone: {e}"));
+            constraints.extend(nodes.iter().map(|&n| fixed(dofs.dof(n, OFF_P), *p)));
+        }
+        for nv in &setup.nodal {
+            let off = dofs
+                .offset(nv.field)
+                .unwrap_or_else(|| panic!("field {} is not solved for", nv.field.name()));
+            constraints.push(Constraint {
+                dof: dofs.dof(nv.node, off),
+                value: nv.value,
+                rate: nv.rate,
+            });
+        }
+        // Where two conditions hold the same dof, the one declared first wins.
+        constraints.sort_by_key(|c| c.dof);
+        constraints.dedup_by_key(|c| c.dof);
+        Self {
+            setup,
+            geometry,
+            dofs,
+            pattern,
+            nf,
+            elem_dofs,
+            eps0,
+            constraints,
+            edges,
+        }
+    }
+
+    pub fn has_flow(&self) -> bool {
+        self.nf == 3
+    }
+
+    /// Initial state at t = 0: u = 0, p = p0, with the Dirichlet values imposed.
+    pub fn initial_state(&self, p0: f64) -> Vec<f64> {
+        let mut x = vec![0.0; self.dofs.n_dofs()];
+        if self.has_flow() {
+            for n in 0..self.dofs.n_nodes() {
+                x[self.dofs.dof(n, OFF_P)] = p0;
+            }
+        }
+        self.impose(&mut x, 0.0);
+        x
+    }
+
+    fn impose(&self, x: &mut [f64], t: f64) {
+        for c in &self.constraints {
+            x[c.dof] = c.value + c.rate * t;
+        }
+    }
+
+    /// Nodal displacement and pressure (zero without flow) of a state vector.
+    pub fn split_state(&self, x: &[f64]) -> (Vec<[f64; 2]>, Vec<f64>) {
+        let (n, nf) = (self.dofs.n_nodes(), self.nf);
+        let u = (0..n).map(|i| [x[nf * i], x[nf * i + 1]]).collect();
+        let p = (0..n).map(|i| if nf == 3 { x[nf * i + OFF_P] } else { 0.0 }).collect();
+        (u, p)
+    }
+
+    fn element_dofs(&self, e: usize) -> &[usize] {
+        let ne = 4 * self.nf;
+        &self.elem_dofs[e * ne..(e + 1) * ne]
+    }
+
+    /// Calls `f(e, q, ε̃, material)` with the modified strain ε̃ = ε + ε0 (Voigt,
+    /// engineering shear) at every Gauss point.
+    pub fn for_each_gauss_point(&self, x: &[f64], mut f: impl FnMut(usize, usize, &Vector3<f64>, &PoroMaterial)) {
+        for e in 0..self.setup.mesh.n_elems() {
+            let mi = self.setup.elem_material[e];
+            let (m, e0) = (&self.setup.materials[mi], self.eps0[mi]);
+            let g = &self.geometry.elems[e];
+            let d = self.element_dofs(e);
+            for q in 0..4 {
+                let eps = modified_strain(&g.grad[q], self.nf, |i| x[d[i]], &e0);
+                f(e, q, &eps, m);
+            }
+        }
+    }
+
+    /// Element-mean degraded effective stress σ' for nodal phase field `d`.
+    pub fn element_stress(&self, x: &[f64], d: &[f64]) -> Vec<Sym2> {
+        let k = self.setup.degradation_k;
+        let mut out = vec![Sym2::default(); self.setup.mesh.n_elems()];
+        self.for_each_gauss_point(x, |e, q, eps, m| {
+            let g = &self.geometry.elems[e];
+            let nodes = self.setup.mesh.elems()[e];
+            let dq: f64 = (0..4).map(|a| g.n[q][a] * d[nodes[a]]).sum();
+            let s = degraded_stress(m.elastic.lambda, m.elastic.mu, eps, degradation(dq, k)).stress;
+            let w = g.wdet[q] / g.area();
+            out[e].xx += w * s[0];
+            out[e].yy += w * s[1];
+            out[e].xy += w * s[2];
+        });
+        out
+    }
+
+    /// One backward-Euler step from `x_n` to time `t` over `dt`, with nodal phase field
+    /// `d` frozen, as a nonlinear problem.
+    pub fn step<'a>(&'a self, x_n: &'a [f64], d: &'a [f64], t: f64, dt: f64) -> HmStep<'a> {
+        HmStep {
+            problem: self,
+            x_n,
+            d,
+            t,
+            dt,
+        }
+    }
+}
+
+/// ε̃ = ε(u) + ε0 at a Gauss point, from a dof accessor over the element's local dofs.
+fn modified_strain(grad: &[[f64; 2]; 4], nf: usize, u: impl Fn(usize) -> f64, e0: &Sym2) -> Vector3<f64> {
+    let mut e = Vector3::new(e0.xx, e0.yy, 2.0 * e0.xy);
+    for a in 0..4 {
+        let (ux, uy) = (u(nf * a), u(nf * a + 1));
+        e[0] += grad[a][0] * ux;
+        e[1] += grad[a][1] * uy;
+        e[2] += grad[a][1] * ux + grad[a][0] * uy;
+    }
+    e
+}
+
+/// A time step of an [`HmProblem`]: the residual and tangent at any trial state.
+pub struct HmStep<'a> {
+    problem: &'a HmProblem,
+    x_n: &'a [f64],
+    d: &'a [f64],
+    t: f64,
+    dt: f64,
+}
+
+impl NonlinearProblem for HmStep<'_> {
+    fn pattern(&self) -> &SparsePattern {
+        &self.problem.pattern
+    }
+
+    fn group_names(&self) -> &'static [&'static str] {
+        if self.problem.has_flow() {
+            &["u", "pw"]
+        } else {
+            &["u"]
+        }
+    }
+
+    fn prepare(&self, x: &mut [f64]) {
+        self.problem.impose(x, self.t);
+    }
+
+    fn assemble(&self, x: &[f64], sys: &mut SparseSystem) -> Vec<GroupNorm> {
+        let pb = self.problem;
+        let s = &pb.setup;
+        let nf = pb.nf;
+        let ne = 4 * nf;
+        sys.clear();
+        let mut k = [0.0; 144];
+        let mut r = [0.0; 12];
+        let mut rref = [0.0; 12];
+        let mut xe = [0.0; 12];
+        let mut xn = [0.0; 12];
+        for (e, nodes) in s.mesh.elems().iter().enumerate() {
+            let d = pb.element_dofs(e);
+            let mi = s.elem_material[e];
+            let m = &s.materials[mi];
+            let input = ElementInput {
+                mat: m,
+                eps0: pb.eps0[mi],
+                source: s.elem_source[e] / m.fluid_density,
+                dt: self.dt,
+                stabilisation: s.stabilisation,
+                degradation_k: s.degradation_k,
+                crack_pressure: s.crack_pressure,
+            };
+            for i in 0..ne {
+                xe[i] = x[d[i]];
+                xn[i] = self.x_n[d[i]];
+            }
+            let de = [self.d[nodes[0]], self.d[nodes[1]], self.d[nodes[2]], self.d[nodes[3]]];
+            hm_element(
+                &pb.geometry.elems[e],
+                &input,
+                nf,
+                &xe[..ne],
+                &xn[..ne],
+                &de,
+                &mut k[..ne * ne],
+                &mut r[..ne],
+                &mut rref[..ne],
+            );
+            sys.add_element(&pb.pattern, e, d, &k[..ne * ne], &r[..ne], &rref[..ne]);
+        }
+        let (mut re, mut ke) = ([0.0; 4], [0.0; 16]);
+        for edge in &pb.edges {
+            let [a, b] = edge.nodes;
+            let dofs = [nf * a, nf * a + 1, nf * b, nf * b + 1];
+            let u = [x[dofs[0]], x[dofs[1]], x[dofs[2]], x[dofs[3]]];
+            spring_edge(edge.length, edge.normal, edge.pressure, edge.kn, &u, &mut re, &mut ke);
+            sys.add_dense(&pb.pattern, &dofs, &ke, &re);
+        }
+        // Residual norms per field group before the constrained rows are replaced.
+        let mut norms = vec![GroupNorm::default(); if pb.has_flow() { 2 } else { 1 }];
+        let mut constrained = pb.constraints.iter().peekable();
+        for (i, (rv, sv)) in sys.rhs.iter().zip(&sys.scale).enumerate() {
+            if constrained.peek().is_some_and(|c| c.dof == i) {
+                constrained.next();
+                continue;
+            }
+            let g = usize::from(i % nf == OFF_P);
+            norms[g].residual += rv * rv;
+            norms[g].scale += sv * sv;
+        }
+        for n in &mut norms {
+            n.residual = n.residual.sqrt();
+            n.scale = n.scale.sqrt();
+        }
+        // Newton: K Δx = −R, with zero corrections where values are imposed.
+        for v in sys.rhs.iter_mut() {
+            *v = -*v;
+        }
+        for c in &pb.constraints {
+            sys.constrain_row(&pb.pattern, c.dof, 0.0);
+        }
+        norms
+    }
+}
+
+/// Per-element inputs of the HM kernel.
+pub struct ElementInput<'a> {
+    pub mat: &'a PoroMaterial,
+    pub eps0: Sym2,
+    /// Volumetric source s/ρ_w, 1/s.
+    pub source: f64,
+    pub dt: f64,
+    pub stabilisation: Stabilisation,
+    pub degradation_k: f64,
+    pub crack_pressure: f64,
+}
+
+/// Residual `r` and row-major tangent `k` of one element with `nf` fields per node
+/// (u_x, u_y[, p]); `d` holds the frozen nodal phase field. `rref` receives, per row, the
+/// sum of the magnitudes of the terms of the residual (including the stored fluid S·p),
+/// so that "converged" means small compared with the stresses and fluid volumes present
+/// even when they balance exactly.
+#[allow(clippy::too_many_arguments)]
+pub fn hm_element(
+    g: &ElementGeometry,
+    inp: &ElementInput,
+    nf: usize,
+    x: &[f64],
+    xn: &[f64],
+    d: &[f64; 4],
+    k: &mut [f64],
+    r: &mut [f64],
+    rref: &mut [f64],
+) {
+    let ne = 4 * nf;
+    let flow = nf == 3;
+    k.fill(0.0);
+    r.fill(0.0);
+    rref.fill(0.0);
+    let m = inp.mat;
+    let (lam, mu) = (m.elastic.lambda, m.elastic.mu);
+    let storage = m.storage();
+    let mob = m.mobility();
+    let dt = inp.dt;
+    let mut mass = [[0.0; 4]; 4];
+    let mut mvec = [0.0; 4];
+    for q in 0..4 {
+        let w = g.wdet[q];
+        let n = &g.n[q];
+        let dn = &g.grad[q];
+        let eps = modified_strain(dn, nf, |i| x[i], &inp.eps0);
+        let dq: f64 = (0..4).map(|a| n[a] * d[a]).sum();
+        let (ddx, ddy) = (0..4).fold((0.0, 0.0), |acc, a| (acc.0 + dn[a][0] * d[a], acc.1 + dn[a][1] * d[a]));
+        let DegradedStress {
+            stress: sig,
+            tangent: dmat,
+            ..
+        } = degraded_stress(lam, mu, &eps, degradation(dq, inp.degradation_k));
+        let (mut div_inc, mut p, mut dp, mut gpx, mut gpy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        if flow {
+            for a in 0..4 {
+                let pa = x[nf * a + OFF_P];
+                div_inc += dn[a][0] * (x[nf * a] - xn[nf * a]) + dn[a][1] * (x[nf * a + 1] - xn[nf * a + 1]);
+                p += n[a] * pa;
+                dp += n[a] * (pa - xn[nf * a + OFF_P]);
+                gpx += dn[a][0] * pa;
+                gpy += dn[a][1] * pa;
+            }
+        }
+        let pc = inp.crack_pressure;
+        for a in 0..4 {
+            let (ax, ay) = (dn[a][0], dn[a][1]);
+            let (ia, ja) = (nf * a, nf * a + 1);
+            // Bᵀσ with B_a = [[ax, 0], [0, ay], [ay, ax]].
+            r[ia] += w * (ax * sig[0] + ay * sig[2] - p * ax + pc * n[a] * ddx);
+            r[ja] += w * (ay * sig[1] + ax * sig[2] - p * ay + pc * n[a] * ddy);
+            rref[ia] += w * ((ax * sig[0]).abs() + (ay * sig[2]).abs() + (p * ax).abs() + (pc * n[a] * ddx).abs());
+            rref[ja] += w * ((ay * sig[1]).abs() + (ax * sig[2]).abs() + (p * ay).abs() + (pc * n[a] * ddy).abs());
+            for b in 0..4 {
+                let (bx, by) = (dn[b][0], dn[b][1]);
+                let (ib, jb) = (nf * b, nf * b + 1);
+                // D B_b, columns for u_x and u_y of node b.
+                let cx = [
+                    dmat[(0, 0)] * bx + dmat[(0, 2)] * by,
+                    dmat[(1, 0)] * bx + dmat[(1, 2)] * by,
+                    dmat[(2, 0)] * bx + dmat[(2, 2)] * by,
+                ];
+                let cy = [
+                    dmat[(0, 1)] * by + dmat[(0, 2)] * bx,
+                    dmat[(1, 1)] * by + dmat[(1, 2)] * bx,
+                    dmat[(2, 1)] * by + dmat[(2, 2)] * bx,
+                ];
+                k[ia * ne + ib] += w * (ax * cx[0] + ay * cx[2]);
+                k[ia * ne + jb] += w * (ax * cy[0] + ay * cy[2]);
+                k[ja * ne + ib] += w * (ay * cx[1] + ax * cx[2]);
+                k[ja * ne + jb] += w * (ay * cy[1] + ax * cy[2]);
+            }
+        }
+        if !flow {
+            continue;
+        }
+        for a in 0..4 {
+            let (ax, ay) = (dn[a][0], dn[a][1]);
+            let (ia, ja, pa) = (nf * a, nf * a + 1, nf * a + OFF_P);
+            let flux = dt * mob * (ax * gpx + ay * gpy);
+            r[pa] += w * (n[a] * (div_inc + storage * dp - dt * inp.source) + flux);
+            rref[pa] +=
+                w * (n[a] * (div_inc.abs() + storage * (dp.abs() + p.abs()) + (dt * inp.source).abs()) + flux.abs());
+            mvec[a] += w * n[a];
+            for b in 0..4 {
+                let (bx, by) = (dn[b][0], dn[b][1]);
+                let (ib, jb, pb) = (nf * b, nf * b + 1, nf * b + OFF_P);
+                // Coupling −∫ p ∇·η and ∫ θ ∇·u.
+                k[ia * ne + pb] -= w * ax * n[b];
+                k[ja * ne + pb] -= w * ay * n[b];
+                k[pa * ne + ib] += w * n[a] * bx;
+                k[pa * ne + jb] += w * n[a] * by;
+                k[pa * ne + pb] += w * (storage * n[a] * n[b] + dt * mob * (ax * bx + ay * by));
+                mass[a][b] += w * n[a] * n[b];
+            }
+        }
+    }
+    if flow && inp.stabilisation == Stabilisation::Ppp {
+        // Eq. 68: (1/2G) ∫ (θ − Πθ)(δp − Πδp) = (1/2G) (M − m mᵀ/V) δp.
+        let vol: f64 = mvec.iter().sum();
+        let tau = 1.0 / (2.0 * mu);
+        for a in 0..4 {
+            for b in 0..4 {
+                let s = tau * (mass[a][b] - mvec[a] * mvec[b] / vol);
+                let (pa, pb) = (nf * a + OFF_P, nf * b + OFF_P);
+                k[pa * ne + pb] += s;
+                r[pa] += s * (x[pb] - xn[pb]);
+                rref[pa] += (s * (x[pb] - xn[pb])).abs();
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn clay() -> PoroMaterial {
+        PoroMaterial {
+            elastic: Elastic::from_young_poisson(307e6, 0.4),
+            porosity: 0.044,
+            permeability: 3.4e-21,
+            viscosity: 1e-3,
+            fluid_bulk: 2.2e9,
+            fluid_density: 1000.0,
+        }
+    }
+
+    /// The tangent is the exact derivative of the residual (central differences), with
+    /// and without flow, for a damaged element whose strain has mixed-sign principal values.
+    #[test]
+    fn element_tangent_matches_finite_differences() {
+        let g = ElementGeometry::new(&[[0.0, 0.0], [1.1e-3, 0.1e-3], [1.2e-3, 0.9e-3], [-0.1e-3, 1.0e-3]]);
+        let mat = clay();
+        for nf in [2, 3] {
+            let ne = 4 * nf;
+            let inp = ElementInput {
+                mat: &mat,
+                eps0: Sym2::new(-1e-2, 2e-3, 3e-3),
+                source: 3e-4,
+                dt: 10.0,
+                stabilisation: Stabilisation::Ppp,
+                degradation_k: 1e-6,
+                crack_pressure: 1e6,
+            };
+            let d = [0.1, 0.7, 0.95, 0.3];
+            let mut x = vec![0.0; ne];
+            let mut xn = vec![0.0; ne];
+            for i in 0..ne {
+                let s = (i as f64 * 0.37).sin();
+                if nf == 3 && i % 3 == 2 {
+                    x[i] = 1e6 * (1.0 + s);
+                    xn[i] = 1e6;
+                } else {
+                    x[i] = 1e-5 * s;
+                    xn[i] = 0.5e-5 * s;
+                }
+            }
+            let (mut k, mut r, mut rref) = (vec![0.0; ne * ne], vec![0.0; ne], vec![0.0; ne]);
+            hm_element(&g, &inp, nf, &x, &xn, &d, &mut k, &mut r, &mut rref);
+            let (mut kp, mut rp, mut rm) = (vec![0.0; ne * ne], vec![0.0; ne], vec![0.0; ne]);
+            for j in 0..ne {
+                let h = if nf == 3 && j % 3 == 2 { 1.0 } else { 1e-11 };
+                let (mut xp, mut xm) = (x.clone(), x.clone());
+                xp[j] += h;
+                xm[j] -= h;
+                hm_element(&g, &inp, nf, &xp, &xn, &d, &mut kp, &mut rp, &mut rref);
+                hm_element(&g, &inp, nf, &xm, &xn, &d, &mut kp, &mut rm, &mut rref);
+                for i in 0..ne {
+                    let fd = (rp[i] - rm[i]) / (2.0 * h);
+                    let row_max = (0..ne).map(|c| k[i * ne + c].abs()).fold(0.0, f64::max);
+                    assert!(
+                        (fd - k[i * ne + j]).abs() <= 1e-6 * row_max,
+                        "nf {nf}: K[{i}][{j}] = {} vs fd {fd}",
+                        k[i * ne + j]
+                    );
+                }
+            }
+        }
+    }
+}
