@@ -3,6 +3,7 @@
 
 use bentofrac::fem::Field;
 use bentofrac::material::elasticity::{Elastic, Sym2};
+use bentofrac::material::split::EnergySplit;
 use bentofrac::mesh::{AxisSegment, Corner, Mesh, MeshSpec, Rect, Side};
 use bentofrac::model::boundary::{Boundaries, FixedPoint, FlowBc, MechanicalBc, SideBc};
 use bentofrac::model::hm::{Flow, HmProblem, HmSetup, NodalValue, PoroMaterial, Stabilisation};
@@ -29,6 +30,7 @@ fn setup(mesh: Mesh, sigma0: Sym2, boundaries: Boundaries) -> HmSetup {
     HmSetup {
         flow: Flow::Water,
         degradation_k: 1e-6,
+        split: EnergySplit::Spectral,
         crack_pressure: 0.0,
         elem_material: vec![0; mesh.n_elems()],
         elem_source: vec![0.0; mesh.n_elems()],

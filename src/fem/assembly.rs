@@ -174,6 +174,27 @@ impl SparseSystem {
         self.scale[dof] = 0.0;
     }
 
+    /// Holds `dof` at `value` keeping the matrix symmetric (for Cholesky): the column's
+    /// entries times `value` move to the right-hand side, then the row and column are
+    /// cleared and the diagonal set to 1.
+    pub fn constrain_symmetric(&mut self, p: &SparsePattern, dof: usize, value: f64) {
+        let cp = p.symbolic.col_ptr();
+        let ri = p.symbolic.row_idx();
+        for k in cp[dof]..cp[dof + 1] {
+            let r = ri[k];
+            if r != dof {
+                self.rhs[r] -= self.values[k] * value;
+                self.values[k] = 0.0;
+                if let Some(s) = p.slot(dof, r) {
+                    self.values[s] = 0.0;
+                }
+            }
+        }
+        self.values[p.diag_slots[dof]] = 1.0;
+        self.rhs[dof] = value;
+        self.scale[dof] = 0.0;
+    }
+
     pub fn matrix<'a>(&'a self, p: &'a SparsePattern) -> SparseColMatRef<'a, usize, f64> {
         SparseColMatRef::new(p.symbolic.as_ref(), &self.values)
     }
@@ -215,5 +236,20 @@ mod tests {
         s.mul(&p, &[1.0, 1.0, 1.0], &mut y);
         assert_eq!(y, vec![1.0, 0.0, 0.0]);
         assert_eq!(s.rhs[0], 3.0);
+    }
+
+    #[test]
+    fn symmetric_constraint_moves_column_to_rhs() {
+        let els: Vec<Vec<usize>> = vec![vec![0, 1], vec![1, 2]];
+        let p = SparsePattern::new(3, els.iter().map(|v| v.as_slice()));
+        let mut s = SparseSystem::new(&p);
+        for (e, d) in els.iter().enumerate() {
+            s.add_element(&p, e, d, &[2.0, -1.0, -1.0, 2.0], &[0.0, 0.0], &[0.0, 0.0]);
+        }
+        s.constrain_symmetric(&p, 2, 5.0);
+        assert_eq!(s.values[p.slot(1, 2).unwrap()], 0.0);
+        assert_eq!(s.values[p.slot(2, 1).unwrap()], 0.0);
+        assert_eq!(s.rhs, vec![0.0, 5.0, 5.0]);
+        assert_eq!(s.values[p.slot(2, 2).unwrap()], 1.0);
     }
 }

@@ -160,6 +160,35 @@ pub fn degraded_stress(lambda: f64, mu: f64, eps: &Vector3<f64>, g: f64) -> Degr
     }
 }
 
+/// Which part of the strain energy is degraded and drives the crack.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EnergySplit {
+    /// Spectral split of Eqs. 27–29 (the model's default): compression is not degraded.
+    Spectral,
+    /// No split: all of ψ is degraded and drives the crack (Bourdin et al.). A fully
+    /// broken band then carries no stress in any direction, as Sneddon's crack faces do.
+    Isotropic,
+}
+
+/// Degraded stress, tangent and driving energy for the chosen split (Eq. 28 for
+/// `Spectral`; g C ε and ψ = ½ ε:C:ε for `Isotropic`).
+pub fn split_stress(split: EnergySplit, lambda: f64, mu: f64, eps: &Vector3<f64>, g: f64) -> DegradedStress {
+    match split {
+        EnergySplit::Spectral => degraded_stress(lambda, mu, eps, g),
+        EnergySplit::Isotropic => {
+            let c = lambda + 2.0 * mu;
+            let d = Matrix3::new(c, lambda, 0.0, lambda, c, 0.0, 0.0, 0.0, mu);
+            let s = d * eps;
+            DegradedStress {
+                stress: s * g,
+                stress_zz: g * lambda * (eps[0] + eps[1]),
+                tangent: d * g,
+                psi_pos: 0.5 * eps.dot(&s),
+            }
+        }
+    }
+}
+
 /// Driving forces (the phase-field equation's H before taking the history maximum).
 /// Eq. 40: 2ψ⁺/(Gc/l).
 pub fn griffith_driving_force(psi_pos: f64, gc: f64, l: f64) -> f64 {
@@ -465,6 +494,18 @@ mod tests {
         );
         let biaxial = rankine_driving_force(&Vector3::new(0.4e6, 0.4e6, 0.0), 0.0, scr, zeta);
         assert!((biaxial - (2.0 * 0.64 - 1.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn isotropic_split_degrades_everything() {
+        let (l, m) = lame(2.0, 0.3);
+        let eps = Vector3::new(1e-3, -2e-3, 5e-4);
+        let iso = split_stress(EnergySplit::Isotropic, l, m, &eps, 0.25);
+        let full = stiffness(l, m) * eps;
+        assert!((iso.stress - full * 0.25).norm() < 1e-15);
+        assert!((iso.psi_pos - 0.5 * eps.dot(&full)).abs() < 1e-18);
+        let sp = split_stress(EnergySplit::Spectral, l, m, &eps, 1.0);
+        assert!((sp.stress - full).norm() < 1e-14);
     }
 
     #[test]

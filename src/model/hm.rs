@@ -17,7 +17,7 @@
 
 use crate::fem::{DofMap, ElementGeometry, Field, MeshGeometry, SparsePattern, SparseSystem};
 use crate::material::elasticity::{Elastic, Sym2};
-use crate::material::split::{degradation, degraded_stress, DegradedStress};
+use crate::material::split::{degradation, split_stress, DegradedStress, EnergySplit};
 use crate::mesh::{Mesh, Rect, Side};
 use crate::model::boundary::{normal_component, spring_edge, Boundaries, FlowBc, MechanicalBc, Stiffness};
 use crate::solver::newton::{GroupNorm, NonlinearProblem};
@@ -94,6 +94,8 @@ pub struct HmSetup {
     pub stabilisation: Stabilisation,
     /// Residual stiffness k of the degradation function, Eq. 26.
     pub degradation_k: f64,
+    /// Which energy is degraded (spectral by default, Eqs. 27–29).
+    pub split: EnergySplit,
     /// Pressure acting on the phase-field crack faces (verification only), Pa.
     pub crack_pressure: f64,
 }
@@ -298,13 +300,13 @@ impl HmProblem {
 
     /// Element-mean degraded effective stress σ' for nodal phase field `d`.
     pub fn element_stress(&self, x: &[f64], d: &[f64]) -> Vec<Sym2> {
-        let k = self.setup.degradation_k;
+        let (k, split) = (self.setup.degradation_k, self.setup.split);
         let mut out = vec![Sym2::default(); self.setup.mesh.n_elems()];
         self.for_each_gauss_point(x, |e, q, eps, m| {
             let g = &self.geometry.elems[e];
             let nodes = self.setup.mesh.elems()[e];
             let dq: f64 = (0..4).map(|a| g.n[q][a] * d[nodes[a]]).sum();
-            let s = degraded_stress(m.elastic.lambda, m.elastic.mu, eps, degradation(dq, k)).stress;
+            let s = split_stress(split, m.elastic.lambda, m.elastic.mu, eps, degradation(dq, k)).stress;
             let w = g.wdet[q] / g.area();
             out[e].xx += w * s[0];
             out[e].yy += w * s[1];
@@ -386,6 +388,7 @@ impl NonlinearProblem for HmStep<'_> {
                 dt: self.dt,
                 stabilisation: s.stabilisation,
                 degradation_k: s.degradation_k,
+                split: s.split,
                 crack_pressure: s.crack_pressure,
             };
             for i in 0..ne {
@@ -450,6 +453,7 @@ pub struct ElementInput<'a> {
     pub dt: f64,
     pub stabilisation: Stabilisation,
     pub degradation_k: f64,
+    pub split: EnergySplit,
     pub crack_pressure: f64,
 }
 
@@ -493,7 +497,7 @@ pub fn hm_element(
             stress: sig,
             tangent: dmat,
             ..
-        } = degraded_stress(lam, mu, &eps, degradation(dq, inp.degradation_k));
+        } = split_stress(inp.split, lam, mu, &eps, degradation(dq, inp.degradation_k));
         let (mut div_inc, mut p, mut dp, mut gpx, mut gpy) = (0.0, 0.0, 0.0, 0.0, 0.0);
         if flow {
             for a in 0..4 {
@@ -604,6 +608,7 @@ mod tests {
                 dt: 10.0,
                 stabilisation: Stabilisation::Ppp,
                 degradation_k: 1e-6,
+                split: EnergySplit::Spectral,
                 crack_pressure: 1e6,
             };
             let d = [0.1, 0.7, 0.95, 0.3];

@@ -1,5 +1,7 @@
-//! Solution algorithms: Newton's method on an assembled nonlinear problem, and the time
-//! loop that drives it.
+//! Solution algorithms: Newton's method on an assembled nonlinear problem, the staggered
+//! HM–phase-field scheme with adaptive time stepping, and a plain time loop for runs
+//! without crack growth.
 
 pub mod newton;
+pub mod staggered;
 pub mod transient;

@@ -8,6 +8,7 @@
 //! p(z, t)/p0 = Σ_m 4/((2m+1)π) sin((2m+1)π z/(2H)) exp(−(2m+1)² π² c t/(4H²)).
 
 use crate::material::elasticity::{Elastic, Sym2};
+use crate::material::split::EnergySplit;
 use crate::mesh::{Mesh, Side};
 use crate::model::boundary::{Boundaries, FlowBc, MechanicalBc, SideBc};
 use crate::model::hm::{Flow, HmProblem, HmSetup, PoroMaterial, Stabilisation};
@@ -104,6 +105,7 @@ impl Terzaghi {
         HmSetup {
             flow: Flow::Water,
             degradation_k: 1e-6,
+            split: EnergySplit::Spectral,
             crack_pressure: 0.0,
             elem_material: vec![0; mesh.n_elems()],
             elem_source: vec![0.0; mesh.n_elems()],

@@ -1,0 +1,321 @@
+//! The staggered scheme of Sect. 5.1 (Fig. 4) with adaptive time stepping.
+//!
+//! Each time step iterates: Newton on the HM unknowns with d frozen → history
+//! H = max(Hₙ, driving force) → linear phase-field solve, until max|Δd| is below
+//! tolerance and the HM residual at the new d is already converged. A step is cut back
+//! and retried when Newton fails, when the iteration cap is hit, or when d changes by more
+//! than a set amount; the case fails, keeping its last good state, once the step would
+//! fall below the minimum. History, d and the HM state are committed only when a step is
+//! accepted.
+
+use crate::fem::SparseSystem;
+use crate::linsolve::{DirectSolver, Method, SolveStats};
+use crate::model::hm::HmProblem;
+use crate::model::phase_field::PhaseFieldProblem;
+use crate::solver::newton::{self, NewtonSettings};
+use std::fmt;
+use std::time::Instant;
+
+/// Adaptive time-step control, seconds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimeStepping {
+    pub dt0: f64,
+    pub dt_min: f64,
+    pub dt_max: f64,
+    /// Factor applied after an easy step.
+    pub growth: f64,
+    /// Factor applied after a rejected step.
+    pub cut: f64,
+    /// A step is easy when it took at most this many staggered iterations.
+    pub easy_iterations: usize,
+    /// Largest change of d at any node in one step; larger changes are retried with a
+    /// smaller step, except at the minimum step, where they are accepted and logged
+    /// (brittle crack growth is a jump that no step makes smooth).
+    pub max_dd: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StaggeredSettings {
+    pub newton: NewtonSettings,
+    /// Cap on staggered iterations per step.
+    pub max_iterations: usize,
+    /// Tolerance on max|Δd| between staggered iterations.
+    pub d_tol: f64,
+    pub time: TimeStepping,
+}
+
+/// Everything that evolves: time, HM unknowns, nodal phase field, history per Gauss point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct State {
+    pub t: f64,
+    pub x: Vec<f64>,
+    pub d: Vec<f64>,
+    pub history: Vec<[f64; 4]>,
+}
+
+/// A rejected attempt and why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rejection {
+    pub t: f64,
+    pub dt: f64,
+    pub reason: String,
+}
+
+/// An accepted step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepLog {
+    pub t: f64,
+    pub dt: f64,
+    pub staggered_iterations: usize,
+    pub newton_iterations: usize,
+    /// Largest change of d over the step.
+    pub max_dd: f64,
+    pub rejections: Vec<Rejection>,
+    /// Set when the step was accepted at the minimum step despite a large Δd.
+    pub note: Option<String>,
+}
+
+/// A case that cannot continue; the simulation state is the last accepted one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Failure {
+    pub t: f64,
+    pub dt: f64,
+    pub reason: String,
+    pub rejections: Vec<Rejection>,
+}
+
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "step from t = {:.6e} s failed at the minimum step {:.3e} s after {} rejection(s): {}",
+            self.t,
+            self.dt,
+            self.rejections.len(),
+            self.reason
+        )
+    }
+}
+
+/// Where the time goes, seconds.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Timings {
+    /// Newton on the HM unknowns: assembly plus linear solves.
+    pub hm_newton_s: f64,
+    /// Phase-field assembly plus its linear solve.
+    pub pf_total_s: f64,
+    pub driving_force_s: f64,
+    pub hm_solver: SolveStats,
+    pub pf_solver: SolveStats,
+    pub staggered_iterations: usize,
+    pub accepted_steps: usize,
+    pub rejected_steps: usize,
+}
+
+/// A coupled HM–phase-field simulation.
+pub struct Simulation {
+    pub hm: HmProblem,
+    pub pf: PhaseFieldProblem,
+    pub settings: StaggeredSettings,
+    pub state: State,
+    dt: f64,
+    hm_solver: DirectSolver,
+    pf_solver: DirectSolver,
+    hm_sys: SparseSystem,
+    pf_sys: SparseSystem,
+    dx: Vec<f64>,
+    x_trial: Vec<f64>,
+    d_trial: Vec<f64>,
+    d_new: Vec<f64>,
+    force: Vec<[f64; 4]>,
+    h_trial: Vec<[f64; 4]>,
+    times: Timings,
+}
+
+/// Result of one attempted step.
+struct Attempt {
+    iterations: usize,
+    newton_iterations: usize,
+}
+
+impl Simulation {
+    /// Starts at t = 0 with u = 0, p = p0, d = 1 on initial damage and H = 0.
+    pub fn new(hm: HmProblem, pf: PhaseFieldProblem, settings: StaggeredSettings, p0: f64) -> Self {
+        let n_elems = hm.setup.mesh.n_elems();
+        let x = hm.initial_state(p0);
+        let d = pf.initial_field(hm.setup.mesh.n_nodes());
+        let state = State {
+            t: 0.0,
+            x: x.clone(),
+            d: d.clone(),
+            history: vec![[0.0; 4]; n_elems],
+        };
+        Self {
+            hm_sys: SparseSystem::new(&hm.pattern),
+            pf_sys: SparseSystem::new(&pf.pattern),
+            hm_solver: DirectSolver::new(Method::Lu),
+            pf_solver: DirectSolver::new(Method::Cholesky),
+            dx: vec![0.0; x.len()],
+            x_trial: x,
+            d_trial: d.clone(),
+            d_new: d,
+            force: vec![[0.0; 4]; n_elems],
+            h_trial: vec![[0.0; 4]; n_elems],
+            dt: settings.time.dt0,
+            hm,
+            pf,
+            settings,
+            state,
+            times: Timings::default(),
+        }
+    }
+
+    /// The step size the next attempt will use.
+    pub fn next_dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Overrides the step size of the next attempt (bounded by the step limits).
+    pub fn set_next_dt(&mut self, dt: f64) {
+        self.dt = dt.clamp(self.settings.time.dt_min, self.settings.time.dt_max);
+    }
+
+    pub fn timings(&self) -> Timings {
+        Timings {
+            hm_solver: self.hm_solver.stats,
+            pf_solver: self.pf_solver.stats,
+            ..self.times
+        }
+    }
+
+    /// Takes one accepted step, ending at or before `t_stop`.
+    pub fn advance(&mut self, t_stop: f64) -> Result<StepLog, Failure> {
+        let ts = self.settings.time;
+        let mut rejections = Vec::new();
+        loop {
+            let remaining = t_stop - self.state.t;
+            let dt = self.dt.min(remaining);
+            let at_min = dt <= ts.dt_min * (1.0 + 1e-12);
+            let reason = match self.attempt(dt) {
+                Ok(a) => {
+                    let max_dd = self
+                        .d_trial
+                        .iter()
+                        .zip(&self.state.d)
+                        .map(|(a, b)| (a - b).abs())
+                        .fold(0.0, f64::max);
+                    if max_dd <= ts.max_dd || at_min {
+                        let note = (max_dd > ts.max_dd).then(|| {
+                            format!(
+                                "accepted at the minimum step with max|Δd| = {max_dd:.3} > {}",
+                                ts.max_dd
+                            )
+                        });
+                        self.commit(dt);
+                        if a.iterations <= ts.easy_iterations && dt >= self.dt * (1.0 - 1e-12) {
+                            self.dt = (self.dt * ts.growth).min(ts.dt_max);
+                        }
+                        self.times.accepted_steps += 1;
+                        return Ok(StepLog {
+                            t: self.state.t,
+                            dt,
+                            staggered_iterations: a.iterations,
+                            newton_iterations: a.newton_iterations,
+                            max_dd,
+                            rejections,
+                            note,
+                        });
+                    }
+                    format!("max|Δd| = {max_dd:.3} over the step exceeds {}", ts.max_dd)
+                }
+                Err(reason) => reason,
+            };
+            self.times.rejected_steps += 1;
+            rejections.push(Rejection {
+                t: self.state.t,
+                dt,
+                reason: reason.clone(),
+            });
+            if at_min {
+                return Err(Failure {
+                    t: self.state.t,
+                    dt,
+                    reason,
+                    rejections,
+                });
+            }
+            self.dt = (dt * ts.cut).max(ts.dt_min);
+        }
+    }
+
+    fn commit(&mut self, dt: f64) {
+        self.state.t += dt;
+        self.state.x.copy_from_slice(&self.x_trial);
+        self.state.d.copy_from_slice(&self.d_trial);
+        self.state.history.copy_from_slice(&self.h_trial);
+    }
+
+    /// One staggered solve over `dt` into the trial buffers.
+    fn attempt(&mut self, dt: f64) -> Result<Attempt, String> {
+        let s = self.settings;
+        let t1 = self.state.t + dt;
+        self.x_trial.copy_from_slice(&self.state.x);
+        self.d_trial.copy_from_slice(&self.state.d);
+        let mut newton_iterations = 0;
+        let mut last_dd = f64::INFINITY;
+        for it in 1..=s.max_iterations {
+            let step = self.hm.step(&self.state.x, &self.d_trial, t1, dt);
+            let t = Instant::now();
+            let report = newton::solve(
+                &step,
+                &mut self.x_trial,
+                &mut self.hm_solver,
+                &mut self.hm_sys,
+                &mut self.dx,
+                &s.newton,
+            );
+            self.times.hm_newton_s += t.elapsed().as_secs_f64();
+            let report = report.map_err(|e| format!("staggered iteration {it}: {e}"))?;
+            newton_iterations += report.iterations;
+            self.times.staggered_iterations += 1;
+            if report.iterations == 0 && last_dd < s.d_tol {
+                return Ok(Attempt {
+                    iterations: it - 1,
+                    newton_iterations,
+                });
+            }
+            let t = Instant::now();
+            self.pf
+                .driving_force(&self.hm, &self.x_trial, &self.d_trial, &mut self.force);
+            for ((h, f), hn) in self.h_trial.iter_mut().zip(&self.force).zip(&self.state.history) {
+                for q in 0..4 {
+                    h[q] = hn[q].max(f[q]);
+                }
+            }
+            self.times.driving_force_s += t.elapsed().as_secs_f64();
+            let t = Instant::now();
+            self.pf
+                .solve(
+                    &self.hm.geometry,
+                    &self.hm.setup.mesh,
+                    &self.h_trial,
+                    &mut self.pf_solver,
+                    &mut self.pf_sys,
+                    &mut self.d_new,
+                )
+                .map_err(|e| format!("staggered iteration {it}: {e}"))?;
+            self.times.pf_total_s += t.elapsed().as_secs_f64();
+            last_dd = self
+                .d_new
+                .iter()
+                .zip(&self.d_trial)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            std::mem::swap(&mut self.d_new, &mut self.d_trial);
+        }
+        Err(format!(
+            "staggered iterations reached the cap of {} (last max|Δd| = {last_dd:.3e})",
+            s.max_iterations
+        ))
+    }
+}
