@@ -1,11 +1,17 @@
-//! `bentofrac bench`: where the time of a u–p Newton iteration goes, on square meshes of
-//! growing size, single-threaded. Prints a table; nothing here is a test.
+//! `bentofrac bench`: where the time goes, single-threaded — a u–p Newton iteration on
+//! square meshes of growing size, and staggered HM–phase-field steps on the paper's mesh.
+//! Prints tables; nothing here is a test.
 
 use crate::fem::SparseSystem;
 use crate::linsolve::{DirectSolver, Method};
-use crate::mesh::Mesh;
-use crate::model::hm::HmProblem;
-use crate::solver::newton::NonlinearProblem;
+use crate::material::elasticity::{Elastic, Sym2};
+use crate::material::split::EnergySplit;
+use crate::mesh::{AxisSegment, Corner, Mesh, MeshSpec, Rect};
+use crate::model::boundary::{Boundaries, FixedPoint, FlowBc, MechanicalBc, SideBc};
+use crate::model::hm::{Flow, HmProblem, HmSetup, PoroMaterial, Stabilisation};
+use crate::model::phase_field::{Criterion, PhaseFieldProblem, PhaseFieldSetup, RankineStress, ReactionMass};
+use crate::solver::newton::{NewtonSettings, NonlinearProblem};
+use crate::solver::staggered::{Simulation, StaggeredSettings, TimeStepping};
 use crate::verify::terzaghi::Terzaghi;
 use std::time::Instant;
 
@@ -81,5 +87,132 @@ pub fn run(repeats: usize) {
             1e3 * b.numeric_s,
             1e3 * b.solve_s
         );
+    }
+}
+
+/// The paper's Sect. 6.1 set-up (MODEL.md, "The paper's set-up"): half domain 25 × 50 mm,
+/// 0.25 mm elements in a band around mid-height graded to 2 mm, water injected into
+/// the 3 × 0.25 mm zone on the symmetry axis, RFC, boundary pressures σ0 + p0.
+pub fn paper_water_simulation(sigma_v: f64, sigma_h: f64) -> Simulation {
+    let (h, p0) = (0.25e-3, 1e6);
+    let zone = Rect::new(0.0, 3e-3, 0.025 - 0.5 * h, 0.025 + 0.5 * h);
+    let mesh = Mesh::build(&MeshSpec {
+        x: vec![AxisSegment::uniform(0.025, h)],
+        y: vec![
+            AxisSegment::graded(0.019875, 2e-3, h),
+            AxisSegment::uniform(0.01025, h),
+            AxisSegment::graded(0.019875, h, 2e-3),
+        ],
+        zones: vec![zone],
+    })
+    .expect("paper mesh");
+    let mut source = vec![0.0; mesh.n_elems()];
+    for e in mesh.elems_in(&zone).expect("injection zone") {
+        source[e] = 0.3;
+    }
+    let outer = |p: f64| SideBc::new(MechanicalBc::Pressure(p + p0), FlowBc::Pressure(p0));
+    let setup = HmSetup {
+        flow: Flow::Water,
+        elem_material: vec![0; mesh.n_elems()],
+        elem_source: source,
+        materials: vec![PoroMaterial {
+            elastic: Elastic::from_young_poisson(307e6, 0.4),
+            porosity: 0.044,
+            permeability: 3.4e-21,
+            viscosity: 1e-3,
+            fluid_bulk: 2.2e9,
+            fluid_density: 1000.0,
+        }],
+        sigma0: Sym2::new(-sigma_h, -sigma_v, 0.0),
+        boundaries: Boundaries {
+            left: SideBc::new(MechanicalBc::Symmetry, FlowBc::NoFlow),
+            right: outer(sigma_h),
+            bottom: outer(sigma_v),
+            top: outer(sigma_v),
+            points: vec![FixedPoint { corner: Corner::BottomLeft, component: 1, value: 0.0 }],
+        },
+        fixed_pressure: vec![],
+        nodal: vec![],
+        stabilisation: Stabilisation::Ppp,
+        degradation_k: 1e-6,
+        split: EnergySplit::Spectral,
+        crack_pressure: 0.0,
+        mesh: mesh.clone(),
+    };
+    let pf = PhaseFieldProblem::new(
+        &mesh,
+        PhaseFieldSetup {
+            length: 2.0 * h,
+            criterion: Criterion::Rankine { sigma_cr: 0.5e6, zeta: 1.0, stress: RankineStress::Undegraded },
+            initial_damage: vec![],
+            mass: ReactionMass::Lumped,
+        },
+    )
+    .expect("phase-field zones");
+    let settings = StaggeredSettings {
+        newton: NewtonSettings::default(),
+        max_iterations: 50,
+        d_tol: 1e-4,
+        time: TimeStepping {
+            dt0: 1.0,
+            dt_min: 1e-3,
+            dt_max: 50.0,
+            growth: 1.5,
+            cut: 0.5,
+            easy_iterations: 4,
+            max_dd: 0.5,
+        },
+    };
+    Simulation::new(HmProblem::new(setup), pf, settings, p0)
+}
+
+/// Times `steps` accepted staggered steps of the paper's set-up and prints where the
+/// time goes.
+pub fn staggered(steps: usize) {
+    faer::set_global_parallelism(faer::Par::Seq);
+    let t0 = Instant::now();
+    let mut sim = paper_water_simulation(5e6, 5e6);
+    let setup_s = t0.elapsed().as_secs_f64();
+    println!(
+        "\nStaggered HM–phase-field steps, paper mesh: {} elements, {} HM dofs ({} nnz), {} phase-field dofs",
+        sim.hm.setup.mesh.n_elems(),
+        sim.hm.dofs.n_dofs(),
+        sim.hm.pattern.nnz(),
+        sim.pf.pattern.n()
+    );
+    let t0 = Instant::now();
+    for _ in 0..steps {
+        if let Err(f) = sim.advance(f64::INFINITY) {
+            println!("stopped: {f}");
+            break;
+        }
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    let tm = sim.timings();
+    let (hs, ps) = (tm.hm_solver, tm.pf_solver);
+    let hm_factor = hs.symbolic_s + hs.numeric_s;
+    let hm_assembly = tm.hm_newton_s - hm_factor - hs.solve_s;
+    let pf_factor = ps.symbolic_s + ps.numeric_s;
+    let pf_assembly = tm.pf_total_s - pf_factor - ps.solve_s;
+    let other = wall - tm.hm_newton_s - tm.pf_total_s - tm.driving_force_s;
+    let it = tm.staggered_iterations.max(1) as f64;
+    let acc = tm.accepted_steps.max(1) as f64;
+    println!(
+        "{} accepted steps to t = {:.1} s ({} rejected), {} staggered iterations, {} HM factorisations; set-up {:.0} ms",
+        tm.accepted_steps, sim.state.t, tm.rejected_steps, tm.staggered_iterations, hs.n_numeric, 1e3 * setup_s
+    );
+    println!("{:>28} {:>10} {:>14} {:>12}", "part", "total_s", "per_iter_ms", "per_step_ms");
+    for (name, s) in [
+        ("HM assembly (Newton)", hm_assembly),
+        ("HM LU symbolic + numeric", hm_factor),
+        ("HM LU solve", hs.solve_s),
+        ("driving force", tm.driving_force_s),
+        ("phase-field assembly", pf_assembly),
+        ("phase-field Cholesky", pf_factor),
+        ("phase-field solve", ps.solve_s),
+        ("other", other),
+        ("total", wall),
+    ] {
+        println!("{name:>28} {s:>10.3} {:>14.2} {:>12.2}", 1e3 * s / it, 1e3 * s / acc);
     }
 }

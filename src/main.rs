@@ -35,6 +35,9 @@ enum Command {
         /// Assemblies and factorisations averaged per mesh.
         #[arg(long, default_value_t = 3)]
         repeats: usize,
+        /// Accepted staggered steps timed on the paper's mesh.
+        #[arg(long, default_value_t = 20)]
+        steps: usize,
     },
 }
 
@@ -58,8 +61,9 @@ fn main() -> ExitCode {
                 ExitCode::from(2)
             }
         },
-        Command::Bench { repeats } => {
+        Command::Bench { repeats, steps } => {
             bentofrac::bench::run(repeats);
+            bentofrac::bench::staggered(steps);
             ExitCode::SUCCESS
         }
     }
