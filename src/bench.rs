@@ -129,7 +129,11 @@ pub fn paper_water_simulation(sigma_v: f64, sigma_h: f64) -> Simulation {
             right: outer(sigma_h),
             bottom: outer(sigma_v),
             top: outer(sigma_v),
-            points: vec![FixedPoint { corner: Corner::BottomLeft, component: 1, value: 0.0 }],
+            points: vec![FixedPoint {
+                corner: Corner::BottomLeft,
+                component: 1,
+                value: 0.0,
+            }],
         },
         fixed_pressure: vec![],
         nodal: vec![],
@@ -143,7 +147,11 @@ pub fn paper_water_simulation(sigma_v: f64, sigma_h: f64) -> Simulation {
         &mesh,
         PhaseFieldSetup {
             length: 2.0 * h,
-            criterion: Criterion::Rankine { sigma_cr: 0.5e6, zeta: 1.0, stress: RankineStress::Undegraded },
+            criterion: Criterion::Rankine {
+                sigma_cr: 0.5e6,
+                zeta: 1.0,
+                stress: RankineStress::Undegraded,
+            },
             initial_damage: vec![],
             mass: ReactionMass::Lumped,
         },
@@ -201,7 +209,10 @@ pub fn staggered(steps: usize) {
         "{} accepted steps to t = {:.1} s ({} rejected), {} staggered iterations, {} HM factorisations; set-up {:.0} ms",
         tm.accepted_steps, sim.state.t, tm.rejected_steps, tm.staggered_iterations, hs.n_numeric, 1e3 * setup_s
     );
-    println!("{:>28} {:>10} {:>14} {:>12}", "part", "total_s", "per_iter_ms", "per_step_ms");
+    println!(
+        "{:>28} {:>10} {:>14} {:>12}",
+        "part", "total_s", "per_iter_ms", "per_step_ms"
+    );
     for (name, s) in [
         ("HM assembly (Newton)", hm_assembly),
         ("HM LU symbolic + numeric", hm_factor),

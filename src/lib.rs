@@ -15,12 +15,16 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod bench;
+pub mod case;
 pub mod fem;
 pub mod linsolve;
 pub mod material;
 pub mod mesh;
 pub mod model;
 pub mod output;
+pub mod report;
+pub mod run;
 pub mod solver;
+pub mod study;
 pub mod units;
 pub mod verify;

@@ -1,9 +1,13 @@
 //! The `bentofrac` command line.
 
 use bentofrac::output::{fields::FieldWriter, write_csv};
+use bentofrac::report::{checks, compare, read_csv, write_csv_atomic};
+use bentofrac::run::{self as runner, summary, LoadedStudy, RunOptions};
 use bentofrac::verify::terzaghi::Terzaghi;
 use clap::{Parser, Subcommand, ValueEnum};
-use std::path::PathBuf;
+use polars::prelude::*;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -19,6 +23,52 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Run every case of a study, write per-case results and summary.csv, check the trends.
+    Run {
+        study: PathBuf,
+        /// Named override set of the study (e.g. `ci`).
+        #[arg(long)]
+        profile: Option<String>,
+        /// Cases run at once (each single-threaded).
+        #[arg(long, default_value_t = 2)]
+        jobs: usize,
+        /// Output folder [default: results/<study>[-<profile>]].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Only cases whose id contains this text.
+        #[arg(long)]
+        only: Option<String>,
+        /// Skip cases that already finished successfully in the output folder.
+        #[arg(long)]
+        resume: bool,
+        /// Run shard I of N (0-based, cases with index ≡ I mod N); merge with `collect`.
+        #[arg(long, value_parser = parse_shard)]
+        shard: Option<(usize, usize)>,
+    },
+    /// Run one case file (such as a case's case.yaml) into a folder.
+    RunCase {
+        case: PathBuf,
+        #[arg(long, default_value = "results/case")]
+        out: PathBuf,
+    },
+    /// Print a study's expanded case matrix without running it.
+    List {
+        study: PathBuf,
+        #[arg(long)]
+        profile: Option<String>,
+    },
+    /// Re-evaluate a study's checks on the results in a folder.
+    Check { dir: PathBuf },
+    /// Compare two summaries (files or result folders) case by case.
+    Compare {
+        a: PathBuf,
+        b: PathBuf,
+        /// Largest accepted relative difference.
+        #[arg(long, default_value_t = 1e-6)]
+        rtol: f64,
+    },
+    /// Merge the per-case results of sharded runs in a folder, write summary.csv, check.
+    Collect { dir: PathBuf },
     /// Run a verification problem against its closed-form solution and write its results.
     Verify {
         #[arg(value_enum)]
@@ -47,24 +97,230 @@ enum Problem {
     Terzaghi,
 }
 
+fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let (i, n) = s
+        .split_once('/')
+        .ok_or_else(|| format!("`{s}`: expected I/N, e.g. 0/4"))?;
+    let (i, n): (usize, usize) = (
+        i.parse().map_err(|_| format!("`{i}` is not a number"))?,
+        n.parse().map_err(|_| format!("`{n}` is not a number"))?,
+    );
+    if n == 0 || i >= n {
+        return Err(format!("`{s}`: need 0 ≤ I < N"));
+    }
+    Ok((i, n))
+}
+
+/// Exit codes: 0 all good, 1 a check or a case failed, 2 bad input or I/O.
 fn main() -> ExitCode {
+    let code = |r: Result<bool, String>| match r {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::from(1),
+        Err(e) => {
+            eprintln!("bentofrac: {e}");
+            ExitCode::from(2)
+        }
+    };
     match Cli::parse().command {
+        Command::Run {
+            study,
+            profile,
+            jobs,
+            out,
+            only,
+            resume,
+            shard,
+        } => code(run_study(
+            &study,
+            profile.as_deref(),
+            RunOptions {
+                jobs,
+                out,
+                only,
+                resume,
+                shard,
+                quiet: false,
+            },
+        )),
+        Command::RunCase { case, out } => code(run_case(&case, &out)),
+        Command::List { study, profile } => code(list(&study, profile.as_deref())),
+        Command::Check { dir } => code(check_dir(&dir)),
+        Command::Compare { a, b, rtol } => code(compare_summaries(&a, &b, rtol)),
+        Command::Collect { dir } => code(collect(&dir)),
         Command::Verify {
             problem: Problem::Terzaghi,
             out,
             elements,
-        } => match verify_terzaghi(out, elements) {
-            Ok(true) => ExitCode::SUCCESS,
-            Ok(false) => ExitCode::from(1),
-            Err(e) => {
-                eprintln!("bentofrac: {e}");
-                ExitCode::from(2)
-            }
-        },
+        } => code(verify_terzaghi(out, elements).map_err(|e| e.to_string())),
         Command::Bench { repeats, steps } => {
             bentofrac::bench::run(repeats);
             bentofrac::bench::staggered(steps);
             ExitCode::SUCCESS
+        }
+    }
+}
+
+/// Where `run` keeps what `check` and `collect` need to know about the study.
+const STUDY_COPY: &str = "study.yaml";
+const PROFILE_FILE: &str = "profile.txt";
+
+fn run_study(path: &Path, profile: Option<&str>, opts: RunOptions) -> Result<bool, String> {
+    let study = runner::load(path, profile).map_err(|e| e.to_string())?;
+    let out = opts.out.clone().unwrap_or_else(|| study.default_out());
+    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let text = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    bentofrac::output::vtu::write_atomic(&out.join(STUDY_COPY), &text).map_err(|e| e.to_string())?;
+    bentofrac::output::vtu::write_atomic(&out.join(PROFILE_FILE), profile.unwrap_or("").as_bytes())
+        .map_err(|e| e.to_string())?;
+    let n = study.selected(&opts).len();
+    println!(
+        "{}: {} of {} cases, {} jobs, results in {}",
+        study.file,
+        n,
+        study.cases.len(),
+        opts.jobs,
+        out.display()
+    );
+    let sharded = opts.shard.is_some();
+    let opts = RunOptions {
+        out: Some(out.clone()),
+        ..opts
+    };
+    runner::run(&study, &opts).map_err(|e| e.to_string())?;
+    if sharded {
+        println!(
+            "shard done; merge the shards with `bentofrac collect {}`",
+            out.display()
+        );
+        return Ok(true);
+    }
+    summarise_and_check(&study, &out)
+}
+
+/// Writes summary.csv from every case result in `out`, prints it, evaluates the checks.
+fn summarise_and_check(study: &LoadedStudy, out: &Path) -> Result<bool, String> {
+    let rows = runner::collect_rows(study, out);
+    let missing: Vec<&str> = study
+        .cases
+        .iter()
+        .map(|(c, _)| c.id.as_str())
+        .filter(|id| !rows.iter().any(|r| r.case == *id))
+        .collect();
+    let mut df = summary::frame(&rows).map_err(|e| e.to_string())?;
+    write_csv_atomic(&mut df, &out.join("summary.csv")).map_err(|e| e.to_string())?;
+    println!("{df}");
+    let failed: Vec<&summary::CaseRow> = rows.iter().filter(|r| r.status != "ok").collect();
+    for r in &failed {
+        println!("case {} FAILED: {}", r.case, r.message);
+    }
+    if !missing.is_empty() {
+        println!("no result yet for: {}", missing.join(", "));
+    }
+    let ok_checks = run_checks(study, out, &df)?;
+    Ok(ok_checks && failed.is_empty() && missing.is_empty())
+}
+
+fn run_checks(study: &LoadedStudy, out: &Path, df: &DataFrame) -> Result<bool, String> {
+    if study.checks.is_empty() {
+        println!("no checks declared");
+        return Ok(true);
+    }
+    let mut series = HashMap::new();
+    for (c, _) in &study.cases {
+        let p = out.join(&c.id).join("timeseries.csv");
+        if p.exists() {
+            series.insert(c.id.clone(), read_csv(&p).map_err(|e| format!("{}: {e}", p.display()))?);
+        }
+    }
+    let results = checks::evaluate(&study.checks, df, &series).map_err(|e| format!("{}: checks: {e}", study.file))?;
+    println!("{}", checks::print_table(&results));
+    let mut table = checks::results_frame(&results);
+    write_csv_atomic(&mut table, &out.join("checks.csv")).map_err(|e| e.to_string())?;
+    let passed = results.iter().filter(|r| r.pass).count();
+    println!("{passed} passed, {} failed", results.len() - passed);
+    Ok(passed == results.len())
+}
+
+fn load_copy(dir: &Path) -> Result<LoadedStudy, String> {
+    let profile = std::fs::read_to_string(dir.join(PROFILE_FILE)).unwrap_or_default();
+    let profile = Some(profile.trim()).filter(|p| !p.is_empty());
+    runner::load(&dir.join(STUDY_COPY), profile).map_err(|e| e.to_string())
+}
+
+fn check_dir(dir: &Path) -> Result<bool, String> {
+    let study = load_copy(dir)?;
+    let p = dir.join("summary.csv");
+    let df = read_csv(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+    run_checks(&study, dir, &df)
+}
+
+fn collect(dir: &Path) -> Result<bool, String> {
+    let study = load_copy(dir)?;
+    summarise_and_check(&study, dir)
+}
+
+fn summary_path(p: &Path) -> PathBuf {
+    if p.is_dir() {
+        p.join("summary.csv")
+    } else {
+        p.to_path_buf()
+    }
+}
+
+fn compare_summaries(a: &Path, b: &Path, rtol: f64) -> Result<bool, String> {
+    let (pa, pb) = (summary_path(a), summary_path(b));
+    let da = read_csv(&pa).map_err(|e| format!("{}: {e}", pa.display()))?;
+    let db = read_csv(&pb).map_err(|e| format!("{}: {e}", pb.display()))?;
+    let report = compare::compare(&da, &db, rtol);
+    println!("{report}");
+    Ok(report.within())
+}
+
+fn list(path: &Path, profile: Option<&str>) -> Result<bool, String> {
+    let study = runner::load(path, profile).map_err(|e| e.to_string())?;
+    println!(
+        "{}: {} cases{}",
+        study.file,
+        study.cases.len(),
+        profile.map(|p| format!(" (profile {p})")).unwrap_or_default()
+    );
+    for (c, _) in &study.cases {
+        let params: Vec<String> = c
+            .parameters
+            .iter()
+            .map(|(k, v)| format!("{k} = {}", runner::show_value(v)))
+            .collect();
+        println!("  {:<32} {}", c.id, params.join(", "));
+    }
+    Ok(true)
+}
+
+fn run_case(path: &Path, out: &Path) -> Result<bool, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let config: bentofrac::study::schema::CaseConfig =
+        serde_yaml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    bentofrac::study::build::build(&config).map_err(|e| format!("{}: {e}", path.display()))?;
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    faer::set_global_parallelism(faer::Par::Seq);
+    let o = bentofrac::case::run(&config, out, |p| {
+        eprint!("\rt = {:.4e} / {:.4e} s, dt {:.2e} s   ", p.t, p.end, p.dt);
+    });
+    eprintln!();
+    match o.status {
+        bentofrac::case::Status::Ok => {
+            println!(
+                "{}: {} steps ({} rejected) in {:.1} s; results in {}",
+                path.display(),
+                o.steps,
+                o.rejected_steps,
+                o.wall_s,
+                out.display()
+            );
+            Ok(true)
+        }
+        bentofrac::case::Status::Failed(m) => {
+            println!("{}: FAILED: {m}", path.display());
+            Ok(false)
         }
     }
 }

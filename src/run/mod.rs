@@ -1,0 +1,313 @@
+//! Running a study: load and validate every case up front, run the case matrix on a rayon
+//! pool (one thread per case, the solver single-threaded inside), show progress, write
+//! each case's results atomically as it finishes, then collect the summary table.
+//! This layer knows cases only through `case::run`.
+
+pub mod summary;
+
+use crate::case::{self, CaseOutcome, Progress, Status};
+use crate::output::vtu::write_atomic;
+use crate::study::schema::CaseConfig;
+use crate::study::sweep::{self, ExpandedCase};
+use crate::units::{Dimension, RawQuantity};
+use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use summary::{CaseRow, Cell};
+
+/// A study file as a whole, for validation with line and column numbers.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StudyShape {
+    #[allow(dead_code)]
+    name: String,
+    #[serde(default)]
+    #[allow(dead_code)]
+    description: String,
+    #[allow(dead_code)]
+    base: CaseConfig,
+    #[serde(default)]
+    #[allow(dead_code)]
+    sweep: Option<serde_yaml::Value>,
+    #[serde(default)]
+    #[allow(dead_code)]
+    profiles: Option<serde_yaml::Value>,
+    #[serde(default)]
+    metrics: MetricsConfig,
+    #[serde(default)]
+    checks: Vec<crate::report::checks::Check>,
+}
+
+/// What the summary extracts beyond the fixed columns.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MetricsConfig {
+    /// Least prominence of a pressure peak (default 0.05 MPa).
+    #[serde(default)]
+    pub prominence: Option<RawQuantity>,
+    /// Times at which fracture length and monitor values are reported.
+    #[serde(default)]
+    pub times: Vec<RawQuantity>,
+}
+
+/// A study that failed to load, with the file and what is wrong.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StudyError(pub String);
+
+impl fmt::Display for StudyError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for StudyError {}
+
+/// A loaded, fully validated study.
+pub struct LoadedStudy {
+    pub name: String,
+    pub file: String,
+    pub cases: Vec<(ExpandedCase, CaseConfig)>,
+    pub metrics: MetricsConfig,
+    pub checks: Vec<crate::report::checks::Check>,
+    pub profile: Option<String>,
+}
+
+/// A serde_yaml error with the file name and, for an unknown key, the nearest valid one
+/// (serde_yaml already gives the key path, the expected keys and the line and column).
+fn yaml_error(file: &str, e: &serde_yaml::Error) -> String {
+    let msg = e.to_string();
+    let suggestion = (|| {
+        let rest = msg.split_once("unknown field `")?.1;
+        let (got, rest) = rest.split_once('`')?;
+        let expected = rest.split_once("expected")?.1;
+        let keys: Vec<&str> = expected.split('`').skip(1).step_by(2).collect();
+        sweep::nearest(keys.iter().copied(), got).map(|k| format!(" (did you mean `{k}`?)"))
+    })();
+    format!("{file}: {msg}{}", suggestion.unwrap_or_default())
+}
+
+/// Reads a study, validates its base with locations, expands the case matrix and checks
+/// every case's values, so that nothing runs unless every case can.
+pub fn load(path: &Path, profile: Option<&str>) -> Result<LoadedStudy, StudyError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| StudyError(format!("{file}: cannot read: {e}")))?;
+    let shape: StudyShape = serde_yaml::from_str(&text).map_err(|e| StudyError(yaml_error(&file, &e)))?;
+    let study = sweep::parse_study(&file, &text).map_err(|e| StudyError(e.to_string()))?;
+    let expanded = sweep::expand(&study, &file, profile).map_err(|e| StudyError(e.to_string()))?;
+    let mut cases = Vec::with_capacity(expanded.len());
+    for c in expanded {
+        let config: CaseConfig =
+            serde_yaml::from_value(c.config.clone()).map_err(|e| StudyError(format!("{file}: case {}: {e}", c.id)))?;
+        crate::study::build::build(&config).map_err(|e| StudyError(format!("{file}: case {}: {e}", c.id)))?;
+        cases.push((c, config));
+    }
+    let prominence = shape
+        .metrics
+        .prominence
+        .as_ref()
+        .map(|q| q.finite_si(Dimension::Pressure))
+        .transpose();
+    if let Err(e) = prominence {
+        return Err(StudyError(format!("{file}: metrics.prominence: {e}")));
+    }
+    for (i, q) in shape.metrics.times.iter().enumerate() {
+        q.finite_si(Dimension::Time)
+            .map_err(|e| StudyError(format!("{file}: metrics.times[{i}]: {e}")))?;
+    }
+    Ok(LoadedStudy {
+        name: study.name,
+        file,
+        cases,
+        metrics: shape.metrics,
+        checks: shape.checks,
+        profile: profile.map(str::to_string),
+    })
+}
+
+/// How `run` was asked to behave.
+#[derive(Clone, Debug, Default)]
+pub struct RunOptions {
+    pub jobs: usize,
+    pub out: Option<PathBuf>,
+    /// Only cases whose id contains this text.
+    pub only: Option<String>,
+    /// Skip cases that already finished successfully in `out`.
+    pub resume: bool,
+    /// (i, n): run only cases with index ≡ i (mod n), 0-based.
+    pub shard: Option<(usize, usize)>,
+    pub quiet: bool,
+}
+
+impl LoadedStudy {
+    /// Default output folder `results/<study>[-<profile>]`.
+    pub fn default_out(&self) -> PathBuf {
+        let mut name = self.name.clone();
+        if let Some(p) = &self.profile {
+            name = format!("{name}-{p}");
+        }
+        PathBuf::from("results").join(name)
+    }
+
+    /// The cases this invocation runs (by `--only` and `--shard`).
+    pub fn selected(&self, opts: &RunOptions) -> Vec<usize> {
+        (0..self.cases.len())
+            .filter(|&i| {
+                opts.only
+                    .as_ref()
+                    .is_none_or(|p| self.cases[i].0.id.contains(p.as_str()))
+            })
+            .filter(|&i| opts.shard.is_none_or(|(k, n)| i % n == k))
+            .collect()
+    }
+}
+
+/// File name of a finished case's summary row.
+pub const RESULT_FILE: &str = "result.yaml";
+
+/// Runs the selected cases; returns the rows of every case that has a result in `out`
+/// (this run's and, with `--resume` or earlier shards, previous ones).
+pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<Vec<CaseRow>, StudyError> {
+    let out = opts.out.clone().unwrap_or_else(|| study.default_out());
+    std::fs::create_dir_all(&out).map_err(|e| StudyError(format!("{}: {e}", out.display())))?;
+    faer::set_global_parallelism(faer::Par::Seq);
+    let selected = study.selected(opts);
+    let todo: Vec<usize> = selected
+        .into_iter()
+        .filter(|&i| !(opts.resume && finished_ok(&out.join(&study.cases[i].0.id))))
+        .collect();
+    let multi = if opts.quiet {
+        MultiProgress::with_draw_target(indicatif::ProgressDrawTarget::hidden())
+    } else {
+        MultiProgress::new()
+    };
+    let overall = multi.add(ProgressBar::new(todo.len() as u64));
+    overall.set_style(
+        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} cases, {elapsed}")
+            .unwrap()
+            .progress_chars("=> "),
+    );
+    overall.set_prefix(study.name.clone());
+    let errors = Mutex::new(Vec::new());
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.jobs.max(1))
+        .build()
+        .map_err(|e| StudyError(format!("thread pool: {e}")))?;
+    pool.install(|| {
+        todo.par_iter().for_each(|&i| {
+            let (expanded, config) = &study.cases[i];
+            let bar = multi.insert_before(&overall, ProgressBar::new(1000));
+            bar.set_style(
+                ProgressStyle::with_template("{prefix:>24} [{bar:30}] t = {msg}")
+                    .unwrap()
+                    .progress_chars("=> "),
+            );
+            bar.set_prefix(expanded.id.clone());
+            if let Err(e) = run_one(study, expanded, config, &out, &bar) {
+                errors.lock().unwrap().push(e);
+            }
+            bar.finish_and_clear();
+            overall.inc(1);
+        })
+    });
+    overall.finish();
+    if let Some(e) = errors.into_inner().unwrap().into_iter().next() {
+        return Err(e);
+    }
+    Ok(collect_rows(study, &out))
+}
+
+fn finished_ok(dir: &Path) -> bool {
+    read_row(&dir.join(RESULT_FILE)).is_some_and(|r| r.status == "ok")
+}
+
+fn read_row(path: &Path) -> Option<CaseRow> {
+    serde_yaml::from_str(&std::fs::read_to_string(path).ok()?).ok()
+}
+
+/// Rows of every case of the study with a result in `out`, in case-matrix order.
+pub fn collect_rows(study: &LoadedStudy, out: &Path) -> Vec<CaseRow> {
+    study
+        .cases
+        .iter()
+        .filter_map(|(c, _)| read_row(&out.join(&c.id).join(RESULT_FILE)))
+        .collect()
+}
+
+/// Runs one case into `out/<id>/`; a failing or panicking case becomes a failed row.
+fn run_one(
+    study: &LoadedStudy,
+    expanded: &ExpandedCase,
+    config: &CaseConfig,
+    out: &Path,
+    bar: &ProgressBar,
+) -> Result<(), StudyError> {
+    let dir = out.join(&expanded.id);
+    let io = |e: std::io::Error| StudyError(format!("{}: {e}", dir.display()));
+    std::fs::create_dir_all(&dir).map_err(io)?;
+    let _ = std::fs::remove_file(dir.join(RESULT_FILE));
+    let yaml = serde_yaml::to_string(config).map_err(|e| StudyError(format!("{}: {e}", expanded.id)))?;
+    write_atomic(&dir.join("case.yaml"), yaml.as_bytes()).map_err(io)?;
+    let progress = |p: Progress| {
+        bar.set_position((1000.0 * p.t / p.end) as u64);
+        bar.set_message(format!(
+            "{:.4e} / {:.4e} s, dt {:.2e} s, {} it, {} rejected",
+            p.t, p.end, p.dt, p.staggered_iterations, p.rejected
+        ));
+    };
+    let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| case::run(config, &dir, progress)))
+        .unwrap_or_else(|panic| {
+            let msg = panic
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_else(|| "unknown panic".into());
+            failed_outcome(format!("panic: {msg}"))
+        });
+    let row = summary::row(expanded, &outcome, &study.metrics);
+    let text = serde_yaml::to_string(&row).map_err(|e| StudyError(format!("{}: {e}", expanded.id)))?;
+    write_atomic(&dir.join(RESULT_FILE), text.as_bytes()).map_err(io)
+}
+
+fn failed_outcome(message: String) -> CaseOutcome {
+    CaseOutcome {
+        status: Status::Failed(message),
+        samples: vec![],
+        monitor_names: vec![],
+        fracture: None,
+        boundary_reached: None,
+        pw0: f64::NAN,
+        least_stress: f64::NAN,
+        steps: 0,
+        rejected_steps: 0,
+        wall_s: 0.0,
+    }
+}
+
+/// Formats a parameter value for `list`.
+pub fn show_value(v: &serde_yaml::Value) -> String {
+    match v {
+        serde_yaml::Value::String(s) => s.clone(),
+        other => serde_yaml::to_string(other).unwrap_or_default().trim().to_string(),
+    }
+}
+
+/// A summary cell from a swept value: a number in the unit written, or text.
+pub fn param_cell(v: &serde_yaml::Value) -> (Cell, Option<String>) {
+    match v {
+        serde_yaml::Value::Number(n) => (Cell::Num(n.as_f64().unwrap_or(f64::NAN)), None),
+        serde_yaml::Value::String(s) => {
+            let mut it = s.trim().splitn(2, char::is_whitespace);
+            let (num, unit) = (it.next().unwrap_or(""), it.next().map(str::trim));
+            match (num.parse::<f64>(), unit) {
+                (Ok(x), Some(u)) if !u.is_empty() => (Cell::Num(x), Some(u.to_string())),
+                (Ok(x), _) => (Cell::Num(x), None),
+                _ => (Cell::Text(s.clone()), None),
+            }
+        }
+        serde_yaml::Value::Bool(b) => (Cell::Text(b.to_string()), None),
+        other => (Cell::Text(show_value(other)), None),
+    }
+}

@@ -1,0 +1,231 @@
+//! The summary table: one row per case with its swept parameters, status and metrics
+//! (peaks of the injection pressure, fracture length and orientation, …), kept per case
+//! in `result.yaml` and gathered into `summary.csv` with polars.
+
+use super::{param_cell, MetricsConfig};
+use crate::case::{orientation, CaseOutcome, Status};
+use crate::report::peaks::first_two;
+use crate::study::sweep::ExpandedCase;
+use crate::units::Dimension;
+use polars::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// A summary cell.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Cell {
+    Num(f64),
+    Text(String),
+    Empty,
+}
+
+/// One case's summary row.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CaseRow {
+    pub case: String,
+    pub label: String,
+    /// Swept parameters, named `<last key>_<unit>` (e.g. `sigma_v_mpa`).
+    pub params: Vec<(String, Cell)>,
+    /// `ok` or `failed`.
+    pub status: String,
+    pub message: String,
+    pub metrics: Vec<(String, Cell)>,
+}
+
+/// Default least prominence of a pressure peak, Pa.
+pub const DEFAULT_PROMINENCE: f64 = 0.05e6;
+
+/// Summary column of a swept parameter.
+pub fn param_name(path: &str, unit: Option<&str>) -> String {
+    let last = path.rsplit('.').next().unwrap_or(path).replace(['[', ']'], "_");
+    match unit {
+        None => last,
+        Some(u) => {
+            let u: String = u
+                .to_lowercase()
+                .replace('/', "_per_")
+                .chars()
+                .filter(|c| c.is_ascii_alphanumeric() || *c == '_')
+                .collect();
+            format!("{last}_{u}")
+        }
+    }
+}
+
+fn time_label(t: f64) -> String {
+    format!("{}s", format!("{t}").replace('.', "p"))
+}
+
+fn opt(v: Option<f64>) -> Cell {
+    v.filter(|x| x.is_finite()).map_or(Cell::Empty, Cell::Num)
+}
+
+/// Builds a case's row from its outcome.
+pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> CaseRow {
+    let params = case
+        .parameters
+        .iter()
+        .map(|(path, v)| {
+            let (cell, unit) = param_cell(v);
+            (param_name(path, unit.as_deref()), cell)
+        })
+        .collect();
+    let prominence = metrics
+        .prominence
+        .as_ref()
+        .and_then(|q| q.finite_si(Dimension::Pressure).ok())
+        .unwrap_or(DEFAULT_PROMINENCE);
+    let t: Vec<f64> = o.samples.iter().map(|s| s.t).collect();
+    let p: Vec<f64> = o.samples.iter().map(|s| s.p_inj).collect();
+    let (p1, p2) = if p.iter().all(|v| v.is_finite()) {
+        first_two(&t, &p, prominence)
+    } else {
+        (None, None)
+    };
+    let mut m: Vec<(String, Cell)> = vec![
+        ("peak1_mpa".into(), opt(p1.as_ref().map(|k| k.value / 1e6))),
+        ("peak1_time_s".into(), opt(p1.as_ref().map(|k| k.t))),
+        ("peak2_mpa".into(), opt(p2.as_ref().map(|k| k.value / 1e6))),
+        ("peak2_time_s".into(), opt(p2.as_ref().map(|k| k.t))),
+        (
+            "excess1_mpa".into(),
+            opt(p1.as_ref().map(|k| (k.value - o.pw0 - o.least_stress) / 1e6)),
+        ),
+        (
+            "fracture_length_mm".into(),
+            opt(o.samples.last().map(|s| s.fracture_length * 1e3)),
+        ),
+    ];
+    let times: Vec<f64> = metrics
+        .times
+        .iter()
+        .filter_map(|q| q.finite_si(Dimension::Time).ok())
+        .collect();
+    // The last sample at or before each requested time (none if the case stopped before it).
+    let at = |time: f64| -> Option<&crate::case::Sample> {
+        if o.samples.last().is_none_or(|s| s.t < time * (1.0 - 1e-9)) {
+            return None;
+        }
+        o.samples.iter().rev().find(|s| s.t <= time * (1.0 + 1e-9))
+    };
+    for &tq in &times {
+        m.push((
+            format!("fracture_length_mm_at_{}", time_label(tq)),
+            opt(at(tq).map(|s| s.fracture_length * 1e3)),
+        ));
+    }
+    m.push(("fracture_angle_deg".into(), opt(o.fracture.map(|f| f.angle_deg))));
+    m.push((
+        "orientation".into(),
+        Cell::Text(orientation(o.fracture.as_ref()).into()),
+    ));
+    m.push(("boundary_reached_s".into(), opt(o.boundary_reached)));
+    m.push(("band_width_mm".into(), opt(o.fracture.map(|f| f.band_width * 1e3))));
+    for (k, name) in o.monitor_names.iter().enumerate() {
+        for &tq in &times {
+            let s = at(tq);
+            m.push((
+                format!("{name}_pw_mpa_at_{}", time_label(tq)),
+                opt(s.map(|s| s.monitors[k].0 / 1e6)),
+            ));
+            m.push((
+                format!("{name}_uy_mm_at_{}", time_label(tq)),
+                opt(s.map(|s| s.monitors[k].1 * 1e3)),
+            ));
+        }
+    }
+    m.push(("steps".into(), Cell::Num(o.steps as f64)));
+    m.push(("rejected_steps".into(), Cell::Num(o.rejected_steps as f64)));
+    m.push(("wall_s".into(), Cell::Num(o.wall_s)));
+    let (status, message) = match &o.status {
+        Status::Ok => ("ok".to_string(), String::new()),
+        Status::Failed(msg) => ("failed".to_string(), msg.clone()),
+    };
+    CaseRow {
+        case: case.id.clone(),
+        label: case.label.clone().unwrap_or_default(),
+        params,
+        status,
+        message,
+        metrics: m,
+    }
+}
+
+/// The summary DataFrame: `case`, `label`, parameters, `status`, metrics, `message`.
+/// A column is numeric when every row's cell is a number or empty.
+pub fn frame(rows: &[CaseRow]) -> PolarsResult<DataFrame> {
+    let mut names: Vec<String> = vec!["case".into(), "label".into()];
+    let push = |n: &String, names: &mut Vec<String>| {
+        if !names.contains(n) {
+            names.push(n.clone());
+        }
+    };
+    for r in rows {
+        for (n, _) in &r.params {
+            push(n, &mut names);
+        }
+    }
+    push(&"status".into(), &mut names);
+    for r in rows {
+        for (n, _) in &r.metrics {
+            push(n, &mut names);
+        }
+    }
+    push(&"message".into(), &mut names);
+    let cell = |r: &CaseRow, n: &str| -> Cell {
+        match n {
+            "case" => Cell::Text(r.case.clone()),
+            "label" => Cell::Text(r.label.clone()),
+            "status" => Cell::Text(r.status.clone()),
+            "message" => Cell::Text(r.message.clone()),
+            _ => r
+                .params
+                .iter()
+                .chain(&r.metrics)
+                .find(|(k, _)| k == n)
+                .map_or(Cell::Empty, |(_, c)| c.clone()),
+        }
+    };
+    let mut cols = Vec::with_capacity(names.len());
+    for n in &names {
+        let cells: Vec<Cell> = rows.iter().map(|r| cell(r, n)).collect();
+        let numeric = !matches!(n.as_str(), "case" | "label" | "status" | "message")
+            && cells.iter().all(|c| matches!(c, Cell::Num(_) | Cell::Empty));
+        let col = if numeric {
+            let v: Vec<Option<f64>> = cells
+                .iter()
+                .map(|c| if let Cell::Num(x) = c { Some(*x) } else { None })
+                .collect();
+            Column::new(n.as_str().into(), v)
+        } else {
+            let v: Vec<Option<String>> = cells
+                .iter()
+                .map(|c| match c {
+                    Cell::Text(s) => Some(s.clone()),
+                    Cell::Num(x) => Some(format!("{x}")),
+                    Cell::Empty => None,
+                })
+                .collect();
+            Column::new(n.as_str().into(), v)
+        };
+        cols.push(col);
+    }
+    DataFrame::new(cols)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parameter_columns_carry_the_unit() {
+        assert_eq!(param_name("initial.sigma_v", Some("MPa")), "sigma_v_mpa");
+        assert_eq!(
+            param_name("boundaries.right.mechanical.stiffness", Some("GPa/m")),
+            "stiffness_gpa_per_m"
+        );
+        assert_eq!(param_name("fracture.zeta", None), "zeta");
+        assert_eq!(time_label(2000.0), "2000s");
+        assert_eq!(time_label(0.5), "0p5s");
+    }
+}

@@ -1,0 +1,353 @@
+//! The case file format: one complete case as written in a study's `base` (and, after
+//! sweeps and profiles are applied, in each case's `case.yaml`). Every struct rejects
+//! unknown keys; quantities are kept as written (`"5 MPa"`) and converted, with checks
+//! that name the key, by `study::build`.
+//!
+//! Stresses and confining pressures are compressive-positive magnitudes, as the paper
+//! writes them.
+
+use crate::units::RawQuantity;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// One case.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseConfig {
+    pub geometry: Geometry,
+    pub mesh: MeshConfig,
+    /// Named materials; `default_material` fills every element not in a material zone.
+    pub materials: BTreeMap<String, MaterialConfig>,
+    pub default_material: String,
+    #[serde(default)]
+    pub fluid: FluidConfig,
+    /// `water` (single phase, Sect. 6.1) or `none` (pure mechanics).
+    pub flow: String,
+    #[serde(default)]
+    pub zones: BTreeMap<String, ZoneConfig>,
+    pub initial: InitialConfig,
+    pub boundaries: BoundariesConfig,
+    /// Absent: no crack growth (the phase field stays at its initial value).
+    #[serde(default)]
+    pub fracture: Option<FractureConfig>,
+    pub time: TimeConfig,
+    #[serde(default)]
+    pub solver: SolverConfig,
+    #[serde(default)]
+    pub outputs: OutputsConfig,
+}
+
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Geometry {
+    pub width: RawQuantity,
+    pub height: RawQuantity,
+}
+
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeshConfig {
+    /// Segments along x (their lengths add up to the width).
+    pub x: Vec<SegmentConfig>,
+    /// Segments along y (their lengths add up to the height).
+    pub y: Vec<SegmentConfig>,
+}
+
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SegmentConfig {
+    pub length: RawQuantity,
+    pub size: RawQuantity,
+    #[serde(default)]
+    pub grade_to: Option<RawQuantity>,
+}
+
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialConfig {
+    pub young: RawQuantity,
+    pub poisson: f64,
+    pub porosity: f64,
+    pub permeability: RawQuantity,
+}
+
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FluidConfig {
+    #[serde(default = "default_bulk")]
+    pub bulk_modulus: RawQuantity,
+    #[serde(default = "default_density")]
+    pub density: RawQuantity,
+    #[serde(default = "default_viscosity")]
+    pub viscosity: RawQuantity,
+}
+
+fn default_bulk() -> RawQuantity {
+    RawQuantity::Text("2.2 GPa".into())
+}
+fn default_density() -> RawQuantity {
+    RawQuantity::Text("1000 kg/m^3".into())
+}
+fn default_viscosity() -> RawQuantity {
+    RawQuantity::Text("1e-3 Pa s".into())
+}
+
+impl Default for FluidConfig {
+    fn default() -> Self {
+        Self {
+            bulk_modulus: default_bulk(),
+            density: default_density(),
+            viscosity: default_viscosity(),
+        }
+    }
+}
+
+/// An axis-aligned rectangle and what it does.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ZoneConfig {
+    /// `injection`, `material`, `damage` or `fixed_pressure`.
+    pub kind: String,
+    /// [x0, x1].
+    pub x: [RawQuantity; 2],
+    /// [y0, y1].
+    pub y: [RawQuantity; 2],
+    /// Water mass source of an injection zone, kg/(m³ s).
+    #[serde(default)]
+    pub rate: Option<RawQuantity>,
+    /// Material of a material zone.
+    #[serde(default)]
+    pub material: Option<String>,
+    /// Pressure of a fixed-pressure zone.
+    #[serde(default)]
+    pub pressure: Option<RawQuantity>,
+}
+
+/// Initial state: pore pressure and the initial effective stress (compressive magnitudes).
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialConfig {
+    #[serde(default = "zero")]
+    pub pw: RawQuantity,
+    pub sigma_v: RawQuantity,
+    pub sigma_h: RawQuantity,
+    #[serde(default = "zero")]
+    pub shear: RawQuantity,
+}
+
+fn zero() -> RawQuantity {
+    RawQuantity::Number(0.0)
+}
+
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoundariesConfig {
+    pub left: SideConfig,
+    pub right: SideConfig,
+    pub bottom: SideConfig,
+    pub top: SideConfig,
+    #[serde(default)]
+    pub fixed_points: Vec<FixedPointConfig>,
+}
+
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SideConfig {
+    pub mechanical: MechanicalConfig,
+    /// `no_flow`, `drained` (p = pw0), or `{ kind: pressure, pressure: "1 MPa" }`.
+    #[serde(default = "no_flow")]
+    pub flow: FlowConfig,
+}
+
+fn no_flow() -> FlowConfig {
+    FlowConfig::Word("no_flow".into())
+}
+
+/// `symmetry`, `free`, `confining` (pressure σ0·n + pw0 that holds the initial state), or
+/// the long form `{ kind: pressure|spring|confining|displacement, ... }`.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(untagged)]
+pub enum MechanicalConfig {
+    Word(String),
+    Full(MechanicalFull),
+}
+
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MechanicalFull {
+    pub kind: String,
+    #[serde(default)]
+    pub pressure: Option<RawQuantity>,
+    /// Normal spring stiffness (Pa/m or `infinite`).
+    #[serde(default)]
+    pub stiffness: Option<RawQuantity>,
+    /// Prescribed normal displacement rate (displacement kind), m/s.
+    #[serde(default)]
+    pub rate: Option<RawQuantity>,
+}
+
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(untagged)]
+pub enum FlowConfig {
+    Word(String),
+    Full(FlowFull),
+}
+
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlowFull {
+    pub kind: String,
+    pub pressure: RawQuantity,
+}
+
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FixedPointConfig {
+    /// `bottom_left`, `bottom_right`, `top_left`, `top_right`.
+    pub corner: String,
+    /// `x` or `y`.
+    pub direction: String,
+}
+
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FractureConfig {
+    /// `griffith` (GFC, Eq. 40) or `rankine` (RFC, Eq. 49).
+    pub criterion: String,
+    /// Regularisation length l.
+    pub length: RawQuantity,
+    /// Critical energy release rate (GFC).
+    #[serde(default)]
+    pub gc: Option<RawQuantity>,
+    /// Critical tensile stress (RFC).
+    #[serde(default)]
+    pub sigma_cr: Option<RawQuantity>,
+    /// RFC slope ζ after the threshold.
+    #[serde(default = "one")]
+    pub zeta: f64,
+    /// Principal stresses the RFC looks at: `undegraded` (σ̃ = C:ε̃) or `degraded`.
+    #[serde(default = "undegraded")]
+    pub rankine_stress: String,
+    /// Residual stiffness k of Eq. 26.
+    #[serde(default = "default_k")]
+    pub degradation_k: f64,
+    /// `spectral` (Eqs. 27–29) or `isotropic`.
+    #[serde(default = "spectral")]
+    pub split: String,
+    /// Reaction-term mass of the phase-field equation: `lumped` or `consistent`.
+    #[serde(default = "lumped")]
+    pub mass: String,
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn undegraded() -> String {
+    "undegraded".into()
+}
+fn default_k() -> f64 {
+    1e-6
+}
+fn spectral() -> String {
+    "spectral".into()
+}
+fn lumped() -> String {
+    "lumped".into()
+}
+
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeConfig {
+    pub end: RawQuantity,
+    #[serde(default = "dt0")]
+    pub dt0: RawQuantity,
+    #[serde(default = "dt_min")]
+    pub dt_min: RawQuantity,
+    #[serde(default = "dt_max")]
+    pub dt_max: RawQuantity,
+    #[serde(default = "growth")]
+    pub growth: f64,
+    #[serde(default = "cut")]
+    pub cut: f64,
+    #[serde(default = "easy")]
+    pub easy_iterations: usize,
+    #[serde(default = "max_dd")]
+    pub max_dd: f64,
+}
+
+fn dt0() -> RawQuantity {
+    RawQuantity::Text("1 s".into())
+}
+fn dt_min() -> RawQuantity {
+    RawQuantity::Text("1e-3 s".into())
+}
+fn dt_max() -> RawQuantity {
+    RawQuantity::Text("50 s".into())
+}
+fn growth() -> f64 {
+    1.5
+}
+fn cut() -> f64 {
+    0.5
+}
+fn easy() -> usize {
+    4
+}
+fn max_dd() -> f64 {
+    0.5
+}
+
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverConfig {
+    #[serde(default = "rtol")]
+    pub rtol: f64,
+    #[serde(default = "max_newton")]
+    pub max_newton: usize,
+    #[serde(default = "max_staggered")]
+    pub max_staggered: usize,
+    #[serde(default = "d_tol")]
+    pub d_tol: f64,
+    /// `ppp` (Eq. 68) or `none`.
+    #[serde(default = "ppp")]
+    pub stabilisation: String,
+}
+
+fn rtol() -> f64 {
+    1e-8
+}
+fn max_newton() -> usize {
+    25
+}
+fn max_staggered() -> usize {
+    50
+}
+fn d_tol() -> f64 {
+    1e-4
+}
+fn ppp() -> String {
+    "ppp".into()
+}
+
+impl Default for SolverConfig {
+    fn default() -> Self {
+        Self {
+            rtol: rtol(),
+            max_newton: max_newton(),
+            max_staggered: max_staggered(),
+            d_tol: d_tol(),
+            stabilisation: ppp(),
+        }
+    }
+}
+
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputsConfig {
+    /// Times at which fields (VTU) are written; the end state is always written.
+    #[serde(default)]
+    pub fields_at: Vec<RawQuantity>,
+    /// Named monitor points [x, y]; their nearest node's pw and u_y go into the time series.
+    #[serde(default)]
+    pub monitors: BTreeMap<String, [RawQuantity; 2]>,
+}

@@ -1,0 +1,1402 @@
+//! Parameter-study expansion: a study file holds one complete `base` case, optional named
+//! `profiles` (override sets such as a cheap CI variant) and a `sweep` (`cases` × `grid` × `zip`).
+//! [`expand`] turns it into the list of concrete cases, each with a stable filesystem-safe id.
+//!
+//! The module knows nothing about the simulator: it works on [`serde_yaml::Value`] trees and
+//! addresses them with dotted paths (`loading.sigma_v`, `layers[2].k`). Overriding a path that
+//! does not exist in the base is an error, so typos in a study are caught before anything runs;
+//! the schema of each expanded case is checked elsewhere.
+
+use serde::de::{self, Deserializer, MapAccess, Visitor};
+use serde::Deserialize;
+use serde_yaml::{Mapping, Value};
+use std::collections::{BTreeMap, HashMap};
+use std::fmt;
+use std::marker::PhantomData;
+
+/// Upper bound on the number of expanded cases, so a runaway grid fails fast instead of
+/// exhausting memory.
+pub const MAX_CASES: usize = 100_000;
+
+/// Longest id kept verbatim; longer ids are shortened and suffixed with a hash of the full id
+/// (file names are limited to 255 bytes on common filesystems).
+pub const MAX_ID_LEN: usize = 200;
+
+/// A parsed study file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Study {
+    pub name: String,
+    /// One complete case; every override must address a path that exists here.
+    pub base: Value,
+    pub sweep: Sweep,
+    /// Named override sets (dotted path → value), applied to the base before the sweep.
+    pub profiles: BTreeMap<String, BTreeMap<String, Value>>,
+    /// All other top-level keys (description, metrics, checks, ...), untouched and in file order.
+    pub rest: Mapping,
+}
+
+/// The varying part of a study. Empty parts are absent: with all three empty the study is the
+/// base alone.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Sweep {
+    /// Explicit labelled override sets (outermost loop).
+    pub cases: Vec<CaseOverride>,
+    /// Cartesian product over paths, in file order; the last path varies fastest.
+    pub grid: Vec<(String, Vec<Value>)>,
+    /// Lists varied together (row `i` takes element `i` of each list); all of the same length.
+    pub zip: Vec<(String, Vec<Value>)>,
+}
+
+/// One entry of `sweep.cases`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseOverride {
+    pub label: String,
+    /// Dotted path → value, in file order.
+    pub set: Vec<(String, Value)>,
+}
+
+/// One concrete case produced by [`expand`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExpandedCase {
+    /// Unique, stable, filesystem-safe name (label, then `key=value` pieces, joined by `_`).
+    pub id: String,
+    pub label: Option<String>,
+    /// The sweep overrides of this case (case set, then grid, then zip), for summary columns.
+    /// Profile overrides are common to all cases and not listed.
+    pub parameters: Vec<(String, Value)>,
+    /// The base with the profile and this case's overrides applied.
+    pub config: Value,
+}
+
+/// Error from [`get_path`]-style addressing used by [`set_path`].
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum PathError {
+    /// The path is not of the form `key(.key|[index])*`.
+    Syntax { path: String, reason: String },
+    /// The path is well formed but does not exist; `existing` is its longest existing prefix.
+    Missing { path: String, existing: String },
+}
+
+impl fmt::Display for PathError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PathError::Syntax { path, reason } => write!(f, "invalid path `{path}`: {reason}"),
+            PathError::Missing { path, existing } if existing.is_empty() => {
+                write!(f, "path `{path}` does not exist (not even its first segment)")
+            }
+            PathError::Missing { path, existing } => {
+                write!(
+                    f,
+                    "path `{path}` does not exist (longest existing prefix: `{existing}`)"
+                )
+            }
+        }
+    }
+}
+
+impl std::error::Error for PathError {}
+
+/// An error in a study file; `Display` starts with the file name.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepError {
+    pub file: String,
+    /// Boxed to keep `Result<_, SweepError>` small.
+    pub kind: Box<SweepErrorKind>,
+}
+
+/// What went wrong. `key` fields are key paths in the study file, e.g. `sweep.grid.fracture.zetta`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SweepErrorKind {
+    /// YAML syntax or structure error (unknown or missing field, wrong type) from serde_yaml.
+    Parse {
+        message: String,
+        line: Option<usize>,
+        column: Option<usize>,
+    },
+    /// A key that is not a valid dotted path.
+    BadPath { key: String, reason: String },
+    /// An override of a path that the base does not have.
+    UnknownPath {
+        key: String,
+        path: String,
+        entry: String,
+        value: Value,
+        suggestion: Option<String>,
+    },
+    /// `sweep.zip` lists of different lengths, in file order.
+    ZipLength { lengths: Vec<(String, usize)> },
+    /// A grid or zip list without values.
+    EmptyList { key: String },
+    /// A case label that is empty or has no filesystem-safe character.
+    BadLabel { key: String, label: String },
+    /// Two cases with the same label.
+    DuplicateLabel { key: String, label: String, first: String },
+    /// Two overrides of the same (or nested) path from different sweep parts or in one set.
+    Conflict { first: String, second: String },
+    /// `expand` asked for a profile the study does not define.
+    UnknownProfile { name: String, available: Vec<String> },
+    /// Two cases whose ids coincide after sanitising.
+    DuplicateId { id: String, first: String, second: String },
+    /// The sweep expands to more than [`MAX_CASES`] cases (`count` is `None` on overflow).
+    TooManyCases { count: Option<usize> },
+}
+
+impl SweepError {
+    fn new(file: &str, kind: SweepErrorKind) -> Self {
+        SweepError {
+            file: file.to_owned(),
+            kind: Box::new(kind),
+        }
+    }
+}
+
+impl fmt::Display for SweepError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let file = &self.file;
+        match &*self.kind {
+            SweepErrorKind::Parse {
+                message,
+                line: Some(l),
+                column: Some(c),
+            } => {
+                write!(f, "{file}:{l}:{c}: {message}")
+            }
+            SweepErrorKind::Parse { message, .. } => write!(f, "{file}: {message}"),
+            SweepErrorKind::BadPath { key, reason } => write!(f, "{file}: {key}: invalid path: {reason}"),
+            SweepErrorKind::UnknownPath {
+                key,
+                path,
+                entry,
+                value,
+                suggestion,
+            } => {
+                write!(
+                    f,
+                    "{file}: {key}: {entry} sets `{path}` = {}, but the base has no `{path}`",
+                    show(value)
+                )?;
+                match suggestion {
+                    Some(s) => write!(f, "; did you mean `{s}`?"),
+                    None => write!(f, " (no similar path)"),
+                }
+            }
+            SweepErrorKind::ZipLength { lengths } => {
+                let list: Vec<String> = lengths.iter().map(|(k, n)| format!("`{k}` has {n}")).collect();
+                write!(
+                    f,
+                    "{file}: sweep.zip: lists must have the same length, but {}",
+                    list.join(", ")
+                )
+            }
+            SweepErrorKind::EmptyList { key } => write!(f, "{file}: {key}: empty list (give at least one value)"),
+            SweepErrorKind::BadLabel { key, label } => {
+                write!(
+                    f,
+                    "{file}: {key}: label {label:?} has no letter, digit, `.`, `_`, `+` or `-`"
+                )
+            }
+            SweepErrorKind::DuplicateLabel { key, label, first } => {
+                write!(
+                    f,
+                    "{file}: {key}: duplicate case label {label:?} (already used by {first})"
+                )
+            }
+            SweepErrorKind::Conflict { first, second } => write!(
+                f,
+                "{file}: {second}: overrides the same path as {first}; set each path in one place only"
+            ),
+            SweepErrorKind::UnknownProfile { name, available } if available.is_empty() => {
+                write!(
+                    f,
+                    "{file}: profiles: unknown profile `{name}` (the study defines no profiles)"
+                )
+            }
+            SweepErrorKind::UnknownProfile { name, available } => write!(
+                f,
+                "{file}: profiles: unknown profile `{name}`; available: {}",
+                available.join(", ")
+            ),
+            SweepErrorKind::DuplicateId { id, first, second } => write!(
+                f,
+                "{file}: sweep: {first} and {second} both get id `{id}`; give them distinct labels or values"
+            ),
+            SweepErrorKind::TooManyCases { count } => {
+                let n = count.map_or_else(|| "an overflowing number of".to_owned(), |n| n.to_string());
+                write!(
+                    f,
+                    "{file}: sweep: expands to {n} cases, more than the limit of {MAX_CASES}"
+                )
+            }
+        }
+    }
+}
+
+impl std::error::Error for SweepError {}
+
+// ---------------------------------------------------------------------------------------------
+// Parsing
+
+/// A mapping read in file order (serde's maps would sort or lose it).
+struct Ordered<T>(Vec<(String, T)>);
+
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for Ordered<T> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V<T>(PhantomData<T>);
+        impl<'de, T: Deserialize<'de>> Visitor<'de> for V<T> {
+            type Value = Ordered<T>;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a mapping of dotted paths")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+                let mut out = Vec::new();
+                while let Some(entry) = map.next_entry::<String, T>()? {
+                    out.push(entry);
+                }
+                Ok(Ordered(out))
+            }
+        }
+        d.deserialize_map(V(PhantomData))
+    }
+}
+
+#[derive(Deserialize)]
+struct RawStudy {
+    #[serde(deserialize_with = "scalar_string")]
+    name: String,
+    base: Mapping,
+    #[serde(default)]
+    sweep: Option<RawSweep>,
+    #[serde(default)]
+    profiles: Option<BTreeMap<String, BTreeMap<String, Value>>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSweep {
+    #[serde(default, deserialize_with = "non_empty_cases")]
+    cases: Vec<RawCase>,
+    #[serde(default)]
+    grid: Option<Ordered<Vec<Value>>>,
+    #[serde(default)]
+    zip: Option<Ordered<Vec<Value>>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCase {
+    #[serde(deserialize_with = "scalar_string")]
+    label: String,
+    #[serde(default)]
+    set: Option<Ordered<Value>>,
+}
+
+/// Accepts any scalar (`label: 3` is as good as `label: "3"`).
+fn scalar_string<'de, D: Deserializer<'de>>(d: D) -> Result<String, D::Error> {
+    match Value::deserialize(d)? {
+        v @ (Value::String(_) | Value::Number(_) | Value::Bool(_)) => Ok(text(&v)),
+        _ => Err(de::Error::custom("expected a string")),
+    }
+}
+
+/// `cases: []` is rejected rather than silently meaning "the base only".
+fn non_empty_cases<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<RawCase>, D::Error> {
+    match Option::<Vec<RawCase>>::deserialize(d)? {
+        Some(v) if v.is_empty() => Err(de::Error::custom("`cases` is an empty list; remove it or add a case")),
+        v => Ok(v.unwrap_or_default()),
+    }
+}
+
+fn parse_error(file: &str, e: serde_yaml::Error) -> SweepError {
+    let loc = e.location();
+    let mut message = e.to_string();
+    if let Some(l) = &loc {
+        // The location goes in front, as `file:line:column:`; drop serde_yaml's own copy.
+        let suffix = format!(" at line {} column {}", l.line(), l.column());
+        if let Some(stripped) = message.strip_suffix(&suffix) {
+            message = stripped.to_owned();
+        }
+    }
+    SweepError::new(
+        file,
+        SweepErrorKind::Parse {
+            message,
+            line: loc.as_ref().map(|l| l.line()),
+            column: loc.as_ref().map(|l| l.column()),
+        },
+    )
+}
+
+/// Parses a study file. `name` and `base` (a mapping) are required; unknown keys inside `sweep`
+/// and its case entries are rejected; other top-level keys go to [`Study::rest`]. Syntax and
+/// structure errors carry serde_yaml's line and column; the base-independent sweep checks
+/// (labels, empty lists, zip lengths, conflicts) run here too.
+pub fn parse_study(file: &str, text: &str) -> Result<Study, SweepError> {
+    // First as a plain tree: reports syntax errors and duplicate keys, and yields `rest`.
+    let tree: Value = serde_yaml::from_str(text).map_err(|e| parse_error(file, e))?;
+    let raw: RawStudy = serde_yaml::from_str(text).map_err(|e| parse_error(file, e))?;
+    let rest = match tree {
+        Value::Mapping(m) => m
+            .into_iter()
+            .filter(|(k, _)| !matches!(k.as_str(), Some("name" | "base" | "sweep" | "profiles")))
+            .collect(),
+        _ => Mapping::new(),
+    };
+    let sweep = raw.sweep.map_or_else(Sweep::default, |s| Sweep {
+        cases: s
+            .cases
+            .into_iter()
+            .map(|c| CaseOverride {
+                label: c.label,
+                set: c.set.map_or_else(Vec::new, |o| o.0),
+            })
+            .collect(),
+        grid: s.grid.map_or_else(Vec::new, |o| o.0),
+        zip: s.zip.map_or_else(Vec::new, |o| o.0),
+    });
+    let study = Study {
+        name: raw.name,
+        base: Value::Mapping(raw.base),
+        sweep,
+        profiles: raw.profiles.unwrap_or_default(),
+        rest,
+    };
+    check_sweep(&study.sweep, file)?;
+    Ok(study)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Paths
+
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum Seg {
+    Key(String),
+    Index(usize),
+}
+
+/// Splits `a.b[2].c` into segments.
+fn parse_path(path: &str) -> Result<Vec<Seg>, String> {
+    if path.is_empty() {
+        return Err("empty path".into());
+    }
+    let mut segs = Vec::new();
+    let mut chars = path.chars().peekable();
+    loop {
+        let mut key = String::new();
+        while let Some(&c) = chars.peek() {
+            match c {
+                '.' | '[' => break,
+                ']' => return Err("`]` without `[`".into()),
+                _ => key.push(c),
+            }
+            chars.next();
+        }
+        if !key.is_empty() {
+            segs.push(Seg::Key(key));
+        } else if !(segs.is_empty() && chars.peek() == Some(&'[')) {
+            return Err("empty key segment".into());
+        }
+        while chars.peek() == Some(&'[') {
+            chars.next();
+            let mut digits = String::new();
+            loop {
+                match chars.next() {
+                    Some(']') => break,
+                    Some(c) => digits.push(c),
+                    None => return Err("`[` without `]`".into()),
+                }
+            }
+            let index = digits
+                .parse::<usize>()
+                .map_err(|_| format!("index `{digits}` is not a non-negative integer"))?;
+            segs.push(Seg::Index(index));
+        }
+        match chars.next() {
+            None => return Ok(segs),
+            Some('.') => {}
+            Some(c) => return Err(format!("unexpected `{c}` after `]`")),
+        }
+    }
+}
+
+fn format_path(segs: &[Seg]) -> String {
+    let mut out = String::new();
+    for s in segs {
+        match s {
+            Seg::Key(k) if out.is_empty() => out.push_str(k),
+            Seg::Key(k) => {
+                out.push('.');
+                out.push_str(k);
+            }
+            Seg::Index(i) => out.push_str(&format!("[{i}]")),
+        }
+    }
+    out
+}
+
+/// The text a scalar mapping key is addressed by (`None` for keys no path can name).
+fn key_text(k: &Value) -> Option<String> {
+    match k {
+        Value::String(s) => Some(s.clone()),
+        Value::Number(n) => Some(n.to_string()),
+        Value::Bool(b) => Some(b.to_string()),
+        _ => None,
+    }
+}
+
+/// The key of `m` that segment `k` names: a string key, else a number or bool key with that text.
+fn find_key<'m>(m: &'m Mapping, k: &str) -> Option<&'m Value> {
+    m.keys()
+        .find(|key| key.as_str() == Some(k))
+        .or_else(|| m.keys().find(|key| key_text(key).as_deref() == Some(k)))
+}
+
+fn child<'a>(v: &'a Value, seg: &Seg) -> Option<&'a Value> {
+    match (v, seg) {
+        (Value::Tagged(t), _) => child(&t.value, seg),
+        (Value::Mapping(m), Seg::Key(k)) => m.get(find_key(m, k)?),
+        (Value::Sequence(s), Seg::Index(i)) => s.get(*i),
+        _ => None,
+    }
+}
+
+fn child_mut<'a>(v: &'a mut Value, seg: &Seg) -> Option<&'a mut Value> {
+    match (v, seg) {
+        (Value::Tagged(t), _) => child_mut(&mut t.value, seg),
+        (Value::Mapping(m), Seg::Key(k)) => {
+            let key = find_key(m, k)?.clone();
+            m.get_mut(key)
+        }
+        (Value::Sequence(s), Seg::Index(i)) => s.get_mut(*i),
+        _ => None,
+    }
+}
+
+/// The value at a dotted path (`a.b`, `a.b[2]`), or `None` if it is missing or malformed.
+pub fn get_path<'a>(v: &'a Value, path: &str) -> Option<&'a Value> {
+    parse_path(path).ok()?.iter().try_fold(v, child)
+}
+
+/// Replaces the value at an existing dotted path; a missing path is an error, never created.
+pub fn set_path(v: &mut Value, path: &str, new: Value) -> Result<(), PathError> {
+    let segs = parse_path(path).map_err(|reason| PathError::Syntax {
+        path: path.to_owned(),
+        reason,
+    })?;
+    let mut cur = v;
+    for (i, seg) in segs.iter().enumerate() {
+        cur = match child_mut(cur, seg) {
+            Some(next) => next,
+            None => {
+                return Err(PathError::Missing {
+                    path: path.to_owned(),
+                    existing: format_path(&segs[..i]),
+                });
+            }
+        };
+    }
+    *cur = new;
+    Ok(())
+}
+
+/// Every addressable path in `v` (mappings, sequences and leaves, depth first, in file order),
+/// used as candidates for "did you mean" suggestions.
+pub fn all_paths(v: &Value) -> Vec<String> {
+    fn walk(v: &Value, prefix: &str, out: &mut Vec<String>) {
+        match v {
+            Value::Tagged(t) => walk(&t.value, prefix, out),
+            Value::Mapping(m) => {
+                for (k, child) in m {
+                    let Some(k) = key_text(k) else { continue };
+                    let p = if prefix.is_empty() { k } else { format!("{prefix}.{k}") };
+                    out.push(p.clone());
+                    walk(child, &p, out);
+                }
+            }
+            Value::Sequence(s) => {
+                for (i, child) in s.iter().enumerate() {
+                    let p = format!("{prefix}[{i}]");
+                    out.push(p.clone());
+                    walk(child, &p, out);
+                }
+            }
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    walk(v, "", &mut out);
+    out
+}
+
+fn levenshtein(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    let mut cur = vec![0; b.len() + 1];
+    for (i, ca) in a.chars().enumerate() {
+        cur[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let sub = prev[j] + usize::from(ca != *cb);
+            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        std::mem::swap(&mut prev, &mut cur);
+    }
+    prev[b.len()]
+}
+
+/// The candidate closest to `word` by Levenshtein distance (first one on ties), if that distance
+/// is at most `max(2, len(word) / 3)`; otherwise a suggestion would be noise.
+pub fn nearest<'a>(candidates: impl IntoIterator<Item = &'a str>, word: &str) -> Option<&'a str> {
+    let limit = 2.max(word.chars().count() / 3);
+    let mut best: Option<(usize, &'a str)> = None;
+    for c in candidates {
+        let d = levenshtein(c, word);
+        if d <= limit && best.is_none_or(|(bd, _)| d < bd) {
+            best = Some((d, c));
+        }
+    }
+    best.map(|(_, c)| c)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Expansion
+
+/// Plain text of a value, as used in ids.
+fn text(v: &Value) -> String {
+    match v {
+        Value::String(s) => s.clone(),
+        Value::Number(n) => n.to_string(),
+        Value::Bool(b) => b.to_string(),
+        Value::Null => "null".into(),
+        Value::Tagged(t) => format!("{}{}", t.tag, text(&t.value)),
+        _ => serde_yaml::to_string(v).unwrap_or_default().trim().replace('\n', " "),
+    }
+}
+
+/// A value as shown in messages (strings quoted, so `"3 MPa"` and `3` differ).
+fn show(v: &Value) -> String {
+    match v {
+        Value::String(s) => format!("{s:?}"),
+        _ => text(v),
+    }
+}
+
+/// Keeps ASCII letters, digits and `._+-`; drops whitespace; other characters become one `-`.
+fn sanitize(s: &str) -> String {
+    let mut out = String::new();
+    for c in s.chars() {
+        let m = match c {
+            c if c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '+' | '-') => c,
+            'µ' | 'μ' => 'u',
+            c if c.is_whitespace() => continue,
+            _ => '-',
+        };
+        if !(m == '-' && out.ends_with('-')) {
+            out.push(m);
+        }
+    }
+    out
+}
+
+/// A sanitised name that cannot be hidden (`.x`), look like an option (`-x`) or end in `-`.
+fn sanitize_name(s: &str) -> String {
+    sanitize(s)
+        .trim_start_matches(['.', '-'])
+        .trim_end_matches('-')
+        .to_owned()
+}
+
+/// Name of the last path segment for ids: `fracture.zeta` → `zeta`, `layers[2]` → `layers-2`.
+fn last_segment(path: &str) -> String {
+    let last = path.rsplit('.').next().unwrap_or(path);
+    let name = sanitize_name(last);
+    if name.is_empty() {
+        sanitize_name(path)
+    } else {
+        name
+    }
+}
+
+fn fnv1a(s: &str) -> u64 {
+    s.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+fn make_id(pieces: &[String]) -> String {
+    let id = pieces
+        .iter()
+        .filter(|p| !p.is_empty())
+        .cloned()
+        .collect::<Vec<_>>()
+        .join("_");
+    if id.is_empty() {
+        "base".into()
+    } else if id.len() > MAX_ID_LEN {
+        // All characters are ASCII, so any byte index is a char boundary.
+        format!("{}-{:016x}", &id[..MAX_ID_LEN - 17], fnv1a(&id))
+    } else {
+        id
+    }
+}
+
+/// Which part of the sweep an override belongs to; overrides from different cases never conflict.
+#[derive(Clone, Copy, PartialEq)]
+enum Part {
+    Case(usize),
+    Grid,
+    Zip,
+}
+
+/// Reports the first pair of overrides whose paths are equal or nested (one a prefix of the
+/// other), since then the result would depend on the order of application.
+fn check_overlaps(file: &str, entries: &[(Part, String, Vec<Seg>)]) -> Result<(), SweepError> {
+    for (i, (pa, ka, sa)) in entries.iter().enumerate() {
+        for (pb, kb, sb) in &entries[i + 1..] {
+            let different_cases = matches!((pa, pb), (Part::Case(a), Part::Case(b)) if a != b);
+            let n = sa.len().min(sb.len());
+            if !different_cases && sa[..n] == sb[..n] {
+                return Err(SweepError::new(
+                    file,
+                    SweepErrorKind::Conflict {
+                        first: ka.clone(),
+                        second: kb.clone(),
+                    },
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn segs_of(file: &str, key: &str, path: &str) -> Result<Vec<Seg>, SweepError> {
+    parse_path(path).map_err(|reason| {
+        SweepError::new(
+            file,
+            SweepErrorKind::BadPath {
+                key: key.to_owned(),
+                reason,
+            },
+        )
+    })
+}
+
+fn case_key(i: usize) -> String {
+    format!("sweep.cases[{i}]")
+}
+
+/// Base-independent checks of a sweep: path syntax, labels, empty lists, zip lengths, conflicts.
+fn check_sweep(sweep: &Sweep, file: &str) -> Result<(), SweepError> {
+    let err = |kind| Err(SweepError::new(file, kind));
+    let mut entries = Vec::new();
+    let mut labels: HashMap<&str, usize> = HashMap::new();
+    for (i, case) in sweep.cases.iter().enumerate() {
+        let key = format!("{}.label", case_key(i));
+        if sanitize_name(&case.label).is_empty() {
+            return err(SweepErrorKind::BadLabel {
+                key,
+                label: case.label.clone(),
+            });
+        }
+        if let Some(&first) = labels.get(case.label.as_str()) {
+            return err(SweepErrorKind::DuplicateLabel {
+                key,
+                label: case.label.clone(),
+                first: case_key(first),
+            });
+        }
+        labels.insert(&case.label, i);
+        for (path, _) in &case.set {
+            let key = format!("{}.set.{path}", case_key(i));
+            entries.push((Part::Case(i), key.clone(), segs_of(file, &key, path)?));
+        }
+    }
+    for (part, name, lists) in [(Part::Grid, "grid", &sweep.grid), (Part::Zip, "zip", &sweep.zip)] {
+        for (path, values) in lists {
+            let key = format!("sweep.{name}.{path}");
+            entries.push((part, key.clone(), segs_of(file, &key, path)?));
+            if values.is_empty() {
+                return err(SweepErrorKind::EmptyList { key });
+            }
+        }
+    }
+    if sweep.zip.iter().any(|(_, v)| v.len() != sweep.zip[0].1.len()) {
+        let lengths = sweep.zip.iter().map(|(k, v)| (k.clone(), v.len())).collect();
+        return err(SweepErrorKind::ZipLength { lengths });
+    }
+    check_overlaps(file, &entries)
+}
+
+/// The error for an override of a path missing from `config`, with the nearest existing path.
+fn unknown_path(config: &Value, file: &str, key: &str, entry: &str, path: &str, value: &Value) -> SweepError {
+    let candidates = all_paths(config);
+    let kind = SweepErrorKind::UnknownPath {
+        key: key.to_owned(),
+        path: path.to_owned(),
+        entry: entry.to_owned(),
+        value: value.clone(),
+        suggestion: nearest(candidates.iter().map(String::as_str), path).map(str::to_owned),
+    };
+    SweepError::new(file, kind)
+}
+
+/// Checks that the override `path` (from study key `key`, described as `entry`) exists in `config`.
+fn require(config: &Value, file: &str, key: &str, entry: &str, path: &str, value: &Value) -> Result<(), SweepError> {
+    segs_of(file, key, path)?;
+    match get_path(config, path) {
+        Some(_) => Ok(()),
+        None => Err(unknown_path(config, file, key, entry, path, value)),
+    }
+}
+
+/// Sets `path` in `config` after [`require`]-ing it.
+fn apply(config: &mut Value, file: &str, key: &str, entry: &str, path: &str, value: &Value) -> Result<(), SweepError> {
+    require(config, file, key, entry, path, value)?;
+    set_path(config, path, value.clone()).map_err(|_| unknown_path(config, file, key, entry, path, value))
+}
+
+/// Expands a study into concrete cases: the base, with `profile` applied (if any), then every
+/// combination cases × grid × zip rows (cases outermost, last grid key fastest, zip rows
+/// innermost). All overrides must address existing paths; ids are checked to be unique.
+pub fn expand(study: &Study, file: &str, profile: Option<&str>) -> Result<Vec<ExpandedCase>, SweepError> {
+    let mut base = study.base.clone();
+    if let Some(name) = profile {
+        let Some(overrides) = study.profiles.get(name) else {
+            let available = study.profiles.keys().cloned().collect();
+            return Err(SweepError::new(
+                file,
+                SweepErrorKind::UnknownProfile {
+                    name: name.to_owned(),
+                    available,
+                },
+            ));
+        };
+        let entry = format!("profile `{name}`");
+        let mut entries = Vec::new();
+        for path in overrides.keys() {
+            let key = format!("profiles.{name}.{path}");
+            entries.push((Part::Grid, key.clone(), segs_of(file, &key, path)?));
+        }
+        check_overlaps(file, &entries)?;
+        for (path, value) in overrides {
+            apply(&mut base, file, &format!("profiles.{name}.{path}"), &entry, path, value)?;
+        }
+    }
+
+    let sweep = &study.sweep;
+    check_sweep(sweep, file)?;
+    for (i, case) in sweep.cases.iter().enumerate() {
+        let entry = format!("case `{}`", case.label);
+        for (path, value) in &case.set {
+            require(&base, file, &format!("{}.set.{path}", case_key(i)), &entry, path, value)?;
+        }
+    }
+    for (name, lists) in [("grid", &sweep.grid), ("zip", &sweep.zip)] {
+        for (path, values) in lists {
+            require(&base, file, &format!("sweep.{name}.{path}"), name, path, &values[0])?;
+        }
+    }
+
+    let grid_count = sweep.grid.iter().try_fold(1usize, |n, (_, v)| n.checked_mul(v.len()));
+    let zip_rows = sweep.zip.first().map_or(1, |(_, v)| v.len());
+    let total = grid_count
+        .and_then(|g| g.checked_mul(zip_rows))
+        .and_then(|n| n.checked_mul(sweep.cases.len().max(1)));
+    if total.is_none_or(|n| n > MAX_CASES) {
+        return Err(SweepError::new(file, SweepErrorKind::TooManyCases { count: total }));
+    }
+    let grid_count = grid_count.unwrap_or(0);
+
+    let cases: Vec<Option<&CaseOverride>> = if sweep.cases.is_empty() {
+        vec![None]
+    } else {
+        sweep.cases.iter().map(Some).collect()
+    };
+    let mut out = Vec::new();
+    let mut seen: HashMap<String, usize> = HashMap::new();
+    for case in cases {
+        for g in 0..grid_count {
+            // Mixed-radix digits of `g`, last grid key least significant (fastest).
+            let mut rem = g;
+            let mut picks = vec![0; sweep.grid.len()];
+            for (k, (_, values)) in sweep.grid.iter().enumerate().rev() {
+                picks[k] = rem % values.len();
+                rem /= values.len();
+            }
+            for row in 0..zip_rows {
+                let mut parameters = Vec::new();
+                let mut pieces = Vec::new();
+                if let Some(c) = case {
+                    parameters.extend(c.set.iter().cloned());
+                    pieces.push(sanitize_name(&c.label));
+                }
+                let grid = sweep.grid.iter().zip(&picks).map(|((p, v), &i)| (p, &v[i]));
+                let zip = sweep.zip.iter().map(|(p, v)| (p, &v[row]));
+                for (path, value) in grid.chain(zip) {
+                    parameters.push((path.clone(), value.clone()));
+                    pieces.push(format!("{}={}", last_segment(path), sanitize(&text(value))));
+                }
+                // Paths were checked above and do not overlap, so this cannot fail in practice.
+                let mut config = base.clone();
+                for (path, value) in &parameters {
+                    apply(&mut config, file, &format!("sweep.{path}"), "sweep", path, value)?;
+                }
+                let id = make_id(&pieces);
+                if let Some(&first) = seen.get(&id) {
+                    let describe = |c: &ExpandedCase| match &c.label {
+                        Some(l) => format!("case `{l}` ({})", describe_params(&c.parameters)),
+                        None => format!("case ({})", describe_params(&c.parameters)),
+                    };
+                    let this = ExpandedCase {
+                        id: id.clone(),
+                        label: case.map(|c| c.label.clone()),
+                        parameters,
+                        config,
+                    };
+                    let kind = SweepErrorKind::DuplicateId {
+                        id,
+                        first: describe(&out[first]),
+                        second: describe(&this),
+                    };
+                    return Err(SweepError::new(file, kind));
+                }
+                seen.insert(id.clone(), out.len());
+                out.push(ExpandedCase {
+                    id,
+                    label: case.map(|c| c.label.clone()),
+                    parameters,
+                    config,
+                });
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn describe_params(params: &[(String, Value)]) -> String {
+    if params.is_empty() {
+        return "no overrides".into();
+    }
+    params
+        .iter()
+        .map(|(p, v)| format!("{p}={}", show(v)))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const FILE: &str = "study.yaml";
+
+    const BASE: &str = r#"
+name: water_anisotropic_rfc
+description: keep me
+base:
+  loading: { sigma_v: "5 MPa", sigma_h: "5 MPa", k_n: "0 GPa/m" }
+  fracture: { zeta: 1.0, mode: rfc }
+  mesh: { fine_size: "0.25 mm", layers: [1, 2, 3] }
+  time: { end: "4000 s" }
+"#;
+
+    fn study(sweep: &str) -> Result<Study, SweepError> {
+        parse_study(FILE, &format!("{BASE}{sweep}"))
+    }
+
+    fn ok(sweep: &str) -> Vec<ExpandedCase> {
+        expand(&study(sweep).unwrap(), FILE, None).unwrap()
+    }
+
+    fn expand_err(sweep: &str) -> String {
+        let s = study(sweep).unwrap();
+        expand(&s, FILE, None).unwrap_err().to_string()
+    }
+
+    fn parse_err(text: &str) -> SweepError {
+        parse_study(FILE, text).unwrap_err()
+    }
+
+    fn ids(cases: &[ExpandedCase]) -> Vec<&str> {
+        cases.iter().map(|c| c.id.as_str()).collect()
+    }
+
+    fn s(v: &str) -> Value {
+        Value::String(v.into())
+    }
+
+    fn y(text: &str) -> Value {
+        serde_yaml::from_str(text).unwrap()
+    }
+
+    #[test]
+    fn no_sweep_is_single_base_case() {
+        for extra in ["", "sweep:\n", "sweep: {}\n", "sweep: { grid: {}, zip: {} }\n"] {
+            let cases = ok(extra);
+            assert_eq!(ids(&cases), ["base"], "{extra:?}");
+            assert_eq!(cases[0].label, None);
+            assert!(cases[0].parameters.is_empty());
+            assert_eq!(cases[0].config, study("").unwrap().base);
+        }
+    }
+
+    #[test]
+    fn grid_two_by_three_last_key_fastest() {
+        let cases = ok(
+            "sweep:\n  grid:\n    fracture.zeta: [1.0, 0.1]\n    loading.sigma_v: [\"3 MPa\", \"5 MPa\", \"7 MPa\"]\n",
+        );
+        assert_eq!(cases.len(), 6);
+        assert_eq!(
+            ids(&cases),
+            [
+                "zeta=1.0_sigma_v=3MPa",
+                "zeta=1.0_sigma_v=5MPa",
+                "zeta=1.0_sigma_v=7MPa",
+                "zeta=0.1_sigma_v=3MPa",
+                "zeta=0.1_sigma_v=5MPa",
+                "zeta=0.1_sigma_v=7MPa",
+            ]
+        );
+        let c = &cases[5];
+        assert_eq!(
+            c.parameters,
+            vec![
+                ("fracture.zeta".into(), y("0.1")),
+                ("loading.sigma_v".into(), s("7 MPa"))
+            ]
+        );
+        assert_eq!(get_path(&c.config, "fracture.zeta"), Some(&y("0.1")));
+        assert_eq!(get_path(&c.config, "loading.sigma_v"), Some(&s("7 MPa")));
+        assert_eq!(get_path(&c.config, "loading.sigma_h"), Some(&s("5 MPa")));
+    }
+
+    #[test]
+    fn grid_keeps_file_order_not_sorted() {
+        let cases = ok("sweep:\n  grid:\n    time.end: [\"1 s\", \"2 s\"]\n    fracture.zeta: [1.0]\n");
+        assert_eq!(ids(&cases), ["end=1s_zeta=1.0", "end=2s_zeta=1.0"]);
+    }
+
+    #[test]
+    fn zip_pairs_rows() {
+        let cases = ok("sweep:\n  zip:\n    loading.k_n: [\"0 GPa/m\", \"60 GPa/m\"]\n    fracture.zeta: [1.0, 0.1]\n");
+        assert_eq!(ids(&cases), ["k_n=0GPa-m_zeta=1.0", "k_n=60GPa-m_zeta=0.1"]);
+        assert_eq!(get_path(&cases[1].config, "loading.k_n"), Some(&s("60 GPa/m")));
+        assert_eq!(get_path(&cases[1].config, "fracture.zeta"), Some(&y("0.1")));
+    }
+
+    #[test]
+    fn cases_times_grid_times_zip() {
+        let cases = ok(r#"
+sweep:
+  cases:
+    - { label: "3-5", set: { loading.sigma_v: "3 MPa", loading.sigma_h: "5 MPa" } }
+    - { label: "7-5", set: { loading.sigma_v: "7 MPa", loading.sigma_h: "5 MPa" } }
+  grid:
+    fracture.zeta: [1.0, 0.1]
+  zip:
+    loading.k_n: ["0 GPa/m", "60 GPa/m"]
+    time.end: ["1 s", "2 s"]
+"#);
+        assert_eq!(
+            ids(&cases),
+            [
+                "3-5_zeta=1.0_k_n=0GPa-m_end=1s",
+                "3-5_zeta=1.0_k_n=60GPa-m_end=2s",
+                "3-5_zeta=0.1_k_n=0GPa-m_end=1s",
+                "3-5_zeta=0.1_k_n=60GPa-m_end=2s",
+                "7-5_zeta=1.0_k_n=0GPa-m_end=1s",
+                "7-5_zeta=1.0_k_n=60GPa-m_end=2s",
+                "7-5_zeta=0.1_k_n=0GPa-m_end=1s",
+                "7-5_zeta=0.1_k_n=60GPa-m_end=2s",
+            ]
+        );
+        let c = &cases[6];
+        assert_eq!(c.label.as_deref(), Some("7-5"));
+        let names: Vec<&str> = c.parameters.iter().map(|(p, _)| p.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "loading.sigma_v",
+                "loading.sigma_h",
+                "fracture.zeta",
+                "loading.k_n",
+                "time.end"
+            ]
+        );
+        assert_eq!(get_path(&c.config, "loading.sigma_v"), Some(&s("7 MPa")));
+        assert_eq!(get_path(&c.config, "loading.k_n"), Some(&s("0 GPa/m")));
+    }
+
+    #[test]
+    fn cases_times_grid_example_id() {
+        let cases = ok(r#"
+sweep:
+  cases:
+    - { label: "3-5", set: { loading.sigma_v: "3 MPa" } }
+    - { label: reference }
+  grid: { fracture.zeta: [1.0, 0.1] }
+"#);
+        assert_eq!(
+            ids(&cases),
+            [
+                "3-5_zeta=1.0",
+                "3-5_zeta=0.1",
+                "reference_zeta=1.0",
+                "reference_zeta=0.1"
+            ]
+        );
+        assert_eq!(get_path(&cases[2].config, "loading.sigma_v"), Some(&s("5 MPa")));
+    }
+
+    #[test]
+    fn labelled_cases_alone_use_label_as_id() {
+        let cases = ok("sweep:\n  cases:\n    - { label: 3, set: { time.end: \"1 s\" } }\n    - { label: \"a b\" }\n");
+        assert_eq!(ids(&cases), ["3", "ab"]);
+    }
+
+    #[test]
+    fn profile_applied_before_sweep() {
+        let text = format!(
+            "{BASE}sweep:\n  grid: {{ fracture.zeta: [1.0, 0.1], mesh.fine_size: [\"0.5 mm\"] }}\nprofiles:\n  ci: {{ mesh.fine_size: \"1 mm\", time.end: \"1000 s\" }}\n"
+        );
+        let st = parse_study(FILE, &text).unwrap();
+        let plain = expand(&st, FILE, None).unwrap();
+        let ci = expand(&st, FILE, Some("ci")).unwrap();
+        assert_eq!(ids(&plain), ids(&ci));
+        for c in &ci {
+            assert_eq!(get_path(&c.config, "time.end"), Some(&s("1000 s")));
+            // The sweep overrides the profile for the paths it varies.
+            assert_eq!(get_path(&c.config, "mesh.fine_size"), Some(&s("0.5 mm")));
+            assert_eq!(get_path(&c.config, "mesh.layers"), get_path(&st.base, "mesh.layers"));
+            assert_eq!(get_path(&c.config, "loading"), get_path(&st.base, "loading"));
+        }
+        assert_eq!(get_path(&plain[0].config, "time.end"), Some(&s("4000 s")));
+        // Profile values are not sweep parameters.
+        assert!(ci[0].parameters.iter().all(|(p, _)| p != "time.end"));
+        // Only the addressed leaf changed.
+        let mut expected = plain[1].config.clone();
+        set_path(&mut expected, "time.end", s("1000 s")).unwrap();
+        assert_eq!(ci[1].config, expected);
+    }
+
+    #[test]
+    fn unknown_profile_lists_available() {
+        let text = format!("{BASE}profiles:\n  ci: {{ time.end: \"1 s\" }}\n  full: {{}}\n");
+        let st = parse_study(FILE, &text).unwrap();
+        let e = expand(&st, FILE, Some("cj")).unwrap_err().to_string();
+        assert!(
+            e.contains("study.yaml") && e.contains("`cj`") && e.contains("available: ci, full"),
+            "{e}"
+        );
+        let e = expand(&study("").unwrap(), FILE, Some("ci")).unwrap_err().to_string();
+        assert!(e.contains("defines no profiles"), "{e}");
+    }
+
+    #[test]
+    fn profile_typo_suggests() {
+        let text = format!("{BASE}profiles:\n  ci: {{ mesh.fine_sise: \"1 mm\" }}\n");
+        let e = expand(&parse_study(FILE, &text).unwrap(), FILE, Some("ci"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("profiles.ci.mesh.fine_sise"), "{e}");
+        assert!(
+            e.contains("profile `ci`") && e.contains("did you mean `mesh.fine_size`?"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn case_typo_names_path_entry_value_and_suggestion() {
+        let e = expand_err("sweep:\n  cases:\n    - { label: \"3-5\", set: { loading.sigma_vv: \"3 MPa\" } }\n");
+        assert!(e.starts_with("study.yaml: sweep.cases[0].set.loading.sigma_vv:"), "{e}");
+        assert!(e.contains("case `3-5`") && e.contains("\"3 MPa\""), "{e}");
+        assert!(e.contains("did you mean `loading.sigma_v`?"), "{e}");
+    }
+
+    #[test]
+    fn grid_and_zip_typos_suggest() {
+        let e = expand_err("sweep:\n  grid: { fracture.zetta: [1.0] }\n");
+        assert!(
+            e.contains("sweep.grid.fracture.zetta") && e.contains("did you mean `fracture.zeta`?"),
+            "{e}"
+        );
+        let e = expand_err("sweep:\n  zip: { loading.k_nn: [\"1 GPa/m\"] }\n");
+        assert!(
+            e.contains("sweep.zip.loading.k_nn") && e.contains("did you mean `loading.k_n`?"),
+            "{e}"
+        );
+        let e = expand_err("sweep:\n  zip: { label_hint: [a] }\n");
+        assert!(
+            e.contains("sweep.zip.label_hint") && e.contains("no similar path"),
+            "{e}"
+        );
+        let e = expand_err("sweep:\n  grid: { \"mesh.layers[3]\": [1] }\n");
+        assert!(
+            e.contains("sweep.grid.mesh.layers[3]") && e.contains("did you mean `mesh.layers["),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn typed_error_fields() {
+        let st = study("sweep:\n  grid: { fracture.zetta: [2] }\n").unwrap();
+        let e = expand(&st, FILE, None).unwrap_err();
+        assert_eq!(e.file, FILE);
+        match *e.kind {
+            SweepErrorKind::UnknownPath {
+                key,
+                path,
+                suggestion,
+                value,
+                ..
+            } => {
+                assert_eq!(key, "sweep.grid.fracture.zetta");
+                assert_eq!(path, "fracture.zetta");
+                assert_eq!(suggestion.as_deref(), Some("fracture.zeta"));
+                assert_eq!(value, y("2"));
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn zip_length_mismatch_names_keys_and_lengths() {
+        let e = study("sweep:\n  zip:\n    loading.k_n: [a, b]\n    fracture.zeta: [1, 2, 3]\n").unwrap_err();
+        assert_eq!(
+            *e.kind,
+            SweepErrorKind::ZipLength {
+                lengths: vec![("loading.k_n".into(), 2), ("fracture.zeta".into(), 3)]
+            }
+        );
+        let m = e.to_string();
+        assert!(m.contains("sweep.zip") && m.contains("`loading.k_n` has 2") && m.contains("`fracture.zeta` has 3"));
+    }
+
+    #[test]
+    fn empty_lists_rejected() {
+        let m = study("sweep:\n  grid: { fracture.zeta: [] }\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            m.contains("sweep.grid.fracture.zeta") && m.contains("empty list"),
+            "{m}"
+        );
+        let m = study("sweep:\n  zip: { fracture.zeta: [] }\n").unwrap_err().to_string();
+        assert!(m.contains("sweep.zip.fracture.zeta") && m.contains("empty list"), "{m}");
+        let e = study("sweep:\n  cases: []\n").unwrap_err();
+        assert!(matches!(*e.kind, SweepErrorKind::Parse { line: Some(_), .. }), "{e:?}");
+        assert!(e.to_string().contains("empty list"), "{e}");
+    }
+
+    #[test]
+    fn duplicate_label_rejected() {
+        let m = study("sweep:\n  cases:\n    - { label: a }\n    - { label: b }\n    - { label: a }\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            m.contains("sweep.cases[2].label") && m.contains("\"a\"") && m.contains("sweep.cases[0]"),
+            "{m}"
+        );
+        let m = study("sweep:\n  cases:\n    - { label: \"//\" }\n")
+            .unwrap_err()
+            .to_string();
+        assert!(m.contains("sweep.cases[0].label"), "{m}");
+    }
+
+    #[test]
+    fn same_path_in_two_parts_names_both() {
+        let m =
+            study("sweep:\n  cases:\n    - { label: a, set: { fracture.zeta: 2 } }\n  grid: { fracture.zeta: [1] }\n")
+                .unwrap_err()
+                .to_string();
+        assert!(
+            m.contains("sweep.cases[0].set.fracture.zeta") && m.contains("sweep.grid.fracture.zeta"),
+            "{m}"
+        );
+        let m = study("sweep:\n  grid: { time.end: [\"1 s\"] }\n  zip: { time.end: [\"2 s\"] }\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            m.contains("sweep.grid.time.end") && m.contains("sweep.zip.time.end"),
+            "{m}"
+        );
+        // Nested paths overlap too: the result would depend on the order of application.
+        let m = study("sweep:\n  grid: { loading: [{}] }\n  zip: { loading.k_n: [a] }\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            m.contains("sweep.grid.loading") && m.contains("sweep.zip.loading.k_n"),
+            "{m}"
+        );
+        // Different cases may of course set the same path.
+        assert_eq!(
+            ok("sweep:\n  cases:\n    - { label: a, set: { time.end: \"1 s\" } }\n    - { label: b, set: { time.end: \"2 s\" } }\n")
+                .len(),
+            2
+        );
+    }
+
+    #[test]
+    fn parse_errors_carry_line_and_column() {
+        let e = parse_err("name: x\nbase:\n  a: [1, 2\n");
+        match &*e.kind {
+            SweepErrorKind::Parse {
+                line: Some(l),
+                column: Some(_),
+                ..
+            } => assert!(*l >= 3, "{e}"),
+            other => panic!("{other:?}"),
+        }
+        assert!(e.to_string().starts_with("study.yaml:"), "{e}");
+
+        let e = parse_err("name: x\nbase: {a: 1}\nsweep:\n  grids: {}\n");
+        let m = e.to_string();
+        assert!(m.starts_with("study.yaml:4:3:") && m.contains("grids"), "{m}");
+
+        let e = parse_err("name: x\nbase: {a: 1}\nsweep:\n  cases:\n    - { label: a, sett: {} }\n");
+        let m = e.to_string();
+        assert!(
+            m.starts_with("study.yaml:5:") && m.contains("sweep.cases[0]") && m.contains("sett"),
+            "{m}"
+        );
+
+        let m = parse_err("name: x\nbase: {a: 1, a: 2}\n").to_string();
+        assert!(m.starts_with("study.yaml:2:") && m.contains("duplicate"), "{m}");
+
+        let m = parse_err("name: x\nbase: {a: 1}\nsweep:\n  grid: { a: 3 }\n").to_string();
+        assert!(m.starts_with("study.yaml:4:") && m.contains("sweep.grid.a"), "{m}");
+
+        let e = parse_err("base: {a: 1}\n");
+        assert!(
+            matches!(
+                *e.kind,
+                SweepErrorKind::Parse {
+                    line: Some(1),
+                    column: Some(1),
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
+        assert!(e.to_string().contains("missing field `name`"), "{e}");
+        assert!(parse_err("name: x\n").to_string().contains("missing field `base`"));
+        assert!(parse_err("name: x\nbase: 3\n").to_string().contains("base"));
+    }
+
+    #[test]
+    fn rest_keeps_other_top_level_keys_in_order() {
+        let text = format!("{BASE}metrics: [a]\nchecks: {{ c: 1 }}\nsweep: {{}}\n");
+        let st = parse_study(FILE, &text).unwrap();
+        let keys: Vec<&str> = st.rest.keys().filter_map(Value::as_str).collect();
+        assert_eq!(keys, ["description", "metrics", "checks"]);
+        assert_eq!(st.name, "water_anisotropic_rfc");
+    }
+
+    #[test]
+    fn ids_unique_and_filesystem_safe() {
+        let cases = ok(r#"
+sweep:
+  cases:
+    - { label: "../a b/\"q\"'", set: { time.end: "1 s" } }
+    - { label: "µ-case" }
+  grid:
+    loading.k_n: ["0 GPa/m", "-60 GPa/m", "a\\b:c*?"]
+    mesh.layers[1]: [2, {x: 1}]
+"#);
+        assert_eq!(cases.len(), 12);
+        let mut seen = std::collections::HashSet::new();
+        for c in &cases {
+            assert!(seen.insert(c.id.clone()), "duplicate {}", c.id);
+            assert!(
+                !c.id.is_empty() && !c.id.starts_with(['.', '-']) && c.id.len() <= MAX_ID_LEN,
+                "{}",
+                c.id
+            );
+            assert!(
+                c.id.chars()
+                    .all(|ch| ch.is_ascii_alphanumeric() || "._+-=".contains(ch)),
+                "unsafe id {}",
+                c.id
+            );
+        }
+        assert_eq!(cases[0].id, "ab-q_k_n=0GPa-m_layers-1=2");
+        assert_eq!(cases[2].id, "ab-q_k_n=-60GPa-m_layers-1=2");
+        assert_eq!(cases[6].id, "u-case_k_n=0GPa-m_layers-1=2");
+    }
+
+    #[test]
+    fn colliding_ids_rejected() {
+        let m = expand_err("sweep:\n  grid: { time.end: [\"1 s\", \"1s\"] }\n");
+        assert!(
+            m.contains("end=1s") && m.contains("\"1 s\"") && m.contains("\"1s\""),
+            "{m}"
+        );
+    }
+
+    #[test]
+    fn long_ids_are_shortened_stably() {
+        let long = "x".repeat(300);
+        let sweep = format!("sweep:\n  cases:\n    - {{ label: {long}1 }}\n    - {{ label: {long}2 }}\n");
+        let a = ok(&sweep);
+        assert!(a.iter().all(|c| c.id.len() <= MAX_ID_LEN));
+        assert_ne!(a[0].id, a[1].id);
+        assert_eq!(ids(&a), ids(&ok(&sweep)));
+    }
+
+    #[test]
+    fn too_many_cases_rejected() {
+        let keys: String = (0..17).map(|i| format!("    k{i}: [1, 2]\n")).collect();
+        let base: String = (0..17).map(|i| format!("  k{i}: 0\n")).collect();
+        let st = parse_study(FILE, &format!("name: big\nbase:\n{base}sweep:\n  grid:\n{keys}")).unwrap();
+        let e = expand(&st, FILE, None).unwrap_err();
+        assert_eq!(*e.kind, SweepErrorKind::TooManyCases { count: Some(1 << 17) });
+    }
+
+    #[test]
+    fn get_and_set_paths() {
+        let mut v = y("a: { b: [10, { c: x }] }\n1: one\n");
+        assert_eq!(get_path(&v, "a.b[0]"), Some(&y("10")));
+        assert_eq!(get_path(&v, "a.b[1].c"), Some(&s("x")));
+        assert_eq!(get_path(&v, "1"), Some(&s("one")));
+        assert_eq!(get_path(&v, "a.b[2]"), None);
+        assert_eq!(get_path(&v, "a.b.c"), None);
+        assert_eq!(get_path(&v, "a..b"), None);
+        set_path(&mut v, "a.b[1].c", s("y")).unwrap();
+        assert_eq!(get_path(&v, "a.b[1].c"), Some(&s("y")));
+        assert_eq!(
+            set_path(&mut v, "a.b[1].d", s("z")),
+            Err(PathError::Missing {
+                path: "a.b[1].d".into(),
+                existing: "a.b[1]".into()
+            })
+        );
+        for bad in ["", "a.", ".a", "a[x]", "a[1", "a]", "a[0]b"] {
+            assert!(
+                matches!(set_path(&mut v, bad, Value::Null), Err(PathError::Syntax { .. })),
+                "{bad:?}"
+            );
+        }
+        let e = study("sweep:\n  grid: { \"mesh.layers[x]\": [1] }\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("sweep.grid.mesh.layers[x]") && e.contains("invalid path"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn all_paths_lists_mappings_sequences_and_leaves() {
+        let v = y("a: { b: [10, { c: x }] }\nd: 1\n");
+        assert_eq!(all_paths(&v), ["a", "a.b", "a.b[0]", "a.b[1]", "a.b[1].c", "d"]);
+    }
+
+    #[test]
+    fn nearest_respects_threshold() {
+        let c = ["loading.sigma_v", "loading.sigma_h", "fracture.zeta"];
+        assert_eq!(nearest(c, "loading.sigma_vv"), Some("loading.sigma_v"));
+        assert_eq!(nearest(c, "fracture.zetta"), Some("fracture.zeta"));
+        assert_eq!(nearest(c, "zeta"), None);
+        assert_eq!(nearest(["ab"], "xy"), Some("ab"));
+        assert_eq!(nearest(["abc"], "xyz"), None);
+        assert_eq!(nearest([], "a"), None);
+    }
+}

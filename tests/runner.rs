@@ -1,0 +1,215 @@
+//! The study runner on tiny, fast cases: validation errors that name the key, a failing
+//! case that does not stop the others, resume after an interruption, the same summary
+//! for one and two jobs, and checks that fail on results built to violate them.
+//! Run: `cargo test --release --test runner`.
+
+use bentofrac::report::checks::{self, Check};
+use bentofrac::report::compare::compare;
+use bentofrac::run::{self, summary, RunOptions};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// A 2 × 4 element consolidation column; `broken` cannot converge (rtol below round-off).
+const STUDY: &str = r#"
+name: tiny
+base:
+  geometry: { width: "0.1 m", height: "1 m" }
+  mesh:
+    x: [{ length: "0.1 m", size: "0.05 m" }]
+    y: [{ length: "1 m", size: "0.25 m" }]
+  materials:
+    soil: { young: "10 MPa", poisson: 0.25, porosity: 0.3, permeability: "1e-12 m^2" }
+  default_material: soil
+  flow: water
+  initial: { pw: "0 Pa", sigma_v: "0 Pa", sigma_h: "0 Pa" }
+  boundaries:
+    left: { mechanical: symmetry }
+    right: { mechanical: symmetry }
+    bottom: { mechanical: symmetry }
+    top:
+      mechanical: { kind: pressure, pressure: "100 kPa" }
+      flow: { kind: pressure, pressure: "0 Pa" }
+  time: { end: "2 s", dt0: "0.1 s", dt_min: "0.025 s", dt_max: "0.5 s" }
+  solver: { rtol: 1e-8 }
+  outputs:
+    monitors: { bottom: ["0 m", "0 m"] }
+metrics:
+  times: ["0.1 s", "2 s"]
+sweep:
+  cases:
+    - { label: soft, set: { materials.soil.young: "10 MPa" } }
+    - { label: stiff, set: { materials.soil.young: "20 MPa" } }
+    - { label: broken, set: { solver.rtol: 1e-30 } }
+  grid:
+    boundaries.top.mechanical.pressure: ["100 kPa", "200 kPa"]
+checks:
+  - { name: load steps, kind: slope, x: pressure_kpa, y: bottom_pw_mpa_at_0p1s, expected: 0.001, tolerance: 0.0001, where: { label: soft } }
+"#;
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("bentofrac-runner-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn write_study(dir: &Path, text: &str) -> PathBuf {
+    let p = dir.join("study.yaml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn opts(out: &Path, jobs: usize) -> RunOptions {
+    RunOptions {
+        jobs,
+        out: Some(out.to_path_buf()),
+        quiet: true,
+        ..Default::default()
+    }
+}
+
+fn load_err(text: &str) -> String {
+    let dir = tmp("err");
+    match run::load(&write_study(&dir, text), None) {
+        Ok(_) => panic!("study should not load"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn bad_input_is_rejected_naming_the_key() {
+    // A typo in a key: the path, the location and the nearest valid key.
+    let e = load_err(&STUDY.replace("young: \"10 MPa\", poisson", "youngs: \"10 MPa\", poisson"));
+    assert!(
+        e.contains("base.materials.soil") && e.contains("youngs") && e.contains("did you mean `young`"),
+        "{e}"
+    );
+    assert!(e.contains("line"), "{e}");
+    // A wrong unit.
+    let e = load_err(&STUDY.replace("young: \"10 MPa\", poisson", "young: \"10 mm\", poisson"));
+    assert!(e.contains("materials.soil.young") && e.contains("10 mm"), "{e}");
+    // A negative stiffness on a spring boundary.
+    let e = load_err(&STUDY.replace(
+        "mechanical: { kind: pressure, pressure: \"100 kPa\" }",
+        "mechanical: { kind: spring, pressure: \"100 kPa\", stiffness: \"-60 GPa/m\" }",
+    ));
+    assert!(
+        e.contains("boundaries.top.mechanical.stiffness") && e.contains("negative"),
+        "{e}"
+    );
+    // An unknown word, with a suggestion.
+    let e = load_err(&STUDY.replace("flow: water", "flow: watr"));
+    assert!(e.contains("flow") && e.contains("did you mean `water`"), "{e}");
+    // A sweep over a key the base does not have.
+    let e = load_err(&STUDY.replace("materials.soil.young: \"20 MPa\"", "materials.soil.yung: \"20 MPa\""));
+    assert!(
+        e.contains("materials.soil.yung") && e.contains("materials.soil.young"),
+        "{e}"
+    );
+    // A zone outside the domain.
+    let e = load_err(&STUDY.replace(
+        "  default_material: soil",
+        "  default_material: soil\n  zones:\n    inj: { kind: injection, x: [\"0 m\", \"0.2 m\"], y: [\"0.5 m\", \"0.75 m\"], rate: \"0.1 kg/(m^3 s)\" }",
+    ));
+    assert!(e.contains("zones.inj.x"), "{e}");
+}
+
+#[test]
+fn failing_case_is_reported_and_the_others_finish_and_resume_skips_them() {
+    let dir = tmp("fail");
+    let study = run::load(&write_study(&dir, STUDY), None).unwrap();
+    assert_eq!(study.cases.len(), 6);
+    let out = dir.join("out");
+    let rows = run::run(&study, &opts(&out, 2)).unwrap();
+    assert_eq!(rows.len(), 6);
+    let failed: Vec<_> = rows.iter().filter(|r| r.status == "failed").collect();
+    assert_eq!(failed.len(), 2, "{rows:?}");
+    assert!(failed
+        .iter()
+        .all(|r| r.case.starts_with("broken") && r.message.contains("minimum step")));
+    for r in rows.iter().filter(|r| r.status == "ok") {
+        assert!(out.join(&r.case).join("timeseries.csv").exists());
+        assert!(out.join(&r.case).join("fields/fields.pvd").exists());
+        assert!(out.join(&r.case).join("case.yaml").exists());
+    }
+    // The failed cases still wrote their last good state and log.
+    assert!(out.join(&failed[0].case).join("log.txt").exists());
+    let df = summary::frame(&rows).unwrap();
+    assert_eq!(df.height(), 6);
+    assert!(df.column("status").is_ok() && df.column("pressure_kpa").is_ok() && df.column("peak1_mpa").is_ok());
+
+    // Interrupted run: one finished case lost its result; resume reruns only that one
+    // (and the failed ones), keeping the finished ones untouched.
+    let victim = rows.iter().find(|r| r.status == "ok").unwrap().case.clone();
+    std::fs::remove_file(out.join(&victim).join(run::RESULT_FILE)).unwrap();
+    let kept = rows
+        .iter()
+        .find(|r| r.status == "ok" && r.case != victim)
+        .unwrap()
+        .case
+        .clone();
+    let stamp = std::fs::metadata(out.join(&kept).join(run::RESULT_FILE))
+        .unwrap()
+        .modified()
+        .unwrap();
+    let resumed = run::run(
+        &study,
+        &RunOptions {
+            resume: true,
+            ..opts(&out, 1)
+        },
+    )
+    .unwrap();
+    assert_eq!(resumed.len(), 6);
+    assert!(resumed.iter().any(|r| r.case == victim && r.status == "ok"));
+    assert_eq!(
+        std::fs::metadata(out.join(&kept).join(run::RESULT_FILE))
+            .unwrap()
+            .modified()
+            .unwrap(),
+        stamp
+    );
+}
+
+#[test]
+fn one_and_two_jobs_give_the_same_summary() {
+    let dir = tmp("jobs");
+    let text = STUDY.replace("    - { label: broken, set: { solver.rtol: 1e-30 } }\n", "");
+    let study = run::load(&write_study(&dir, &text), None).unwrap();
+    let frames: Vec<_> = [1, 2]
+        .iter()
+        .map(|&j| {
+            let rows = run::run(&study, &opts(&dir.join(format!("out{j}")), j)).unwrap();
+            summary::frame(&rows).unwrap().drop("wall_s").unwrap()
+        })
+        .collect();
+    let report = compare(&frames[0], &frames[1], 0.0);
+    assert!(report.within(), "{report}");
+}
+
+#[test]
+fn checks_pass_on_the_run_and_fail_on_a_violating_summary() {
+    let dir = tmp("checks");
+    let text = STUDY.replace("    - { label: broken, set: { solver.rtol: 1e-30 } }\n", "");
+    let study = run::load(&write_study(&dir, &text), None).unwrap();
+    let rows = run::run(&study, &opts(&dir.join("out"), 2)).unwrap();
+    let df = summary::frame(&rows).unwrap();
+    let results = checks::evaluate(&study.checks, &df, &HashMap::new()).unwrap();
+    assert!(results.iter().all(|r| r.pass), "{}", checks::print_table(&results));
+
+    // The same summary with the doubled load's pressure halved violates the slope.
+    let mut bad = rows.clone();
+    for r in bad.iter_mut().filter(|r| r.case.contains("200")) {
+        for (k, v) in r.metrics.iter_mut() {
+            if k == "bottom_pw_mpa_at_0p1s" {
+                if let summary::Cell::Num(x) = v {
+                    *x *= 0.5;
+                }
+            }
+        }
+    }
+    let bad = summary::frame(&bad).unwrap();
+    let results = checks::evaluate(&study.checks, &bad, &HashMap::new()).unwrap();
+    assert!(results.iter().any(|r| !r.pass), "{}", checks::print_table(&results));
+    let _: Vec<Check> = study.checks.clone();
+}
