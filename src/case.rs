@@ -106,6 +106,7 @@ pub fn run(config: &CaseConfig, dir: &Path, mut progress: impl FnMut(Progress)) 
         Err(e) => return CaseOutcome::failed_setup(format!("cannot create fields/: {e}"), 0.0),
     };
     let mut samples = vec![sample(&sim, &setup)];
+    let mut profile_rows = Vec::new();
     let mut boundary_reached = None;
     let mut next_field = 0;
     let mut status = Status::Ok;
@@ -134,6 +135,7 @@ pub fn run(config: &CaseConfig, dir: &Path, mut progress: impl FnMut(Progress)) 
                     .is_some_and(|&tf| sim.state.t >= tf * (1.0 - 1e-12))
                 {
                     next_field += 1;
+                    sample_profiles(&sim, &setup, &mut profile_rows);
                     if let Err(e) = fields.write(&sim.hm, &sim.state.x, &sim.state.d, sim.state.t) {
                         status = Status::Failed(format!("cannot write fields: {e}"));
                         break;
@@ -160,6 +162,15 @@ pub fn run(config: &CaseConfig, dir: &Path, mut progress: impl FnMut(Progress)) 
     }
     // The last good state, whether the case finished or not.
     let _ = fields.write(&sim.hm, &sim.state.x, &sim.state.d, sim.state.t);
+    if !setup.profiles.is_empty() {
+        sample_profiles(&sim, &setup, &mut profile_rows);
+        let header = [
+            "profile", "t_s", "s_mm", "x_mm", "y_mm", "pw_mpa", "d", "ux_mm", "uy_mm",
+        ];
+        if let Err(e) = write_csv(&dir.join("profiles.csv"), &header, &profile_rows) {
+            status = Status::Failed(format!("cannot write profiles.csv: {e}"));
+        }
+    }
     let fracture = fracture_shape(&sim, &setup);
     let wall_s = start.elapsed().as_secs_f64();
     let _ = writeln!(
@@ -236,6 +247,40 @@ fn log_step(log: &mut impl Write, step: &StepLog) {
         step.max_dd,
         step.note.as_deref().map(|n| format!(" ({n})")).unwrap_or_default()
     );
+}
+
+/// Appends one row per cut-line point: distance along the line, position, and the
+/// bilinearly interpolated pw, d and displacement.
+fn sample_profiles(sim: &Simulation, setup: &CaseSetup, rows: &mut Vec<Vec<String>>) {
+    let mesh = &sim.hm.setup.mesh;
+    let (u, p) = sim.hm.split_state(&sim.state.x);
+    let (xs, ys) = mesh.lines();
+    let nx = xs.len() - 1;
+    let cell = |lines: &[f64], v: f64| lines.partition_point(|&l| l <= v).clamp(1, lines.len() - 1) - 1;
+    for (name, pts) in &setup.profiles {
+        for pt in pts {
+            let (i, j) = (cell(xs, pt[0]), cell(ys, pt[1]));
+            let nodes = mesh.elems()[j * nx + i];
+            let (a, b) = (
+                (pt[0] - xs[i]) / (xs[i + 1] - xs[i]),
+                (pt[1] - ys[j]) / (ys[j + 1] - ys[j]),
+            );
+            let w = [(1.0 - a) * (1.0 - b), a * (1.0 - b), a * b, (1.0 - a) * b];
+            let at = |f: &dyn Fn(usize) -> f64| -> f64 { (0..4).map(|k| w[k] * f(nodes[k])).sum() };
+            let s = (pt[0] - pts[0][0]).hypot(pt[1] - pts[0][1]);
+            rows.push(vec![
+                name.clone(),
+                format!("{}", sim.state.t),
+                format!("{}", s * 1e3),
+                format!("{}", pt[0] * 1e3),
+                format!("{}", pt[1] * 1e3),
+                format!("{}", at(&|n| p[n]) / 1e6),
+                format!("{}", at(&|n| sim.state.d[n])),
+                format!("{}", at(&|n| u[n][0]) * 1e3),
+                format!("{}", at(&|n| u[n][1]) * 1e3),
+            ]);
+        }
+    }
 }
 
 fn elem_mean(nodes: &[usize; 4], v: &[f64]) -> f64 {

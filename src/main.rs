@@ -208,7 +208,7 @@ fn summarise_and_check(study: &LoadedStudy, out: &Path) -> Result<bool, String> 
         .collect();
     let mut df = summary::frame(&rows).map_err(|e| e.to_string())?;
     write_csv_atomic(&mut df, &out.join("summary.csv")).map_err(|e| e.to_string())?;
-    println!("{df}");
+    println!("{}", summary::brief(&rows));
     let failed: Vec<&summary::CaseRow> = rows.iter().filter(|r| r.status != "ok").collect();
     for r in &failed {
         println!("case {} FAILED: {}", r.case, r.message);
@@ -236,9 +236,7 @@ fn run_checks(study: &LoadedStudy, out: &Path, df: &DataFrame) -> Result<bool, S
     println!("{}", checks::print_table(&results));
     let mut table = checks::results_frame(&results);
     write_csv_atomic(&mut table, &out.join("checks.csv")).map_err(|e| e.to_string())?;
-    let passed = results.iter().filter(|r| r.pass).count();
-    println!("{passed} passed, {} failed", results.len() - passed);
-    Ok(passed == results.len())
+    Ok(results.iter().all(|r| r.pass))
 }
 
 fn load_copy(dir: &Path) -> Result<LoadedStudy, String> {

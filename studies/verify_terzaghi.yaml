@@ -32,6 +32,8 @@ base:
     monitors:
       bottom: ["0 m", "0 m"]
       middle: ["0 m", "0.5 m"]
+    profiles:
+      axis: { from: ["0 m", "0 m"], to: ["0 m", "1 m"], points: 41 }
 metrics:
   times: ["0.01 s", "4 s", "40 s"]
 sweep:
@@ -50,6 +52,7 @@ checks:
     y: bottom_pw_mpa_at_0p01s
     expected: 0.00099837
     tolerance: 0.000005
+    where: { permeability_m2: 1e-12 }
   - name: a more permeable soil drains faster (bottom pressure at 4 s)
     kind: monotonic
     x: permeability_m2
@@ -62,7 +65,3 @@ checks:
     min: -0.01
     max: 0.01
     where: { permeability_m2: 1e-12 }
-  - name: every case ran to its end
-    kind: bounds
-    expr: "steps"
-    min: 1

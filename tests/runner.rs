@@ -213,3 +213,16 @@ fn checks_pass_on_the_run_and_fail_on_a_violating_summary() {
     assert!(results.iter().any(|r| !r.pass), "{}", checks::print_table(&results));
     let _: Vec<Check> = study.checks.clone();
 }
+
+/// The annotated study in the README is a valid study: it loads, expands and every case
+/// passes validation (so the documentation cannot drift from the format).
+#[test]
+fn readme_example_study_is_valid() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let start = readme.find("```yaml\nname: example").expect("README example") + 8;
+    let end = start + readme[start..].find("```").unwrap();
+    let dir = tmp("readme");
+    let study = run::load(&write_study(&dir, &readme[start..end]), Some("ci")).unwrap();
+    assert_eq!(study.cases.len(), 8);
+    assert_eq!(study.checks.len(), 5);
+}

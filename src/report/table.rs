@@ -109,7 +109,7 @@ pub(crate) fn fmt_num(x: f64) -> String {
 
 /// Left-aligned plain-text table with a dashed rule under the header. Widths count characters,
 /// so symbols such as `±` or `≥` do not break the alignment.
-pub(crate) fn text_table(headers: &[&str], rows: &[Vec<String>]) -> String {
+pub fn text_table(headers: &[&str], rows: &[Vec<String>]) -> String {
     let mut width: Vec<usize> = headers.iter().map(|h| h.chars().count()).collect();
     for r in rows {
         for (w, c) in width.iter_mut().zip(r) {

@@ -213,6 +213,50 @@ pub fn frame(rows: &[CaseRow]) -> PolarsResult<DataFrame> {
     DataFrame::new(cols)
 }
 
+/// A short text table of the summary: case, parameters, status and the headline metrics.
+pub fn brief(rows: &[CaseRow]) -> String {
+    const SHOWN: [&str; 7] = [
+        "peak1_mpa",
+        "peak2_mpa",
+        "fracture_length_mm",
+        "orientation",
+        "steps",
+        "rejected_steps",
+        "wall_s",
+    ];
+    let mut headers: Vec<String> = vec!["case".into()];
+    for r in rows {
+        for (n, _) in &r.params {
+            if !headers.contains(n) {
+                headers.push(n.clone());
+            }
+        }
+    }
+    headers.push("status".into());
+    headers.extend(SHOWN.iter().map(|s| s.to_string()));
+    let show = |c: Option<&Cell>| match c {
+        Some(Cell::Num(x)) if *x == 0.0 || (1e-3..1e6).contains(&x.abs()) => format!("{x:.4}"),
+        Some(Cell::Num(x)) => format!("{x:.4e}"),
+        Some(Cell::Text(s)) => s.clone(),
+        _ => String::new(),
+    };
+    let body: Vec<Vec<String>> = rows
+        .iter()
+        .map(|r| {
+            headers
+                .iter()
+                .map(|h| match h.as_str() {
+                    "case" => r.case.clone(),
+                    "status" => r.status.clone(),
+                    _ => show(r.params.iter().chain(&r.metrics).find(|(k, _)| k == h).map(|(_, c)| c)),
+                })
+                .collect()
+        })
+        .collect();
+    let h: Vec<&str> = headers.iter().map(|s| s.as_str()).collect();
+    crate::report::table::text_table(&h, &body)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -111,6 +111,8 @@ pub struct CaseSetup {
     pub fields_at: Vec<f64>,
     /// (name, node) of each monitor point.
     pub monitors: Vec<(String, usize)>,
+    /// (name, sample points) of each cut line.
+    pub profiles: Vec<(String, Vec<[f64; 2]>)>,
     /// Elements of the injection zones (their mean pressure is `p_inj`).
     pub injection_elems: Vec<usize>,
     /// Elements of injection zones and initial damage, excluded from fracture metrics.
@@ -581,6 +583,36 @@ pub fn build(c: &CaseConfig) -> Result<(Simulation, CaseSetup), CaseError> {
             .expect("mesh has nodes");
         monitors.push((name.clone(), node));
     }
+    let mut profiles = Vec::new();
+    for (name, p) in &c.outputs.profiles {
+        let k = format!("outputs.profiles.{name}");
+        let mut ends = [[0.0; 2]; 2];
+        for (i, (end, key)) in [(&p.from, "from"), (&p.to, "to")].into_iter().enumerate() {
+            let x = si(&format!("{k}.{key}[0]"), &end[0], Dimension::Length)?;
+            let y = si(&format!("{k}.{key}[1]"), &end[1], Dimension::Length)?;
+            if !(0.0..=width).contains(&x) || !(0.0..=height).contains(&y) {
+                return Err(err(
+                    &format!("{k}.{key}"),
+                    format!("[{x}, {y}] m"),
+                    "lies outside the domain",
+                ));
+            }
+            ends[i] = [x, y];
+        }
+        if p.points < 2 {
+            return Err(err(&format!("{k}.points"), p.points, "needs at least 2 points"));
+        }
+        let pts = (0..p.points)
+            .map(|i| {
+                let s = i as f64 / (p.points - 1) as f64;
+                [
+                    ends[0][0] + s * (ends[1][0] - ends[0][0]),
+                    ends[0][1] + s * (ends[1][1] - ends[0][1]),
+                ]
+            })
+            .collect();
+        profiles.push((name.clone(), pts));
+    }
 
     let hm = HmSetup {
         flow,
@@ -609,6 +641,7 @@ pub fn build(c: &CaseConfig) -> Result<(Simulation, CaseSetup), CaseError> {
             least_stress: sv.min(sh),
             fields_at,
             monitors,
+            profiles,
             injection_elems,
             source_elems,
         },

@@ -350,4 +350,21 @@ pub struct OutputsConfig {
     /// Named monitor points [x, y]; their nearest node's pw and u_y go into the time series.
     #[serde(default)]
     pub monitors: BTreeMap<String, [RawQuantity; 2]>,
+    /// Named cut lines sampled into `profiles.csv` at every `fields_at` time and at the end.
+    #[serde(default)]
+    pub profiles: BTreeMap<String, ProfileConfig>,
+}
+
+/// A straight cut line from `from` to `to` ([x, y] each), sampled at `points` points.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProfileConfig {
+    pub from: [RawQuantity; 2],
+    pub to: [RawQuantity; 2],
+    #[serde(default = "profile_points")]
+    pub points: usize,
+}
+
+fn profile_points() -> usize {
+    101
 }

@@ -579,14 +579,15 @@ fn show(v: &Value) -> String {
     }
 }
 
-/// Keeps ASCII letters, digits and `._+-`; drops whitespace; other characters become one `-`.
+/// Keeps ASCII letters, digits and `._+-`; drops whitespace and `^` (so `m^2` reads `m2`);
+/// other characters become one `-`.
 fn sanitize(s: &str) -> String {
     let mut out = String::new();
     for c in s.chars() {
         let m = match c {
             c if c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '+' | '-') => c,
             'µ' | 'μ' => 'u',
-            c if c.is_whitespace() => continue,
+            c if c.is_whitespace() || c == '^' => continue,
             _ => '-',
         };
         if !(m == '-' && out.ends_with('-')) {

@@ -1,0 +1,66 @@
+case: permeability=1e-12m2_pressure=100kPa
+label: ''
+params:
+- - permeability_m2
+  - 1e-12
+- - pressure_kpa
+  - 100.0
+status: ok
+message: ''
+metrics:
+- - peak1_mpa
+  - null
+- - peak1_time_s
+  - null
+- - peak2_mpa
+  - null
+- - peak2_time_s
+  - null
+- - excess1_mpa
+  - null
+- - fracture_length_mm
+  - 0.0
+- - fracture_length_mm_at_0p01s
+  - 0.0
+- - fracture_length_mm_at_4s
+  - 0.0
+- - fracture_length_mm_at_40s
+  - 0.0
+- - fracture_angle_deg
+  - null
+- - orientation
+  - none
+- - boundary_reached_s
+  - null
+- - band_width_mm
+  - null
+- - bottom_pw_mpa_at_0p01s
+  - 0.09983663096750771
+- - bottom_uy_mm_at_0p01s
+  - 0.0
+- - bottom_pw_mpa_at_4s
+  - 0.09939845748973464
+- - bottom_uy_mm_at_4s
+  - 0.0
+- - bottom_pw_mpa_at_40s
+  - 0.03928885854831116
+- - bottom_uy_mm_at_40s
+  - 0.0
+- - middle_pw_mpa_at_0p01s
+  - 0.09983663147006025
+- - middle_uy_mm_at_0p01s
+  - -0.0068070422288279584
+- - middle_pw_mpa_at_4s
+  - 0.0893722010666247
+- - middle_uy_mm_at_4s
+  - -0.1309383134155101
+- - middle_pw_mpa_at_40s
+  - 0.027784050873850927
+- - middle_uy_mm_at_40s
+  - -2.6935277228687964
+- - steps
+  - 110.0
+- - rejected_steps
+  - 0.0
+- - wall_s
+  - 0.065375223

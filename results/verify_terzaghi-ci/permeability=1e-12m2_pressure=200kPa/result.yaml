@@ -1,0 +1,66 @@
+case: permeability=1e-12m2_pressure=200kPa
+label: ''
+params:
+- - permeability_m2
+  - 1e-12
+- - pressure_kpa
+  - 200.0
+status: ok
+message: ''
+metrics:
+- - peak1_mpa
+  - null
+- - peak1_time_s
+  - null
+- - peak2_mpa
+  - null
+- - peak2_time_s
+  - null
+- - excess1_mpa
+  - null
+- - fracture_length_mm
+  - 0.0
+- - fracture_length_mm_at_0p01s
+  - 0.0
+- - fracture_length_mm_at_4s
+  - 0.0
+- - fracture_length_mm_at_40s
+  - 0.0
+- - fracture_angle_deg
+  - null
+- - orientation
+  - none
+- - boundary_reached_s
+  - null
+- - band_width_mm
+  - null
+- - bottom_pw_mpa_at_0p01s
+  - 0.19967326193501542
+- - bottom_uy_mm_at_0p01s
+  - 0.0
+- - bottom_pw_mpa_at_4s
+  - 0.19879691497946927
+- - bottom_uy_mm_at_4s
+  - 0.0
+- - bottom_pw_mpa_at_40s
+  - 0.07857771709662233
+- - bottom_uy_mm_at_40s
+  - 0.0
+- - middle_pw_mpa_at_0p01s
+  - 0.1996732629401205
+- - middle_uy_mm_at_0p01s
+  - -0.013614084457655917
+- - middle_pw_mpa_at_4s
+  - 0.1787444021332494
+- - middle_uy_mm_at_4s
+  - -0.2618766268310202
+- - middle_pw_mpa_at_40s
+  - 0.055568101747701854
+- - middle_uy_mm_at_40s
+  - -5.387055445737593
+- - steps
+  - 110.0
+- - rejected_steps
+  - 0.0
+- - wall_s
+  - 0.049610147

@@ -1,0 +1,66 @@
+case: permeability=2e-12m2_pressure=100kPa
+label: ''
+params:
+- - permeability_m2
+  - 2e-12
+- - pressure_kpa
+  - 100.0
+status: ok
+message: ''
+metrics:
+- - peak1_mpa
+  - null
+- - peak1_time_s
+  - null
+- - peak2_mpa
+  - null
+- - peak2_time_s
+  - null
+- - excess1_mpa
+  - null
+- - fracture_length_mm
+  - 0.0
+- - fracture_length_mm_at_0p01s
+  - 0.0
+- - fracture_length_mm_at_4s
+  - 0.0
+- - fracture_length_mm_at_40s
+  - 0.0
+- - fracture_angle_deg
+  - null
+- - orientation
+  - none
+- - boundary_reached_s
+  - null
+- - band_width_mm
+  - null
+- - bottom_pw_mpa_at_0p01s
+  - 0.09983663096750774
+- - bottom_uy_mm_at_0p01s
+  - 0.0
+- - bottom_pw_mpa_at_4s
+  - 0.09486229462173637
+- - bottom_uy_mm_at_4s
+  - 0.0
+- - bottom_pw_mpa_at_40s
+  - 0.012342010723032648
+- - bottom_uy_mm_at_40s
+  - 0.0
+- - middle_pw_mpa_at_0p01s
+  - 0.09983663073398946
+- - middle_uy_mm_at_0p01s
+  - -0.006807043349154166
+- - middle_pw_mpa_at_4s
+  - 0.07517114247775597
+- - middle_uy_mm_at_4s
+  - -0.4701444820716275
+- - middle_pw_mpa_at_40s
+  - 0.008727119815124695
+- - middle_uy_mm_at_40s
+  - -3.703916612552469
+- - steps
+  - 110.0
+- - rejected_steps
+  - 0.0
+- - wall_s
+  - 0.054386631

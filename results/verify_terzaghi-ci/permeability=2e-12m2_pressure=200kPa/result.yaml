@@ -1,0 +1,66 @@
+case: permeability=2e-12m2_pressure=200kPa
+label: ''
+params:
+- - permeability_m2
+  - 2e-12
+- - pressure_kpa
+  - 200.0
+status: ok
+message: ''
+metrics:
+- - peak1_mpa
+  - null
+- - peak1_time_s
+  - null
+- - peak2_mpa
+  - null
+- - peak2_time_s
+  - null
+- - excess1_mpa
+  - null
+- - fracture_length_mm
+  - 0.0
+- - fracture_length_mm_at_0p01s
+  - 0.0
+- - fracture_length_mm_at_4s
+  - 0.0
+- - fracture_length_mm_at_40s
+  - 0.0
+- - fracture_angle_deg
+  - null
+- - orientation
+  - none
+- - boundary_reached_s
+  - null
+- - band_width_mm
+  - null
+- - bottom_pw_mpa_at_0p01s
+  - 0.19967326193501547
+- - bottom_uy_mm_at_0p01s
+  - 0.0
+- - bottom_pw_mpa_at_4s
+  - 0.18972458924347274
+- - bottom_uy_mm_at_4s
+  - 0.0
+- - bottom_pw_mpa_at_40s
+  - 0.024684021446065296
+- - bottom_uy_mm_at_40s
+  - 0.0
+- - middle_pw_mpa_at_0p01s
+  - 0.19967326146797892
+- - middle_uy_mm_at_0p01s
+  - -0.013614086698308332
+- - middle_pw_mpa_at_4s
+  - 0.15034228495551194
+- - middle_uy_mm_at_4s
+  - -0.940288964143255
+- - middle_pw_mpa_at_40s
+  - 0.01745423963024939
+- - middle_uy_mm_at_40s
+  - -7.407833225104938
+- - steps
+  - 110.0
+- - rejected_steps
+  - 0.0
+- - wall_s
+  - 0.065680571

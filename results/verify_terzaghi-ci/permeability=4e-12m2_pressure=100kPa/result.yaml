@@ -1,0 +1,66 @@
+case: permeability=4e-12m2_pressure=100kPa
+label: ''
+params:
+- - permeability_m2
+  - 4e-12
+- - pressure_kpa
+  - 100.0
+status: ok
+message: ''
+metrics:
+- - peak1_mpa
+  - null
+- - peak1_time_s
+  - null
+- - peak2_mpa
+  - null
+- - peak2_time_s
+  - null
+- - excess1_mpa
+  - null
+- - fracture_length_mm
+  - 0.0
+- - fracture_length_mm_at_0p01s
+  - 0.0
+- - fracture_length_mm_at_4s
+  - 0.0
+- - fracture_length_mm_at_40s
+  - 0.0
+- - fracture_angle_deg
+  - null
+- - orientation
+  - none
+- - boundary_reached_s
+  - null
+- - band_width_mm
+  - null
+- - bottom_pw_mpa_at_0p01s
+  - 0.09983663096750768
+- - bottom_uy_mm_at_0p01s
+  - 0.0
+- - bottom_pw_mpa_at_4s
+  - 0.07886553157419227
+- - bottom_uy_mm_at_4s
+  - 0.0
+- - bottom_pw_mpa_at_40s
+  - 0.0012768414556176223
+- - bottom_uy_mm_at_40s
+  - 0.0
+- - middle_pw_mpa_at_0p01s
+  - 0.09983663099703995
+- - middle_uy_mm_at_0p01s
+  - -0.0068070429950514025
+- - middle_pw_mpa_at_4s
+  - 0.05725990190931226
+- - middle_uy_mm_at_4s
+  - -1.18333260010336
+- - middle_pw_mpa_at_40s
+  - 0.0009028632517673903
+- - middle_uy_mm_at_40s
+  - -4.118792907822448
+- - steps
+  - 110.0
+- - rejected_steps
+  - 0.0
+- - wall_s
+  - 0.047348732

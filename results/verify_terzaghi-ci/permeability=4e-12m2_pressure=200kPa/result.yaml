@@ -1,0 +1,66 @@
+case: permeability=4e-12m2_pressure=200kPa
+label: ''
+params:
+- - permeability_m2
+  - 4e-12
+- - pressure_kpa
+  - 200.0
+status: ok
+message: ''
+metrics:
+- - peak1_mpa
+  - null
+- - peak1_time_s
+  - null
+- - peak2_mpa
+  - null
+- - peak2_time_s
+  - null
+- - excess1_mpa
+  - null
+- - fracture_length_mm
+  - 0.0
+- - fracture_length_mm_at_0p01s
+  - 0.0
+- - fracture_length_mm_at_4s
+  - 0.0
+- - fracture_length_mm_at_40s
+  - 0.0
+- - fracture_angle_deg
+  - null
+- - orientation
+  - none
+- - boundary_reached_s
+  - null
+- - band_width_mm
+  - null
+- - bottom_pw_mpa_at_0p01s
+  - 0.19967326193501536
+- - bottom_uy_mm_at_0p01s
+  - 0.0
+- - bottom_pw_mpa_at_4s
+  - 0.15773106314838453
+- - bottom_uy_mm_at_4s
+  - 0.0
+- - bottom_pw_mpa_at_40s
+  - 0.0025536829112352446
+- - bottom_uy_mm_at_40s
+  - 0.0
+- - middle_pw_mpa_at_0p01s
+  - 0.1996732619940799
+- - middle_uy_mm_at_0p01s
+  - -0.013614085990102805
+- - middle_pw_mpa_at_4s
+  - 0.11451980381862452
+- - middle_uy_mm_at_4s
+  - -2.36666520020672
+- - middle_pw_mpa_at_40s
+  - 0.0018057265035347806
+- - middle_uy_mm_at_40s
+  - -8.237585815644897
+- - steps
+  - 110.0
+- - rejected_steps
+  - 0.0
+- - wall_s
+  - 0.045427068
