@@ -8,7 +8,7 @@ use crate::material::elasticity::{Elastic, Sym2};
 use crate::material::split::EnergySplit;
 use crate::mesh::{AxisSegment, Corner, Mesh, MeshSpec, Rect};
 use crate::model::boundary::{Boundaries, FixedPoint, FlowBc, MechanicalBc, SideBc};
-use crate::model::hm::{Flow, HmProblem, HmSetup, PoroMaterial, Stabilisation};
+use crate::model::hm::{Flow, HmProblem, HmSetup, Hydraulics, PoroMaterial, Stabilisation};
 use crate::model::phase_field::{Criterion, PhaseFieldProblem, PhaseFieldSetup, RankineStress, ReactionMass};
 use crate::solver::newton::{NewtonSettings, NonlinearProblem};
 use crate::solver::staggered::{Simulation, StaggeredSettings, TimeStepping};
@@ -141,6 +141,7 @@ pub fn paper_water_simulation(sigma_v: f64, sigma_h: f64) -> Simulation {
         degradation_k: 1e-6,
         split: EnergySplit::Spectral,
         crack_pressure: 0.0,
+        hydraulics: Hydraulics::DEFAULT,
         mesh: mesh.clone(),
     };
     let pf = PhaseFieldProblem::new(

@@ -73,7 +73,8 @@ pub struct CaseOutcome {
 }
 
 impl CaseOutcome {
-    fn failed_setup(message: String, wall_s: f64) -> Self {
+    /// A case that stopped before producing anything.
+    pub fn failed_setup(message: String, wall_s: f64) -> Self {
         Self {
             status: Status::Failed(message),
             samples: vec![],

@@ -313,8 +313,8 @@ impl Mesh {
         Ok((find(a)?, find(b)?))
     }
 
-    /// Elements inside a rectangle; its edges must be mesh lines.
-    pub fn elems_in(&self, r: &Rect) -> Result<Vec<usize>, MeshError> {
+    /// Mesh-line index ranges (i0, i1, j0, j1) of a rectangle whose edges are mesh lines.
+    fn rect_lines(&self, r: &Rect) -> Result<(usize, usize, usize, usize), MeshError> {
         let (i0, i1) = Mesh::line_range(&self.xs, r.x0, r.x1).map_err(|c| MeshError::NotAligned {
             rect: *r,
             coordinate: c,
@@ -325,22 +325,19 @@ impl Mesh {
             coordinate: c,
             axis: 'y',
         })?;
+        Ok((i0, i1, j0, j1))
+    }
+
+    /// Elements inside a rectangle; its edges must be mesh lines.
+    pub fn elems_in(&self, r: &Rect) -> Result<Vec<usize>, MeshError> {
+        let (i0, i1, j0, j1) = self.rect_lines(r)?;
         let nx = self.nx();
         Ok((j0..j1).flat_map(|j| (i0..i1).map(move |i| j * nx + i)).collect())
     }
 
     /// Nodes inside or on a rectangle; its edges must be mesh lines.
     pub fn nodes_in(&self, r: &Rect) -> Result<Vec<usize>, MeshError> {
-        let (i0, i1) = Mesh::line_range(&self.xs, r.x0, r.x1).map_err(|c| MeshError::NotAligned {
-            rect: *r,
-            coordinate: c,
-            axis: 'x',
-        })?;
-        let (j0, j1) = Mesh::line_range(&self.ys, r.y0, r.y1).map_err(|c| MeshError::NotAligned {
-            rect: *r,
-            coordinate: c,
-            axis: 'y',
-        })?;
+        let (i0, i1, j0, j1) = self.rect_lines(r)?;
         Ok((j0..=j1).flat_map(|j| (i0..=i1).map(move |i| self.id(i, j))).collect())
     }
 

@@ -26,6 +26,7 @@ base:
     top:
       mechanical: { kind: pressure, pressure: "100 kPa" }
       flow: { kind: pressure, pressure: "0 Pa" }
+  hydraulics: { porosity_update: false, permeability: constant, fracture: none }   # Terzaghi's assumptions
   time: { end: "40 s", dt0: "1e-3 s", dt_min: "1e-6 s", dt_max: "0.25 s", growth: 1.2 }
   outputs:
     fields_at: ["4 s"]

@@ -6,7 +6,7 @@ use bentofrac::material::elasticity::{Elastic, Sym2};
 use bentofrac::material::split::EnergySplit;
 use bentofrac::mesh::{AxisSegment, Corner, Mesh, MeshSpec, Rect, Side};
 use bentofrac::model::boundary::{Boundaries, FixedPoint, FlowBc, MechanicalBc, SideBc};
-use bentofrac::model::hm::{Flow, HmProblem, HmSetup, NodalValue, PoroMaterial, Stabilisation};
+use bentofrac::model::hm::{Flow, HmProblem, HmSetup, Hydraulics, NodalValue, PoroMaterial, Stabilisation};
 use bentofrac::solver::newton::NewtonSettings;
 use bentofrac::solver::transient::run_fixed_damage;
 use bentofrac::verify::terzaghi::Terzaghi;
@@ -32,6 +32,7 @@ fn setup(mesh: Mesh, sigma0: Sym2, boundaries: Boundaries) -> HmSetup {
         degradation_k: 1e-6,
         split: EnergySplit::Spectral,
         crack_pressure: 0.0,
+        hydraulics: Hydraulics::CONSTANT,
         elem_material: vec![0; mesh.n_elems()],
         elem_source: vec![0.0; mesh.n_elems()],
         mesh,

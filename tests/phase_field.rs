@@ -9,7 +9,7 @@ use bentofrac::material::elasticity::{Elastic, Sym2};
 use bentofrac::material::split::EnergySplit;
 use bentofrac::mesh::{AxisSegment, Mesh, MeshSpec, Rect};
 use bentofrac::model::boundary::{Boundaries, FlowBc, MechanicalBc, SideBc};
-use bentofrac::model::hm::{Flow, HmProblem, HmSetup, PoroMaterial, Stabilisation};
+use bentofrac::model::hm::{Flow, HmProblem, HmSetup, Hydraulics, PoroMaterial, Stabilisation};
 use bentofrac::model::phase_field::{Criterion, PhaseFieldProblem, PhaseFieldSetup, RankineStress, ReactionMass};
 use bentofrac::solver::newton::NewtonSettings;
 use bentofrac::solver::staggered::{Simulation, StaggeredSettings, TimeStepping};
@@ -41,6 +41,7 @@ fn mechanics(mesh: Mesh, mat: PoroMaterial, sigma0: Sym2, boundaries: Boundaries
         degradation_k: 1e-6,
         split: EnergySplit::Spectral,
         crack_pressure: 0.0,
+        hydraulics: Hydraulics::CONSTANT,
     }
 }
 

@@ -29,6 +29,7 @@ base:
     top:
       mechanical: { kind: pressure, pressure: "100 kPa" }
       flow: { kind: pressure, pressure: "0 Pa" }
+  hydraulics: { porosity_update: false, permeability: constant, fracture: none }
   time: { end: "2 s", dt0: "0.1 s", dt_min: "0.025 s", dt_max: "0.5 s" }
   solver: { rtol: 1e-8 }
   outputs:

@@ -2,4 +2,5 @@
 //! struct with the response and its derivatives. They know nothing of elements or meshes.
 
 pub mod elasticity;
+pub mod hydraulics;
 pub mod split;

@@ -17,6 +17,7 @@
 
 use crate::fem::{DofMap, ElementGeometry, Field, MeshGeometry, SparsePattern, SparseSystem};
 use crate::material::elasticity::{Elastic, Sym2};
+use crate::material::hydraulics::{crack_normal, cubic_law, kozeny_carman, porosity, transition};
 use crate::material::split::{degradation, split_stress, DegradedStress, EnergySplit};
 use crate::mesh::{Mesh, Rect, Side};
 use crate::model::boundary::{normal_component, spring_edge, Boundaries, FlowBc, MechanicalBc, Stiffness};
@@ -98,6 +99,7 @@ pub struct HmSetup {
     pub split: EnergySplit,
     /// Pressure acting on the phase-field crack faces (verification only), Pa.
     pub crack_pressure: f64,
+    pub hydraulics: Hydraulics,
 }
 
 /// A Dirichlet constraint: dof = value + rate · t.
@@ -390,6 +392,8 @@ impl NonlinearProblem for HmStep<'_> {
                 degradation_k: s.degradation_k,
                 split: s.split,
                 crack_pressure: s.crack_pressure,
+                hydraulics: s.hydraulics,
+                h_e: s.mesh.elem_size(e),
             };
             for i in 0..ne {
                 xe[i] = x[d[i]];
@@ -444,6 +448,121 @@ impl NonlinearProblem for HmStep<'_> {
     }
 }
 
+/// How the hydraulic properties follow deformation and damage (Sect. 4.2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hydraulics {
+    /// φ = φ0 + ε_v in storage and permeability (otherwise φ = φ0).
+    pub porosity_update: bool,
+    /// Kozeny–Carman matrix permeability, Eq. 56 (otherwise k = k0).
+    pub kozeny_carman: bool,
+    pub fracture: FracturePermeability,
+    /// Transition function Z(d), Eq. 55.
+    pub theta_t: f64,
+    pub d_cr: f64,
+}
+
+impl Hydraulics {
+    /// Constant porosity and permeability, no fracture flow (classical Biot).
+    pub const CONSTANT: Hydraulics = Hydraulics {
+        porosity_update: false,
+        kozeny_carman: false,
+        fracture: FracturePermeability::None,
+        theta_t: 50.0,
+        d_cr: 0.9,
+    };
+    /// MODEL.md defaults: deforming porosity, Kozeny–Carman, cubic law, θ_t = 50, d_cr = 0.9.
+    pub const DEFAULT: Hydraulics = Hydraulics {
+        porosity_update: true,
+        kozeny_carman: true,
+        fracture: FracturePermeability::CubicLaw,
+        theta_t: 50.0,
+        d_cr: 0.9,
+    };
+}
+
+/// Permeability of the fractured material, blended with the matrix's through Z(d), Eq. 54.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FracturePermeability {
+    /// No fracture flow: the matrix permeability everywhere.
+    None,
+    /// Eq. 57 with the aperture from the strain.
+    CubicLaw,
+    /// k_f = f k_p I (Sect. 6.2 uses f = 10).
+    Multiplier(f64),
+}
+
+/// Storage and permeability at a Gauss point, with their strain derivatives.
+struct HydraulicPoint {
+    storage: f64,
+    dstorage_dev: f64,
+    /// Permeability tensor (xx, yy, xy), m².
+    k: [f64; 3],
+    /// ∂k_i/∂ε_j (Voigt, engineering shear).
+    dk: [[f64; 3]; 3],
+}
+
+fn hydraulic_point(inp: &ElementInput, eps_tilde: &Vector3<f64>, d: f64, grad_d: [f64; 2]) -> HydraulicPoint {
+    let m = inp.mat;
+    let h = &inp.hydraulics;
+    // The real strain: porosity and aperture follow deformation, not the fictitious ε0.
+    let eps = Sym2::new(
+        eps_tilde[0] - inp.eps0.xx,
+        eps_tilde[1] - inp.eps0.yy,
+        0.5 * eps_tilde[2] - inp.eps0.xy,
+    );
+    let (phi, dphi) = if h.porosity_update {
+        porosity(m.porosity, eps.trace())
+    } else {
+        (m.porosity, 0.0)
+    };
+    let (kp, dkp) = if h.kozeny_carman {
+        let (k, dk) = kozeny_carman(m.permeability, m.porosity, phi);
+        (k, dk * dphi)
+    } else {
+        (m.permeability, 0.0)
+    };
+    let iso = [1.0, 1.0, 0.0];
+    let z = if h.fracture == FracturePermeability::None {
+        0.0
+    } else {
+        transition(d, h.theta_t, h.d_cr)
+    };
+    let mut k = [0.0; 3];
+    let mut dk = [[0.0; 3]; 3];
+    for i in 0..3 {
+        k[i] = (1.0 - z) * kp * iso[i];
+        for j in 0..2 {
+            dk[i][j] = (1.0 - z) * dkp * iso[i];
+        }
+    }
+    match h.fracture {
+        FracturePermeability::None => {}
+        FracturePermeability::Multiplier(f) => {
+            for i in 0..3 {
+                k[i] += z * f * kp * iso[i];
+                for j in 0..2 {
+                    dk[i][j] += z * f * dkp * iso[i];
+                }
+            }
+        }
+        FracturePermeability::CubicLaw => {
+            let c = cubic_law(inp.h_e, crack_normal(grad_d, inp.h_e, &eps), &eps);
+            for i in 0..3 {
+                k[i] += z * c.k[i];
+                for j in 0..3 {
+                    dk[i][j] += z * c.dk[i][j];
+                }
+            }
+        }
+    }
+    HydraulicPoint {
+        storage: phi / m.fluid_bulk,
+        dstorage_dev: dphi / m.fluid_bulk,
+        k,
+        dk,
+    }
+}
+
 /// Per-element inputs of the HM kernel.
 pub struct ElementInput<'a> {
     pub mat: &'a PoroMaterial,
@@ -455,6 +574,9 @@ pub struct ElementInput<'a> {
     pub degradation_k: f64,
     pub split: EnergySplit,
     pub crack_pressure: f64,
+    pub hydraulics: Hydraulics,
+    /// Element size h_e of the cubic-law aperture, m.
+    pub h_e: f64,
 }
 
 /// Residual `r` and row-major tangent `k` of one element with `nf` fields per node
@@ -481,8 +603,6 @@ pub fn hm_element(
     rref.fill(0.0);
     let m = inp.mat;
     let (lam, mu) = (m.elastic.lambda, m.elastic.mu);
-    let storage = m.storage();
-    let mob = m.mobility();
     let dt = inp.dt;
     let mut mass = [[0.0; 4]; 4];
     let mut mvec = [0.0; 4];
@@ -541,10 +661,21 @@ pub fn hm_element(
         if !flow {
             continue;
         }
+        let hp = hydraulic_point(inp, &eps, dq, [ddx, ddy]);
+        let (kxx, kyy, kxy) = (hp.k[0], hp.k[1], hp.k[2]);
+        let visc = m.viscosity;
+        // Darcy: q = −(K/μ_w)∇p; here the mobility flux (K/μ_w)∇p and its strain derivative.
+        let (qx, qy) = ((kxx * gpx + kxy * gpy) / visc, (kxy * gpx + kyy * gpy) / visc);
+        let mut dq_de = [[0.0; 3]; 2];
+        for j in 0..3 {
+            dq_de[0][j] = (hp.dk[0][j] * gpx + hp.dk[2][j] * gpy) / visc;
+            dq_de[1][j] = (hp.dk[2][j] * gpx + hp.dk[1][j] * gpy) / visc;
+        }
+        let storage = hp.storage;
         for a in 0..4 {
             let (ax, ay) = (dn[a][0], dn[a][1]);
             let (ia, ja, pa) = (nf * a, nf * a + 1, nf * a + OFF_P);
-            let flux = dt * mob * (ax * gpx + ay * gpy);
+            let flux = dt * (ax * qx + ay * qy);
             r[pa] += w * (n[a] * (div_inc + storage * dp - dt * inp.source) + flux);
             rref[pa] +=
                 w * (n[a] * (div_inc.abs() + storage * (dp.abs() + p.abs()) + (dt * inp.source).abs()) + flux.abs());
@@ -555,9 +686,14 @@ pub fn hm_element(
                 // Coupling −∫ p ∇·η and ∫ θ ∇·u.
                 k[ia * ne + pb] -= w * ax * n[b];
                 k[ja * ne + pb] -= w * ay * n[b];
-                k[pa * ne + ib] += w * n[a] * bx;
-                k[pa * ne + jb] += w * n[a] * by;
-                k[pa * ne + pb] += w * (storage * n[a] * n[b] + dt * mob * (ax * bx + ay * by));
+                // dε/du_bx = (bx, 0, by), dε/du_by = (0, by, bx) in Voigt form.
+                let dflux_x = ax * (dq_de[0][0] * bx + dq_de[0][2] * by) + ay * (dq_de[1][0] * bx + dq_de[1][2] * by);
+                let dflux_y = ax * (dq_de[0][1] * by + dq_de[0][2] * bx) + ay * (dq_de[1][1] * by + dq_de[1][2] * bx);
+                let dstore = n[a] * hp.dstorage_dev * dp;
+                k[pa * ne + ib] += w * (n[a] * bx + dstore * bx + dt * dflux_x);
+                k[pa * ne + jb] += w * (n[a] * by + dstore * by + dt * dflux_y);
+                let kgrad = ax * (kxx * bx + kxy * by) + ay * (kxy * bx + kyy * by);
+                k[pa * ne + pb] += w * (storage * n[a] * n[b] + dt * kgrad / visc);
                 mass[a][b] += w * n[a] * n[b];
             }
         }
@@ -610,6 +746,8 @@ mod tests {
                 degradation_k: 1e-6,
                 split: EnergySplit::Spectral,
                 crack_pressure: 1e6,
+                hydraulics: Hydraulics::DEFAULT,
+                h_e: 1e-3,
             };
             let d = [0.1, 0.7, 0.95, 0.3];
             let mut x = vec![0.0; ne];

@@ -5,7 +5,7 @@
 
 pub mod summary;
 
-use crate::case::{self, CaseOutcome, Progress, Status};
+use crate::case::{self, CaseOutcome, Progress};
 use crate::output::vtu::write_atomic;
 use crate::study::schema::CaseConfig;
 use crate::study::sweep::{self, ExpandedCase};
@@ -264,26 +264,11 @@ fn run_one(
                 .cloned()
                 .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
                 .unwrap_or_else(|| "unknown panic".into());
-            failed_outcome(format!("panic: {msg}"))
+            CaseOutcome::failed_setup(format!("panic: {msg}"), 0.0)
         });
     let row = summary::row(expanded, &outcome, &study.metrics);
     let text = serde_yaml::to_string(&row).map_err(|e| StudyError(format!("{}: {e}", expanded.id)))?;
     write_atomic(&dir.join(RESULT_FILE), text.as_bytes()).map_err(io)
-}
-
-fn failed_outcome(message: String) -> CaseOutcome {
-    CaseOutcome {
-        status: Status::Failed(message),
-        samples: vec![],
-        monitor_names: vec![],
-        fracture: None,
-        boundary_reached: None,
-        pw0: f64::NAN,
-        least_stress: f64::NAN,
-        steps: 0,
-        rejected_steps: 0,
-        wall_s: 0.0,
-    }
 }
 
 /// Formats a parameter value for `list`.

@@ -7,7 +7,7 @@ use crate::material::elasticity::{Elastic, Sym2};
 use crate::material::split::EnergySplit;
 use crate::mesh::{AxisSegment, Corner, Mesh, MeshSpec, Rect, Side};
 use crate::model::boundary::{Boundaries, FixedPoint, FlowBc, MechanicalBc, SideBc, Stiffness};
-use crate::model::hm::{Flow, HmProblem, HmSetup, PoroMaterial, Stabilisation};
+use crate::model::hm::{Flow, FracturePermeability, HmProblem, HmSetup, Hydraulics, PoroMaterial, Stabilisation};
 use crate::model::phase_field::{Criterion, PhaseFieldProblem, PhaseFieldSetup, RankineStress, ReactionMass};
 use crate::solver::newton::NewtonSettings;
 use crate::solver::staggered::{Simulation, StaggeredSettings, TimeStepping};
@@ -614,7 +614,48 @@ pub fn build(c: &CaseConfig) -> Result<(Simulation, CaseSetup), CaseError> {
         profiles.push((name.clone(), pts));
     }
 
+    let hy = &c.hydraulics;
+    let fracture_perm = match word(
+        "hydraulics.fracture",
+        &hy.fracture,
+        &["cubic_law", "multiplier", "none"],
+    )? {
+        "cubic_law" | "none" if hy.multiplier.is_some() => {
+            return Err(err(
+                "hydraulics.multiplier",
+                "",
+                "applies only to `fracture: multiplier`",
+            ))
+        }
+        "cubic_law" => FracturePermeability::CubicLaw,
+        "none" => FracturePermeability::None,
+        _ => {
+            let f = hy
+                .multiplier
+                .ok_or_else(|| err("hydraulics.multiplier", "", "`fracture: multiplier` needs it"))?;
+            FracturePermeability::Multiplier(number_in("hydraulics.multiplier", f, 0.0, f64::INFINITY, "positive")?)
+        }
+    };
+    let hydraulics = Hydraulics {
+        porosity_update: hy.porosity_update,
+        kozeny_carman: word(
+            "hydraulics.permeability",
+            &hy.permeability,
+            &["kozeny_carman", "constant"],
+        )? == "kozeny_carman",
+        fracture: fracture_perm,
+        theta_t: number_in("hydraulics.theta_t", hy.theta_t, 0.0, f64::INFINITY, "positive")?,
+        d_cr: number_in("hydraulics.d_cr", hy.d_cr, 0.0, 1.0, "in (0, 1)")?,
+    };
+    if hydraulics.kozeny_carman && !hydraulics.porosity_update {
+        return Err(err(
+            "hydraulics.permeability",
+            "\"kozeny_carman\"",
+            "needs `porosity_update: true`",
+        ));
+    }
     let hm = HmSetup {
+        hydraulics,
         flow,
         elem_material,
         elem_source,

@@ -32,6 +32,8 @@ pub struct CaseConfig {
     pub fracture: Option<FractureConfig>,
     pub time: TimeConfig,
     #[serde(default)]
+    pub hydraulics: HydraulicsConfig,
+    #[serde(default)]
     pub solver: SolverConfig,
     #[serde(default)]
     pub outputs: OutputsConfig,
@@ -295,6 +297,57 @@ fn easy() -> usize {
 }
 fn max_dd() -> f64 {
     0.5
+}
+
+/// How permeability and storage follow deformation and damage (Sect. 4.2).
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct HydraulicsConfig {
+    /// φ = φ0 + ε_v (true) or φ = φ0.
+    #[serde(default = "yes")]
+    pub porosity_update: bool,
+    /// `kozeny_carman` (Eq. 56) or `constant`.
+    #[serde(default = "kozeny")]
+    pub permeability: String,
+    /// `cubic_law` (Eq. 57), `multiplier` or `none`.
+    #[serde(default = "cubic")]
+    pub fracture: String,
+    /// f of k_f = f k_p with `fracture: multiplier`.
+    #[serde(default)]
+    pub multiplier: Option<f64>,
+    #[serde(default = "theta_t")]
+    pub theta_t: f64,
+    #[serde(default = "d_cr")]
+    pub d_cr: f64,
+}
+
+fn yes() -> bool {
+    true
+}
+fn kozeny() -> String {
+    "kozeny_carman".into()
+}
+fn cubic() -> String {
+    "cubic_law".into()
+}
+fn theta_t() -> f64 {
+    50.0
+}
+fn d_cr() -> f64 {
+    0.9
+}
+
+impl Default for HydraulicsConfig {
+    fn default() -> Self {
+        Self {
+            porosity_update: true,
+            permeability: kozeny(),
+            fracture: cubic(),
+            multiplier: None,
+            theta_t: theta_t(),
+            d_cr: d_cr(),
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]

@@ -11,7 +11,7 @@ use crate::material::elasticity::{Elastic, Sym2};
 use crate::material::split::EnergySplit;
 use crate::mesh::{Mesh, Side};
 use crate::model::boundary::{Boundaries, FlowBc, MechanicalBc, SideBc};
-use crate::model::hm::{Flow, HmProblem, HmSetup, PoroMaterial, Stabilisation};
+use crate::model::hm::{Flow, HmProblem, HmSetup, Hydraulics, PoroMaterial, Stabilisation};
 use crate::solver::newton::NewtonSettings;
 use crate::solver::transient::{run_fixed_damage, step_times, StepRecord};
 
@@ -107,6 +107,7 @@ impl Terzaghi {
             degradation_k: 1e-6,
             split: EnergySplit::Spectral,
             crack_pressure: 0.0,
+            hydraulics: Hydraulics::CONSTANT,
             elem_material: vec![0; mesh.n_elems()],
             elem_source: vec![0.0; mesh.n_elems()],
             mesh,

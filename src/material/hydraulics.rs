@@ -1,0 +1,152 @@
+//! Hydraulic laws as pure functions: porosity from the volumetric strain, Kozeny–Carman
+//! matrix permeability (Eq. 56), the cubic-law fracture permeability (Eq. 57) and the
+//! matrix–fracture transition function Z(d) (Eqs. 54–55). Each returns the value and its
+//! derivative, for the consistent tangent of the flow equation.
+
+use super::elasticity::Sym2;
+
+/// Porosity bounds: φ = φ0 + ε_v is clamped into [PHI_MIN, PHI_MAX] (MODEL.md choice).
+pub const PHI_MIN: f64 = 1e-4;
+pub const PHI_MAX: f64 = 0.99;
+
+/// φ = φ0 + ε_v with the real (not modified) strain, for incompressible grains, and
+/// dφ/dε_v (zero where clamped).
+pub fn porosity(phi0: f64, eps_v: f64) -> (f64, f64) {
+    let phi = phi0 + eps_v;
+    if phi < PHI_MIN {
+        (PHI_MIN, 0.0)
+    } else if phi > PHI_MAX {
+        (PHI_MAX, 0.0)
+    } else {
+        (phi, 1.0)
+    }
+}
+
+/// Eq. 56: k = k0 (1 − φ0)²/φ0³ · φ³/(1 − φ)², and dk/dφ.
+pub fn kozeny_carman(k0: f64, phi0: f64, phi: f64) -> (f64, f64) {
+    let c = k0 * (1.0 - phi0).powi(2) / phi0.powi(3);
+    let k = c * phi.powi(3) / (1.0 - phi).powi(2);
+    let dk = c * (3.0 * phi * phi * (1.0 - phi) + 2.0 * phi.powi(3)) / (1.0 - phi).powi(3);
+    (k, dk)
+}
+
+/// Eq. 55: Z(d) = ½ {tanh[θ_t (d − d_cr)] − tanh(−d_cr θ_t)}, so Z(0) = 0.
+pub fn transition(d: f64, theta_t: f64, d_cr: f64) -> f64 {
+    0.5 * ((theta_t * (d - d_cr)).tanh() - (-d_cr * theta_t).tanh())
+}
+
+/// Cubic-law fracture permeability (Eq. 57) k_f = w²/12 (I − n⊗n) with the aperture
+/// w = h_e ⟨n·ε·n⟩₊ (the bracket is a MODEL.md choice), in stress-Voigt order (xx, yy, xy),
+/// and its derivative with respect to the strain in Voigt form (engineering shear):
+/// dk[i][j] = ∂k_i/∂ε_j.
+pub struct CubicLaw {
+    pub k: [f64; 3],
+    pub dk: [[f64; 3]; 3],
+}
+
+pub fn cubic_law(h_e: f64, n: [f64; 2], eps: &Sym2) -> CubicLaw {
+    let opening = n[0] * n[0] * eps.xx + n[1] * n[1] * eps.yy + 2.0 * n[0] * n[1] * eps.xy;
+    let p = [1.0 - n[0] * n[0], 1.0 - n[1] * n[1], -n[0] * n[1]];
+    if opening <= 0.0 {
+        return CubicLaw {
+            k: [0.0; 3],
+            dk: [[0.0; 3]; 3],
+        };
+    }
+    let w = h_e * opening;
+    // dw/dε in Voigt form: ε_xy enters n·ε·n as 2 n_x n_y ε_xy = n_x n_y γ.
+    let dw = [h_e * n[0] * n[0], h_e * n[1] * n[1], h_e * n[0] * n[1]];
+    let mut dk = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            dk[i][j] = w / 6.0 * dw[j] * p[i];
+        }
+    }
+    CubicLaw {
+        k: [w * w / 12.0 * p[0], w * w / 12.0 * p[1], w * w / 12.0 * p[2]],
+        dk,
+    }
+}
+
+/// Crack normal: ∇d/|∇d|, or, where the phase field is flat (|∇d| h_e < 1e-6), the
+/// direction of the largest principal strain (MODEL.md choice).
+pub fn crack_normal(grad_d: [f64; 2], h_e: f64, eps: &Sym2) -> [f64; 2] {
+    let g = grad_d[0].hypot(grad_d[1]);
+    if g * h_e >= 1e-6 {
+        return [grad_d[0] / g, grad_d[1] / g];
+    }
+    let theta = 0.5 * (2.0 * eps.xy).atan2(eps.xx - eps.yy);
+    [theta.cos(), theta.sin()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kozeny_carman_is_k0_at_phi0_and_its_derivative_is_exact() {
+        let (k0, phi0) = (3.4e-21, 0.044);
+        assert!((kozeny_carman(k0, phi0, phi0).0 / k0 - 1.0).abs() < 1e-14);
+        for phi in [0.01, 0.044, 0.3, 0.9] {
+            let h = 1e-7;
+            let fd = (kozeny_carman(k0, phi0, phi + h).0 - kozeny_carman(k0, phi0, phi - h).0) / (2.0 * h);
+            let dk = kozeny_carman(k0, phi0, phi).1;
+            assert!((fd - dk).abs() < 1e-6 * dk.abs(), "phi {phi}: {fd} vs {dk}");
+        }
+        // More open pores conduct more.
+        assert!(kozeny_carman(k0, phi0, 0.05).0 > k0);
+    }
+
+    #[test]
+    fn porosity_follows_volumetric_strain_and_is_clamped() {
+        assert_eq!(porosity(0.044, 0.01), (0.054, 1.0));
+        assert_eq!(porosity(0.044, -0.1), (PHI_MIN, 0.0));
+        assert_eq!(porosity(0.044, 2.0), (PHI_MAX, 0.0));
+    }
+
+    #[test]
+    fn transition_is_zero_intact_and_near_one_broken() {
+        assert!(transition(0.0, 50.0, 0.9).abs() < 1e-15);
+        assert!(transition(0.5, 50.0, 0.9) < 1e-8);
+        assert!((transition(0.9, 50.0, 0.9) - 0.5).abs() < 1e-15);
+        assert!(transition(1.0, 50.0, 0.9) > 0.99);
+    }
+
+    #[test]
+    fn cubic_law_of_an_opening_horizontal_crack() {
+        // Normal along y: flow along x only, k_xx = w²/12 with w = h ε_yy.
+        let eps = Sym2::new(1e-4, 2e-2, 0.0);
+        let c = cubic_law(0.25e-3, [0.0, 1.0], &eps);
+        let w = 0.25e-3 * 2e-2;
+        assert!((c.k[0] - w * w / 12.0).abs() < 1e-24 && c.k[1].abs() < 1e-30 && c.k[2].abs() < 1e-30);
+        // Closed (compressive normal strain): no fracture flow.
+        assert_eq!(cubic_law(0.25e-3, [0.0, 1.0], &Sym2::new(0.0, -1e-3, 0.0)).k, [0.0; 3]);
+        // Derivative against central differences, for an inclined normal.
+        let n = [0.6, 0.8];
+        let eps = Sym2::new(3e-3, 5e-3, 1e-3);
+        let c = cubic_law(1e-3, n, &eps);
+        let v = [eps.xx, eps.yy, 2.0 * eps.xy];
+        for j in 0..3 {
+            let (mut a, mut b) = (v, v);
+            a[j] += 1e-8;
+            b[j] -= 1e-8;
+            let kp = cubic_law(1e-3, n, &Sym2::new(a[0], a[1], 0.5 * a[2])).k;
+            let km = cubic_law(1e-3, n, &Sym2::new(b[0], b[1], 0.5 * b[2])).k;
+            for i in 0..3 {
+                let fd = (kp[i] - km[i]) / 2e-8;
+                assert!(
+                    (fd - c.dk[i][j]).abs() < 1e-6 * c.dk[i][j].abs().max(1e-20),
+                    "{i},{j}: {fd} vs {}",
+                    c.dk[i][j]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn crack_normal_falls_back_to_the_largest_principal_strain() {
+        assert_eq!(crack_normal([0.0, 2.0], 1e-3, &Sym2::default()), [0.0, 1.0]);
+        let n = crack_normal([0.0, 0.0], 1e-3, &Sym2::new(0.0, 1e-3, 0.0));
+        assert!(n[0].abs() < 1e-12 && (n[1].abs() - 1.0).abs() < 1e-12);
+    }
+}
