@@ -50,6 +50,7 @@ fn settings(dt: f64) -> StaggeredSettings {
         newton: NewtonSettings::default(),
         max_iterations: 200,
         d_tol: 1e-8,
+        hm_tol: 1e-8,
         time: TimeStepping {
             dt0: dt,
             dt_min: dt / 64.0,

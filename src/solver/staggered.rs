@@ -2,7 +2,8 @@
 //!
 //! Each time step iterates: Newton on the HM unknowns with d frozen → history
 //! H = max(Hₙ, driving force) → linear phase-field solve, until max|Δd| is below
-//! tolerance and the HM residual at the new d is already converged. A step is cut back
+//! `d_tol` and the HM residual at the new d, before Newton corrects it, is below `hm_tol`
+//! (Newton then still converges the HM state to its own tolerance). A step is cut back
 //! and retried when Newton fails, when the iteration cap is hit, or when d changes by more
 //! than a set amount; the case fails, keeping its last good state, once the step would
 //! fall below the minimum. History, d and the HM state are committed only when a step is
@@ -41,6 +42,10 @@ pub struct StaggeredSettings {
     pub max_iterations: usize,
     /// Tolerance on max|Δd| between staggered iterations.
     pub d_tol: f64,
+    /// Tolerance on the relative HM residual at the updated d (before Newton corrects it).
+    /// Looser than Newton's own tolerance: with fracture permeability many orders above
+    /// the matrix's, a change of d far below `d_tol` still moves the flow residual.
+    pub hm_tol: f64,
     pub time: TimeStepping,
 }
 
@@ -278,7 +283,8 @@ impl Simulation {
             let report = report.map_err(|e| format!("staggered iteration {it}: {e}"))?;
             newton_iterations += report.iterations;
             self.times.staggered_iterations += 1;
-            if report.iterations == 0 && last_dd < s.d_tol {
+            let coupling = report.history[0].iter().copied().fold(0.0, f64::max);
+            if last_dd < s.d_tol && coupling <= s.hm_tol {
                 return Ok(Attempt {
                     iterations: it - 1,
                     newton_iterations,

@@ -536,6 +536,7 @@ pub fn build(c: &CaseConfig) -> Result<(Simulation, CaseSetup), CaseError> {
         },
         max_iterations: s.max_staggered,
         d_tol: number_in("solver.d_tol", s.d_tol, 0.0, 1.0, "in (0, 1)")?,
+        hm_tol: number_in("solver.hm_tol", s.hm_tol, 0.0, 1.0, "in (0, 1)")?,
         time: TimeStepping {
             dt0,
             dt_min,

@@ -361,6 +361,9 @@ pub struct SolverConfig {
     pub max_staggered: usize,
     #[serde(default = "d_tol")]
     pub d_tol: f64,
+    /// Relative HM residual at the updated d that ends the staggered iterations.
+    #[serde(default = "hm_tol")]
+    pub hm_tol: f64,
     /// `ppp` (Eq. 68) or `none`.
     #[serde(default = "ppp")]
     pub stabilisation: String,
@@ -378,6 +381,9 @@ fn max_staggered() -> usize {
 fn d_tol() -> f64 {
     1e-4
 }
+fn hm_tol() -> f64 {
+    1e-4
+}
 fn ppp() -> String {
     "ppp".into()
 }
@@ -389,6 +395,7 @@ impl Default for SolverConfig {
             max_newton: max_newton(),
             max_staggered: max_staggered(),
             d_tol: d_tol(),
+            hm_tol: hm_tol(),
             stabilisation: ppp(),
         }
     }
