@@ -172,6 +172,9 @@ pub fn run(config: &CaseConfig, dir: &Path, mut progress: impl FnMut(Progress)) 
             status = Status::Failed(format!("cannot write profiles.csv: {e}"));
         }
     }
+    if let Err(e) = write_final_state(&sim, &dir.join("final_state.csv")) {
+        status = Status::Failed(format!("cannot write final_state.csv: {e}"));
+    }
     let fracture = fracture_shape(&sim, &setup);
     let wall_s = start.elapsed().as_secs_f64();
     let _ = writeln!(
@@ -385,6 +388,29 @@ pub fn orientation(f: Option<&FractureShape>) -> &'static str {
             }
         }
     }
+}
+
+/// Nodal coordinates, d and pw of the last state (for figures and quick post-processing).
+fn write_final_state(sim: &Simulation, path: &Path) -> std::io::Result<()> {
+    let (_, p) = sim.hm.split_state(&sim.state.x);
+    let rows: Vec<Vec<String>> = sim
+        .hm
+        .setup
+        .mesh
+        .nodes()
+        .iter()
+        .enumerate()
+        .map(|(n, xy)| {
+            vec![
+                format!("{}", sim.state.t),
+                format!("{}", xy[0]),
+                format!("{}", xy[1]),
+                format!("{}", sim.state.d[n]),
+                format!("{}", p[n]),
+            ]
+        })
+        .collect();
+    write_csv(path, &["t_s", "x_m", "y_m", "d", "pw_pa"], &rows)
 }
 
 fn write_timeseries(o: &CaseOutcome, path: &Path) -> std::io::Result<()> {

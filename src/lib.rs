@@ -22,6 +22,7 @@ pub mod material;
 pub mod mesh;
 pub mod model;
 pub mod output;
+pub mod plot;
 pub mod report;
 pub mod run;
 pub mod solver;

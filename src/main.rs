@@ -69,6 +69,8 @@ enum Command {
     },
     /// Merge the per-case results of sharded runs in a folder, write summary.csv, check.
     Collect { dir: PathBuf },
+    /// (Re)draw a study's figures into DIR/plots/ (PNG and SVG).
+    Plot { dir: PathBuf },
     /// Run a verification problem against its closed-form solution and write its results.
     Verify {
         #[arg(value_enum)]
@@ -147,6 +149,7 @@ fn main() -> ExitCode {
         Command::Check { dir } => code(check_dir(&dir)),
         Command::Compare { a, b, rtol } => code(compare_summaries(&a, &b, rtol)),
         Command::Collect { dir } => code(collect(&dir)),
+        Command::Plot { dir } => code(load_copy(&dir).and_then(|s| plot(&s, &dir)).map(|_| true)),
         Command::Verify {
             problem: Problem::Terzaghi,
             out,
@@ -217,6 +220,7 @@ fn summarise_and_check(study: &LoadedStudy, out: &Path) -> Result<bool, String> 
         println!("no result yet for: {}", missing.join(", "));
     }
     let ok_checks = run_checks(study, out, &df)?;
+    plot(study, out)?;
     Ok(ok_checks && failed.is_empty() && missing.is_empty())
 }
 
@@ -237,6 +241,21 @@ fn run_checks(study: &LoadedStudy, out: &Path, df: &DataFrame) -> Result<bool, S
     let mut table = checks::results_frame(&results);
     write_csv_atomic(&mut table, &out.join("checks.csv")).map_err(|e| e.to_string())?;
     Ok(results.iter().all(|r| r.pass))
+}
+
+fn plot(study: &LoadedStudy, out: &Path) -> Result<(), String> {
+    let cases: Vec<(String, bentofrac::study::schema::CaseConfig)> =
+        study.cases.iter().map(|(c, cfg)| (c.id.clone(), cfg.clone())).collect();
+    let written = runner::plots::study_plots(out, &cases)?;
+    println!(
+        "figures: {}",
+        if written.is_empty() {
+            "none".into()
+        } else {
+            written.join(", ")
+        }
+    );
+    Ok(())
 }
 
 fn load_copy(dir: &Path) -> Result<LoadedStudy, String> {

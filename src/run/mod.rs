@@ -3,6 +3,7 @@
 //! each case's results atomically as it finishes, then collect the summary table.
 //! This layer knows cases only through `case::run`.
 
+pub mod plots;
 pub mod summary;
 
 use crate::case::{self, CaseOutcome, Progress};
