@@ -66,6 +66,9 @@ enum Command {
         /// Largest accepted relative difference.
         #[arg(long, default_value_t = 1e-6)]
         rtol: f64,
+        /// Columns left out of the comparison (repeatable); wall time by default.
+        #[arg(long, default_values_t = ["wall_s".to_string()])]
+        ignore: Vec<String>,
     },
     /// Merge the per-case results of sharded runs in a folder, write summary.csv, check.
     Collect { dir: PathBuf },
@@ -147,7 +150,7 @@ fn main() -> ExitCode {
         Command::RunCase { case, out } => code(run_case(&case, &out)),
         Command::List { study, profile } => code(list(&study, profile.as_deref())),
         Command::Check { dir } => code(check_dir(&dir)),
-        Command::Compare { a, b, rtol } => code(compare_summaries(&a, &b, rtol)),
+        Command::Compare { a, b, rtol, ignore } => code(compare_summaries(&a, &b, rtol, &ignore)),
         Command::Collect { dir } => code(collect(&dir)),
         Command::Plot { dir } => code(load_copy(&dir).and_then(|s| plot(&s, &dir)).map(|_| true)),
         Command::Verify {
@@ -284,10 +287,11 @@ fn summary_path(p: &Path) -> PathBuf {
     }
 }
 
-fn compare_summaries(a: &Path, b: &Path, rtol: f64) -> Result<bool, String> {
+fn compare_summaries(a: &Path, b: &Path, rtol: f64, ignore: &[String]) -> Result<bool, String> {
     let (pa, pb) = (summary_path(a), summary_path(b));
-    let da = read_csv(&pa).map_err(|e| format!("{}: {e}", pa.display()))?;
-    let db = read_csv(&pb).map_err(|e| format!("{}: {e}", pb.display()))?;
+    let drop = |df: DataFrame| df.drop_many(ignore.iter().map(|s| s.as_str()));
+    let da = drop(read_csv(&pa).map_err(|e| format!("{}: {e}", pa.display()))?);
+    let db = drop(read_csv(&pb).map_err(|e| format!("{}: {e}", pb.display()))?);
     let report = compare::compare(&da, &db, rtol);
     println!("{report}");
     Ok(report.within())
