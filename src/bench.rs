@@ -8,7 +8,7 @@ use crate::material::elasticity::{Elastic, Sym2};
 use crate::material::split::EnergySplit;
 use crate::mesh::{AxisSegment, Corner, Mesh, MeshSpec, Rect};
 use crate::model::boundary::{Boundaries, FixedPoint, FlowBc, MechanicalBc, SideBc};
-use crate::model::hm::{Flow, HmProblem, HmSetup, Hydraulics, PoroMaterial, Stabilisation};
+use crate::model::hm::{Flow, FracturePermeability, HmProblem, HmSetup, Hydraulics, PoroMaterial, Stabilisation};
 use crate::model::phase_field::{Criterion, PhaseFieldProblem, PhaseFieldSetup, RankineStress, ReactionMass};
 use crate::solver::newton::{NewtonSettings, NonlinearProblem};
 use crate::solver::staggered::{Simulation, StaggeredSettings, TimeStepping};
@@ -92,7 +92,8 @@ pub fn run(repeats: usize) {
 
 /// The paper's Sect. 6.1 set-up (MODEL.md, "The paper's set-up"): half domain 25 × 50 mm,
 /// 0.25 mm elements in a band around mid-height graded to 2 mm, water injected into
-/// the 3 × 0.25 mm zone on the symmetry axis, RFC, boundary pressures σ0 + p0.
+/// the 3 × 0.25 mm zone on the symmetry axis, RFC, boundary pressures σ0 + p0,
+/// Kozeny–Carman matrix permeability without fracture flow.
 pub fn paper_water_simulation(sigma_v: f64, sigma_h: f64) -> Simulation {
     let (h, p0) = (0.25e-3, 1e6);
     let zone = Rect::new(0.0, 3e-3, 0.025 - 0.5 * h, 0.025 + 0.5 * h);
@@ -141,7 +142,12 @@ pub fn paper_water_simulation(sigma_v: f64, sigma_h: f64) -> Simulation {
         degradation_k: 1e-6,
         split: EnergySplit::Spectral,
         crack_pressure: 0.0,
-        hydraulics: Hydraulics::DEFAULT,
+        // Matrix hydraulics only: with the cubic law the staggered iterations still stall at
+        // crack initiation (README, "Known limitations"), which would time the stall.
+        hydraulics: Hydraulics {
+            fracture: FracturePermeability::None,
+            ..Hydraulics::DEFAULT
+        },
         mesh: mesh.clone(),
     };
     let pf = PhaseFieldProblem::new(
