@@ -42,6 +42,11 @@ pub struct StaggeredSettings {
     pub max_iterations: usize,
     /// Tolerance on max|Δd| between staggered iterations.
     pub d_tol: f64,
+    /// At the minimum step, a step whose staggered iterations reach the cap is accepted
+    /// (and logged) when the last max|Δd| is below `stall_factor · d_tol`: brittle crack
+    /// growth makes the fixed-point iteration crawl, and a smaller step does not help.
+    /// 0 turns this off.
+    pub stall_factor: f64,
     /// Tolerance on the relative HM residual at the updated d (before Newton corrects it).
     /// Looser than Newton's own tolerance: with fracture permeability many orders above
     /// the matrix's, a change of d far below `d_tol` still moves the flow residual.
@@ -135,6 +140,19 @@ pub struct Simulation {
     force: Vec<[f64; 4]>,
     h_trial: Vec<[f64; 4]>,
     times: Timings,
+}
+
+/// Why an attempted step was not converged; `stalled` holds the last max|Δd| when the
+/// staggered cap was reached (the trial state is then the last iterate).
+struct AttemptError {
+    reason: String,
+    stalled: Option<f64>,
+}
+
+impl From<String> for AttemptError {
+    fn from(reason: String) -> Self {
+        Self { reason, stalled: None }
+    }
 }
 
 /// Result of one attempted step.
@@ -233,7 +251,32 @@ impl Simulation {
                     }
                     format!("max|Δd| = {max_dd:.3} over the step exceeds {}", ts.max_dd)
                 }
-                Err(reason) => reason,
+                Err(e) => {
+                    let crawl = e
+                        .stalled
+                        .is_some_and(|dd| dd <= self.settings.stall_factor * self.settings.d_tol);
+                    if at_min && crawl {
+                        let note = format!("accepted at the minimum step: {}", e.reason);
+                        let max_dd = self
+                            .d_trial
+                            .iter()
+                            .zip(&self.state.d)
+                            .map(|(a, b)| (a - b).abs())
+                            .fold(0.0, f64::max);
+                        self.commit(dt);
+                        self.times.accepted_steps += 1;
+                        return Ok(StepLog {
+                            t: self.state.t,
+                            dt,
+                            staggered_iterations: self.settings.max_iterations,
+                            newton_iterations: 0,
+                            max_dd,
+                            rejections,
+                            note: Some(note),
+                        });
+                    }
+                    e.reason
+                }
             };
             self.times.rejected_steps += 1;
             rejections.push(Rejection {
@@ -261,7 +304,7 @@ impl Simulation {
     }
 
     /// One staggered solve over `dt` into the trial buffers.
-    fn attempt(&mut self, dt: f64) -> Result<Attempt, String> {
+    fn attempt(&mut self, dt: f64) -> Result<Attempt, AttemptError> {
         let s = self.settings;
         let t1 = self.state.t + dt;
         self.x_trial.copy_from_slice(&self.state.x);
@@ -319,9 +362,12 @@ impl Simulation {
                 .fold(0.0, f64::max);
             std::mem::swap(&mut self.d_new, &mut self.d_trial);
         }
-        Err(format!(
-            "staggered iterations reached the cap of {} (last max|Δd| = {last_dd:.3e})",
-            s.max_iterations
-        ))
+        Err(AttemptError {
+            reason: format!(
+                "staggered iterations reached the cap of {} (last max|Δd| = {last_dd:.3e})",
+                s.max_iterations
+            ),
+            stalled: Some(last_dd),
+        })
     }
 }

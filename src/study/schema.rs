@@ -361,6 +361,9 @@ pub struct SolverConfig {
     pub max_staggered: usize,
     #[serde(default = "d_tol")]
     pub d_tol: f64,
+    /// At the minimum step, accept a capped step whose last max|Δd| < stall_factor · d_tol.
+    #[serde(default = "stall_factor")]
+    pub stall_factor: f64,
     /// Relative HM residual at the updated d that ends the staggered iterations.
     #[serde(default = "hm_tol")]
     pub hm_tol: f64,
@@ -381,6 +384,9 @@ fn max_staggered() -> usize {
 fn d_tol() -> f64 {
     1e-4
 }
+fn stall_factor() -> f64 {
+    10.0
+}
 fn hm_tol() -> f64 {
     1e-4
 }
@@ -396,6 +402,7 @@ impl Default for SolverConfig {
             max_staggered: max_staggered(),
             d_tol: d_tol(),
             hm_tol: hm_tol(),
+            stall_factor: stall_factor(),
             stabilisation: ppp(),
         }
     }
