@@ -52,6 +52,7 @@ fn settings(dt: f64) -> StaggeredSettings {
         d_tol: 1e-8,
         hm_tol: 1e-8,
         stall_factor: 0.0,
+        anderson_depth: 0,
         time: TimeStepping {
             dt0: dt,
             dt_min: dt / 64.0,

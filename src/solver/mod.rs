@@ -2,6 +2,7 @@
 //! HM–phase-field scheme with adaptive time stepping, and a plain time loop for runs
 //! without crack growth.
 
+pub mod anderson;
 pub mod newton;
 pub mod staggered;
 pub mod transient;

@@ -13,6 +13,7 @@ use crate::fem::SparseSystem;
 use crate::linsolve::{DirectSolver, Method, SolveStats};
 use crate::model::hm::HmProblem;
 use crate::model::phase_field::PhaseFieldProblem;
+use crate::solver::anderson::Anderson;
 use crate::solver::newton::{self, NewtonSettings};
 use std::fmt;
 use std::time::Instant;
@@ -47,6 +48,9 @@ pub struct StaggeredSettings {
     /// growth makes the fixed-point iteration crawl, and a smaller step does not help.
     /// 0 turns this off.
     pub stall_factor: f64,
+    /// Anderson acceleration of the phase-field update: how many previous iterates are
+    /// mixed (0: plain staggered iteration).
+    pub anderson_depth: usize,
     /// Tolerance on the relative HM residual at the updated d (before Newton corrects it).
     /// Looser than Newton's own tolerance: with fracture permeability many orders above
     /// the matrix's, a change of d far below `d_tol` still moves the flow residual.
@@ -137,6 +141,8 @@ pub struct Simulation {
     x_trial: Vec<f64>,
     d_trial: Vec<f64>,
     d_new: Vec<f64>,
+    d_mixed: Vec<f64>,
+    anderson: Anderson,
     force: Vec<[f64; 4]>,
     h_trial: Vec<[f64; 4]>,
     times: Timings,
@@ -181,7 +187,9 @@ impl Simulation {
             dx: vec![0.0; x.len()],
             x_trial: x,
             d_trial: d.clone(),
-            d_new: d,
+            d_new: d.clone(),
+            d_mixed: d,
+            anderson: Anderson::new(settings.anderson_depth),
             force: vec![[0.0; 4]; n_elems],
             h_trial: vec![[0.0; 4]; n_elems],
             dt: settings.time.dt0,
@@ -309,6 +317,7 @@ impl Simulation {
         let t1 = self.state.t + dt;
         self.x_trial.copy_from_slice(&self.state.x);
         self.d_trial.copy_from_slice(&self.state.d);
+        self.anderson.reset();
         let mut newton_iterations = 0;
         let mut last_dd = f64::INFINITY;
         for it in 1..=s.max_iterations {
@@ -360,7 +369,13 @@ impl Simulation {
                 .zip(&self.d_trial)
                 .map(|(a, b)| (a - b).abs())
                 .fold(0.0, f64::max);
-            std::mem::swap(&mut self.d_new, &mut self.d_trial);
+            // The accelerated iterate may leave [0, 1] between passes; the converged one is a
+            // phase-field solution, which lies inside by construction.
+            self.anderson.next(&self.d_trial, &self.d_new, &mut self.d_mixed);
+            for v in self.d_mixed.iter_mut() {
+                *v = v.clamp(0.0, 1.0);
+            }
+            std::mem::swap(&mut self.d_mixed, &mut self.d_trial);
         }
         Err(AttemptError {
             reason: format!(

@@ -364,6 +364,10 @@ pub struct SolverConfig {
     /// At the minimum step, accept a capped step whose last max|Δd| < stall_factor · d_tol.
     #[serde(default = "stall_factor")]
     pub stall_factor: f64,
+    /// Anderson acceleration depth of the staggered iteration (0: off, the default; it is
+    /// experimental: it speeds up crack growth but does not yet converge robustly).
+    #[serde(default = "anderson_depth")]
+    pub anderson_depth: usize,
     /// Relative HM residual at the updated d that ends the staggered iterations.
     #[serde(default = "hm_tol")]
     pub hm_tol: f64,
@@ -384,6 +388,9 @@ fn max_staggered() -> usize {
 fn d_tol() -> f64 {
     1e-4
 }
+fn anderson_depth() -> usize {
+    0
+}
 fn stall_factor() -> f64 {
     10.0
 }
@@ -403,6 +410,7 @@ impl Default for SolverConfig {
             d_tol: d_tol(),
             hm_tol: hm_tol(),
             stall_factor: stall_factor(),
+            anderson_depth: anderson_depth(),
             stabilisation: ppp(),
         }
     }
