@@ -153,11 +153,16 @@ pub struct Simulation {
 struct AttemptError {
     reason: String,
     stalled: Option<f64>,
+    newton_iterations: usize,
 }
 
 impl From<String> for AttemptError {
     fn from(reason: String) -> Self {
-        Self { reason, stalled: None }
+        Self {
+            reason,
+            stalled: None,
+            newton_iterations: 0,
+        }
     }
 }
 
@@ -229,12 +234,7 @@ impl Simulation {
             let at_min = dt <= ts.dt_min * (1.0 + 1e-12);
             let reason = match self.attempt(dt) {
                 Ok(a) => {
-                    let max_dd = self
-                        .d_trial
-                        .iter()
-                        .zip(&self.state.d)
-                        .map(|(a, b)| (a - b).abs())
-                        .fold(0.0, f64::max);
+                    let max_dd = self.trial_change();
                     if max_dd <= ts.max_dd || at_min {
                         let note = (max_dd > ts.max_dd).then(|| {
                             format!(
@@ -242,20 +242,10 @@ impl Simulation {
                                 ts.max_dd
                             )
                         });
-                        self.commit(dt);
                         if a.iterations <= ts.easy_iterations && dt >= self.dt * (1.0 - 1e-12) {
                             self.dt = (self.dt * ts.growth).min(ts.dt_max);
                         }
-                        self.times.accepted_steps += 1;
-                        return Ok(StepLog {
-                            t: self.state.t,
-                            dt,
-                            staggered_iterations: a.iterations,
-                            newton_iterations: a.newton_iterations,
-                            max_dd,
-                            rejections,
-                            note,
-                        });
+                        return Ok(self.accept(dt, a, rejections, note));
                     }
                     format!("max|Δd| = {max_dd:.3} over the step exceeds {}", ts.max_dd)
                 }
@@ -264,24 +254,12 @@ impl Simulation {
                         .stalled
                         .is_some_and(|dd| dd <= self.settings.stall_factor * self.settings.d_tol);
                     if at_min && crawl {
-                        let note = format!("accepted at the minimum step: {}", e.reason);
-                        let max_dd = self
-                            .d_trial
-                            .iter()
-                            .zip(&self.state.d)
-                            .map(|(a, b)| (a - b).abs())
-                            .fold(0.0, f64::max);
-                        self.commit(dt);
-                        self.times.accepted_steps += 1;
-                        return Ok(StepLog {
-                            t: self.state.t,
-                            dt,
-                            staggered_iterations: self.settings.max_iterations,
-                            newton_iterations: 0,
-                            max_dd,
-                            rejections,
-                            note: Some(note),
-                        });
+                        let a = Attempt {
+                            iterations: self.settings.max_iterations,
+                            newton_iterations: e.newton_iterations,
+                        };
+                        let note = Some(format!("accepted at the minimum step: {}", e.reason));
+                        return Ok(self.accept(dt, a, rejections, note));
                     }
                     e.reason
                 }
@@ -301,6 +279,31 @@ impl Simulation {
                 });
             }
             self.dt = (dt * ts.cut).max(ts.dt_min);
+        }
+    }
+
+    /// Largest change of d between the last accepted state and the trial state.
+    fn trial_change(&self) -> f64 {
+        self.d_trial
+            .iter()
+            .zip(&self.state.d)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+    }
+
+    /// Commits the trial state as an accepted step of size `dt`.
+    fn accept(&mut self, dt: f64, a: Attempt, rejections: Vec<Rejection>, note: Option<String>) -> StepLog {
+        let max_dd = self.trial_change();
+        self.commit(dt);
+        self.times.accepted_steps += 1;
+        StepLog {
+            t: self.state.t,
+            dt,
+            staggered_iterations: a.iterations,
+            newton_iterations: a.newton_iterations,
+            max_dd,
+            rejections,
+            note,
         }
     }
 
@@ -383,6 +386,7 @@ impl Simulation {
                 s.max_iterations
             ),
             stalled: Some(last_dd),
+            newton_iterations,
         })
     }
 }
