@@ -5,10 +5,9 @@
 use crate::fem::SparseSystem;
 use crate::linsolve::{DirectSolver, Method};
 use crate::material::elasticity::{Elastic, Sym2};
-use crate::material::split::EnergySplit;
 use crate::mesh::{AxisSegment, Corner, Mesh, MeshSpec, Rect};
 use crate::model::boundary::{Boundaries, FixedPoint, FlowBc, MechanicalBc, SideBc};
-use crate::model::hm::{Flow, FracturePermeability, HmProblem, HmSetup, Hydraulics, PoroMaterial, Stabilisation};
+use crate::model::hm::{Flow, FracturePermeability, HmProblem, HmSetup, Hydraulics, PoroMaterial};
 use crate::model::phase_field::{Criterion, PhaseFieldProblem, PhaseFieldSetup, RankineStress, ReactionMass};
 use crate::solver::newton::{NewtonSettings, NonlinearProblem};
 use crate::solver::staggered::{Simulation, StaggeredSettings, TimeStepping};
@@ -112,43 +111,31 @@ pub fn paper_water_simulation(sigma_v: f64, sigma_h: f64) -> Simulation {
         source[e] = 0.3;
     }
     let outer = |p: f64| SideBc::new(MechanicalBc::Pressure(p + p0), FlowBc::Pressure(p0));
-    let setup = HmSetup {
-        flow: Flow::Water,
-        elem_material: vec![0; mesh.n_elems()],
-        elem_source: source,
-        materials: vec![PoroMaterial {
-            elastic: Elastic::from_young_poisson(307e6, 0.4),
-            porosity: 0.044,
-            permeability: 3.4e-21,
-            viscosity: 1e-3,
-            fluid_bulk: 2.2e9,
-            fluid_density: 1000.0,
+    let outer_bcs = Boundaries {
+        left: SideBc::new(MechanicalBc::Symmetry, FlowBc::NoFlow),
+        right: outer(sigma_h),
+        bottom: outer(sigma_v),
+        top: outer(sigma_v),
+        points: vec![FixedPoint {
+            corner: Corner::BottomLeft,
+            component: 1,
+            value: 0.0,
         }],
-        sigma0: Sym2::new(-sigma_h, -sigma_v, 0.0),
-        boundaries: Boundaries {
-            left: SideBc::new(MechanicalBc::Symmetry, FlowBc::NoFlow),
-            right: outer(sigma_h),
-            bottom: outer(sigma_v),
-            top: outer(sigma_v),
-            points: vec![FixedPoint {
-                corner: Corner::BottomLeft,
-                component: 1,
-                value: 0.0,
-            }],
-        },
-        fixed_pressure: vec![],
-        nodal: vec![],
-        stabilisation: Stabilisation::Ppp,
-        degradation_k: 1e-6,
-        split: EnergySplit::Spectral,
-        crack_pressure: 0.0,
-        // Matrix hydraulics only: with the cubic law the staggered iterations still stall at
-        // crack initiation (README, "Known limitations"), which would time the stall.
-        hydraulics: Hydraulics {
-            fracture: FracturePermeability::None,
-            ..Hydraulics::DEFAULT
-        },
-        mesh: mesh.clone(),
+    };
+    let clay = PoroMaterial::with_water(Elastic::from_young_poisson(307e6, 0.4), 0.044, 3.4e-21);
+    let mut setup = HmSetup::uniform(
+        mesh.clone(),
+        Flow::Water,
+        clay,
+        Sym2::new(-sigma_h, -sigma_v, 0.0),
+        outer_bcs,
+    );
+    setup.elem_source = source;
+    // Matrix hydraulics only: with the cubic law the staggered iterations still stall at
+    // crack initiation (README, "Known limitations"), which would time the stall.
+    setup.hydraulics = Hydraulics {
+        fracture: FracturePermeability::None,
+        ..Hydraulics::DEFAULT
     };
     let pf = PhaseFieldProblem::new(
         &mesh,

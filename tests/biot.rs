@@ -3,10 +3,9 @@
 
 use bentofrac::fem::Field;
 use bentofrac::material::elasticity::{Elastic, Sym2};
-use bentofrac::material::split::EnergySplit;
 use bentofrac::mesh::{AxisSegment, Corner, Mesh, MeshSpec, Rect, Side};
 use bentofrac::model::boundary::{Boundaries, FixedPoint, FlowBc, MechanicalBc, SideBc};
-use bentofrac::model::hm::{Flow, HmProblem, HmSetup, Hydraulics, NodalValue, PoroMaterial, Stabilisation};
+use bentofrac::model::hm::{Flow, HmProblem, HmSetup, NodalValue, PoroMaterial, Stabilisation};
 use bentofrac::solver::newton::NewtonSettings;
 use bentofrac::solver::transient::run_fixed_damage;
 use bentofrac::verify::terzaghi::Terzaghi;
@@ -16,33 +15,11 @@ fn zeros(p: &HmProblem) -> Vec<f64> {
 }
 
 fn clay() -> PoroMaterial {
-    PoroMaterial {
-        elastic: Elastic::from_young_poisson(307e6, 0.4),
-        porosity: 0.044,
-        permeability: 3.4e-21,
-        viscosity: 1e-3,
-        fluid_bulk: 2.2e9,
-        fluid_density: 1000.0,
-    }
+    PoroMaterial::with_water(Elastic::from_young_poisson(307e6, 0.4), 0.044, 3.4e-21)
 }
 
 fn setup(mesh: Mesh, sigma0: Sym2, boundaries: Boundaries) -> HmSetup {
-    HmSetup {
-        flow: Flow::Water,
-        degradation_k: 1e-6,
-        split: EnergySplit::Spectral,
-        crack_pressure: 0.0,
-        hydraulics: Hydraulics::CONSTANT,
-        elem_material: vec![0; mesh.n_elems()],
-        elem_source: vec![0.0; mesh.n_elems()],
-        mesh,
-        materials: vec![clay()],
-        sigma0,
-        boundaries,
-        fixed_pressure: vec![],
-        nodal: vec![],
-        stabilisation: Stabilisation::Ppp,
-    }
+    HmSetup::uniform(mesh, Flow::Water, clay(), sigma0, boundaries)
 }
 
 /// A uniform strain imposed on the boundary of a distorted mesh is reproduced exactly

@@ -9,40 +9,18 @@ use bentofrac::material::elasticity::{Elastic, Sym2};
 use bentofrac::material::split::EnergySplit;
 use bentofrac::mesh::{AxisSegment, Mesh, MeshSpec, Rect};
 use bentofrac::model::boundary::{Boundaries, FlowBc, MechanicalBc, SideBc};
-use bentofrac::model::hm::{Flow, HmProblem, HmSetup, Hydraulics, PoroMaterial, Stabilisation};
+use bentofrac::model::hm::{Flow, HmProblem, HmSetup, PoroMaterial};
 use bentofrac::model::phase_field::{Criterion, PhaseFieldProblem, PhaseFieldSetup, RankineStress, ReactionMass};
 use bentofrac::solver::newton::NewtonSettings;
 use bentofrac::solver::staggered::{Simulation, StaggeredSettings, TimeStepping};
 use bentofrac::solver::transient::run_fixed_damage;
 
 fn solid(e: f64, nu: f64) -> PoroMaterial {
-    PoroMaterial {
-        elastic: Elastic::from_young_poisson(e, nu),
-        porosity: 0.044,
-        permeability: 3.4e-21,
-        viscosity: 1e-3,
-        fluid_bulk: 2.2e9,
-        fluid_density: 1000.0,
-    }
+    PoroMaterial::with_water(Elastic::from_young_poisson(e, nu), 0.044, 3.4e-21)
 }
 
 fn mechanics(mesh: Mesh, mat: PoroMaterial, sigma0: Sym2, boundaries: Boundaries) -> HmSetup {
-    HmSetup {
-        flow: Flow::None,
-        elem_material: vec![0; mesh.n_elems()],
-        elem_source: vec![0.0; mesh.n_elems()],
-        mesh,
-        materials: vec![mat],
-        sigma0,
-        boundaries,
-        fixed_pressure: vec![],
-        nodal: vec![],
-        stabilisation: Stabilisation::Ppp,
-        degradation_k: 1e-6,
-        split: EnergySplit::Spectral,
-        crack_pressure: 0.0,
-        hydraulics: Hydraulics::CONSTANT,
-    }
+    HmSetup::uniform(mesh, Flow::None, mat, sigma0, boundaries)
 }
 
 fn settings(dt: f64) -> StaggeredSettings {

@@ -57,6 +57,19 @@ pub struct PoroMaterial {
 }
 
 impl PoroMaterial {
+    /// A material saturated with water at MODEL.md's constants: K_w = 2.2 GPa,
+    /// ρ_w = 1000 kg/m³, μ_w = 1e-3 Pa s.
+    pub fn with_water(elastic: Elastic, porosity: f64, permeability: f64) -> Self {
+        Self {
+            elastic,
+            porosity,
+            permeability,
+            viscosity: 1e-3,
+            fluid_bulk: 2.2e9,
+            fluid_density: 1000.0,
+        }
+    }
+
     /// Storage coefficient φ/K_w of this model (incompressible grains).
     pub fn storage(&self) -> f64 {
         self.porosity / self.fluid_bulk
@@ -100,6 +113,30 @@ pub struct HmSetup {
     /// Pressure acting on the phase-field crack faces (verification only), Pa.
     pub crack_pressure: f64,
     pub hydraulics: Hydraulics,
+}
+
+impl HmSetup {
+    /// One material everywhere, no sources, zones or extra nodal values; PPP, k = 1e-6,
+    /// spectral split, no crack pressure, constant hydraulics. Fields are public, so a
+    /// caller changes what differs.
+    pub fn uniform(mesh: Mesh, flow: Flow, material: PoroMaterial, sigma0: Sym2, boundaries: Boundaries) -> Self {
+        Self {
+            flow,
+            elem_material: vec![0; mesh.n_elems()],
+            elem_source: vec![0.0; mesh.n_elems()],
+            mesh,
+            materials: vec![material],
+            sigma0,
+            boundaries,
+            fixed_pressure: vec![],
+            nodal: vec![],
+            stabilisation: Stabilisation::Ppp,
+            degradation_k: 1e-6,
+            split: EnergySplit::Spectral,
+            crack_pressure: 0.0,
+            hydraulics: Hydraulics::CONSTANT,
+        }
+    }
 }
 
 /// A Dirichlet constraint: dof = value + rate · t.
@@ -719,14 +756,7 @@ mod tests {
     use super::*;
 
     fn clay() -> PoroMaterial {
-        PoroMaterial {
-            elastic: Elastic::from_young_poisson(307e6, 0.4),
-            porosity: 0.044,
-            permeability: 3.4e-21,
-            viscosity: 1e-3,
-            fluid_bulk: 2.2e9,
-            fluid_density: 1000.0,
-        }
+        PoroMaterial::with_water(Elastic::from_young_poisson(307e6, 0.4), 0.044, 3.4e-21)
     }
 
     /// The tangent is the exact derivative of the residual (central differences), with

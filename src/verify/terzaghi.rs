@@ -8,10 +8,9 @@
 //! p(z, t)/p0 = Σ_m 4/((2m+1)π) sin((2m+1)π z/(2H)) exp(−(2m+1)² π² c t/(4H²)).
 
 use crate::material::elasticity::{Elastic, Sym2};
-use crate::material::split::EnergySplit;
 use crate::mesh::{Mesh, Side};
 use crate::model::boundary::{Boundaries, FlowBc, MechanicalBc, SideBc};
-use crate::model::hm::{Flow, HmProblem, HmSetup, Hydraulics, PoroMaterial, Stabilisation};
+use crate::model::hm::{Flow, HmProblem, HmSetup, PoroMaterial, Stabilisation};
 use crate::solver::newton::NewtonSettings;
 use crate::solver::transient::{run_fixed_damage, step_times, StepRecord};
 
@@ -37,14 +36,7 @@ impl Default for Terzaghi {
             height: 1.0,
             width: 0.1,
             load: 1e5,
-            material: PoroMaterial {
-                elastic: Elastic::from_young_poisson(1e7, 0.25),
-                porosity: 0.3,
-                permeability: 1e-12,
-                viscosity: 1e-3,
-                fluid_bulk: 2.2e9,
-                fluid_density: 1000.0,
-            },
+            material: PoroMaterial::with_water(Elastic::from_young_poisson(1e7, 0.25), 0.3, 1e-12),
             n_elems: 20,
             dt0: 1e-6,
             growth: 1.2,
@@ -102,27 +94,16 @@ impl Terzaghi {
     pub fn setup(&self) -> HmSetup {
         let mesh = Mesh::uniform(self.width, self.height, 2, self.n_elems);
         let roller = SideBc::new(MechanicalBc::Symmetry, FlowBc::NoFlow);
+        let bcs = Boundaries {
+            left: roller,
+            right: roller,
+            bottom: roller,
+            top: SideBc::new(MechanicalBc::Pressure(self.load), FlowBc::Pressure(0.0)),
+            points: vec![],
+        };
         HmSetup {
-            flow: Flow::Water,
-            degradation_k: 1e-6,
-            split: EnergySplit::Spectral,
-            crack_pressure: 0.0,
-            hydraulics: Hydraulics::CONSTANT,
-            elem_material: vec![0; mesh.n_elems()],
-            elem_source: vec![0.0; mesh.n_elems()],
-            mesh,
-            materials: vec![self.material],
-            sigma0: Sym2::default(),
-            boundaries: Boundaries {
-                left: roller,
-                right: roller,
-                bottom: roller,
-                top: SideBc::new(MechanicalBc::Pressure(self.load), FlowBc::Pressure(0.0)),
-                points: vec![],
-            },
-            fixed_pressure: vec![],
-            nodal: vec![],
             stabilisation: self.stabilisation,
+            ..HmSetup::uniform(mesh, Flow::Water, self.material, Sym2::default(), bcs)
         }
     }
 
