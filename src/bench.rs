@@ -155,7 +155,6 @@ pub fn paper_water_simulation(sigma_v: f64, sigma_h: f64) -> Simulation {
         newton: NewtonSettings::default(),
         max_iterations: 50,
         d_tol: 1e-4,
-        hm_tol: 1e-4,
         stall_factor: 10.0,
         anderson_depth: 0,
         time: TimeStepping {

@@ -28,7 +28,6 @@ fn settings(dt: f64) -> StaggeredSettings {
         newton: NewtonSettings::default(),
         max_iterations: 200,
         d_tol: 1e-8,
-        hm_tol: 1e-8,
         stall_factor: 0.0,
         anderson_depth: 0,
         time: TimeStepping {

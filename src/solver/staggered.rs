@@ -1,9 +1,8 @@
 //! The staggered scheme of Sect. 5.1 (Fig. 4) with adaptive time stepping.
 //!
 //! Each time step iterates: Newton on the HM unknowns with d frozen → history
-//! H = max(Hₙ, driving force) → linear phase-field solve, until max|Δd| is below
-//! `d_tol` and the HM residual at the new d, before Newton corrects it, is below `hm_tol`
-//! (Newton then still converges the HM state to its own tolerance). A step is cut back
+//! H = max(Hₙ, driving force) → linear phase-field solve, until the estimated distance of
+//! d from the fixed point is below `d_tol`, and then solves the HM state at that d. A step is cut back
 //! and retried when Newton fails, when the iteration cap is hit, or when d changes by more
 //! than a set amount; the case fails, keeping its last good state, once the step would
 //! fall below the minimum. History, d and the HM state are committed only when a step is
@@ -28,11 +27,14 @@ pub struct TimeStepping {
     pub growth: f64,
     /// Factor applied after a rejected step.
     pub cut: f64,
-    /// A step is easy when it took at most this many staggered iterations.
+    /// A step is easy (the next one grows) when it took at most this many staggered
+    /// iterations, or at most a third of the cap while changing d by at most `max_dd / 4`.
     pub easy_iterations: usize,
     /// Largest change of d at any node in one step; larger changes are retried with a
-    /// smaller step, except at the minimum step, where they are accepted and logged
-    /// (brittle crack growth is a jump that no step makes smooth).
+    /// smaller step. Brittle crack growth is a jump that no step makes smooth, so a step is
+    /// accepted (and logged) despite a large change when cutting the step left the change
+    /// nearly as large (above `JUMP_RATIO` of the previous attempt's), and at the minimum
+    /// step.
     pub max_dd: f64,
 }
 
@@ -51,10 +53,6 @@ pub struct StaggeredSettings {
     /// Anderson acceleration of the phase-field update: how many previous iterates are
     /// mixed (0: plain staggered iteration).
     pub anderson_depth: usize,
-    /// Tolerance on the relative HM residual at the updated d (before Newton corrects it).
-    /// Looser than Newton's own tolerance: with fracture permeability many orders above
-    /// the matrix's, a change of d far below `d_tol` still moves the flow residual.
-    pub hm_tol: f64,
     pub time: TimeStepping,
 }
 
@@ -66,6 +64,10 @@ pub struct State {
     pub d: Vec<f64>,
     pub history: Vec<[f64; 4]>,
 }
+
+/// A retried step whose Δd stays above this fraction of the previous attempt's is a jump
+/// at fixed load, not rate-limited growth (which shrinks with the step, by `cut`).
+pub const JUMP_RATIO: f64 = 0.75;
 
 /// A rejected attempt and why.
 #[derive(Clone, Debug, PartialEq)]
@@ -172,6 +174,21 @@ struct Attempt {
     newton_iterations: usize,
 }
 
+/// Whether a linearly converging fixed-point iteration whose last two increments (max
+/// norm) were `dd` and `dd_prev` is within `tol` of its limit. The distance left is about
+/// dd·ρ/(1 − ρ) with ρ = dd/dd_prev, so a crawl (ρ near 1) is not mistaken for convergence;
+/// increments below tol/100 count as converged whatever ρ (round-off level).
+pub fn fixed_point_converged(dd: f64, dd_prev: f64, tol: f64) -> bool {
+    if dd > tol {
+        return false;
+    }
+    if dd <= 0.01 * tol {
+        return true;
+    }
+    let rho = dd / dd_prev;
+    rho < 1.0 && dd * rho / (1.0 - rho) <= tol
+}
+
 impl Simulation {
     /// Starts at t = 0 with u = 0, p = p0, d = 1 on initial damage and H = 0.
     pub fn new(hm: HmProblem, pf: PhaseFieldProblem, settings: StaggeredSettings, p0: f64) -> Self {
@@ -228,6 +245,7 @@ impl Simulation {
     pub fn advance(&mut self, t_stop: f64) -> Result<StepLog, Failure> {
         let ts = self.settings.time;
         let mut rejections = Vec::new();
+        let mut rejected_dd: Option<f64> = None;
         loop {
             let remaining = t_stop - self.state.t;
             let dt = self.dt.min(remaining);
@@ -235,18 +253,26 @@ impl Simulation {
             let reason = match self.attempt(dt) {
                 Ok(a) => {
                     let max_dd = self.trial_change();
-                    if max_dd <= ts.max_dd || at_min {
+                    let jump = rejected_dd.is_some_and(|prev| max_dd > JUMP_RATIO * prev);
+                    if max_dd <= ts.max_dd || at_min || jump {
                         let note = (max_dd > ts.max_dd).then(|| {
-                            format!(
-                                "accepted at the minimum step with max|Δd| = {max_dd:.3} > {}",
-                                ts.max_dd
-                            )
+                            let why = if jump {
+                                "a crack jump (a smaller step did not make it smaller)"
+                            } else {
+                                "the minimum step"
+                            };
+                            format!("accepted with max|Δd| = {max_dd:.3} > {}: {why}", ts.max_dd)
                         });
-                        if a.iterations <= ts.easy_iterations && dt >= self.dt * (1.0 - 1e-12) {
+                        // Easy: few iterations, or a moderate count with little change of d
+                        // (slow stable growth, where the count does not fall with the step).
+                        let easy = a.iterations <= ts.easy_iterations
+                            || (3 * a.iterations <= self.settings.max_iterations && 4.0 * max_dd <= ts.max_dd);
+                        if easy && dt >= self.dt * (1.0 - 1e-12) {
                             self.dt = (self.dt * ts.growth).min(ts.dt_max);
                         }
                         return Ok(self.accept(dt, a, rejections, note));
                     }
+                    rejected_dd = Some(max_dd);
                     format!("max|Δd| = {max_dd:.3} over the step exceeds {}", ts.max_dd)
                 }
                 Err(e) => {
@@ -323,6 +349,7 @@ impl Simulation {
         self.anderson.reset();
         let mut newton_iterations = 0;
         let mut last_dd = f64::INFINITY;
+        let mut prev_dd = f64::INFINITY;
         for it in 1..=s.max_iterations {
             let step = self.hm.step(&self.state.x, &self.d_trial, t1, dt);
             let t = Instant::now();
@@ -338,8 +365,7 @@ impl Simulation {
             let report = report.map_err(|e| format!("staggered iteration {it}: {e}"))?;
             newton_iterations += report.iterations;
             self.times.staggered_iterations += 1;
-            let coupling = report.history[0].iter().copied().fold(0.0, f64::max);
-            if last_dd < s.d_tol && coupling <= s.hm_tol {
+            if fixed_point_converged(last_dd, prev_dd, s.d_tol) {
                 return Ok(Attempt {
                     iterations: it - 1,
                     newton_iterations,
@@ -366,6 +392,7 @@ impl Simulation {
                 )
                 .map_err(|e| format!("staggered iteration {it}: {e}"))?;
             self.times.pf_total_s += t.elapsed().as_secs_f64();
+            prev_dd = last_dd;
             last_dd = self
                 .d_new
                 .iter()
@@ -382,11 +409,28 @@ impl Simulation {
         }
         Err(AttemptError {
             reason: format!(
-                "staggered iterations reached the cap of {} (last max|Δd| = {last_dd:.3e})",
+                "staggered iterations reached the cap of {} (last max|Δd| = {last_dd:.3e}, the one before {prev_dd:.3e})",
                 s.max_iterations
             ),
             stalled: Some(last_dd),
             newton_iterations,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fixed_point_converged;
+
+    #[test]
+    fn a_crawl_is_not_convergence() {
+        // Increments 0.9^k: the distance left after an increment of 5e-5 is 4.5e-4.
+        assert!(!fixed_point_converged(5e-5, 5e-5 / 0.9, 1e-4));
+        // Fast contraction: ρ = 0.1 leaves 5.6e-6.
+        assert!(fixed_point_converged(5e-5, 5e-4, 1e-4));
+        // First increment (nothing before it) and round-off-level increments.
+        assert!(fixed_point_converged(5e-5, f64::INFINITY, 1e-4));
+        assert!(fixed_point_converged(1e-7, 1e-7, 1e-4));
+        assert!(!fixed_point_converged(2e-4, f64::INFINITY, 1e-4));
     }
 }

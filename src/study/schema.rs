@@ -368,9 +368,6 @@ pub struct SolverConfig {
     /// experimental: it speeds up crack growth but does not yet converge robustly).
     #[serde(default = "anderson_depth")]
     pub anderson_depth: usize,
-    /// Relative HM residual at the updated d that ends the staggered iterations.
-    #[serde(default = "hm_tol")]
-    pub hm_tol: f64,
     /// `ppp` (Eq. 68) or `none`.
     #[serde(default = "ppp")]
     pub stabilisation: String,
@@ -394,9 +391,6 @@ fn anderson_depth() -> usize {
 fn stall_factor() -> f64 {
     10.0
 }
-fn hm_tol() -> f64 {
-    1e-4
-}
 fn ppp() -> String {
     "ppp".into()
 }
@@ -408,7 +402,6 @@ impl Default for SolverConfig {
             max_newton: max_newton(),
             max_staggered: max_staggered(),
             d_tol: d_tol(),
-            hm_tol: hm_tol(),
             stall_factor: stall_factor(),
             anderson_depth: anderson_depth(),
             stabilisation: ppp(),
