@@ -40,8 +40,18 @@ pub struct Sample {
     pub p_inj: f64,
     pub max_d: f64,
     pub fracture_length: f64,
-    /// Monitor values in the order of `CaseSetup::monitors`: (pw Pa, u_y m).
-    pub monitors: Vec<(f64, f64)>,
+    /// Monitor values in the order of `CaseSetup::monitors`.
+    pub monitors: Vec<MonitorValue>,
+}
+
+/// Nodal values at a monitor point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MonitorValue {
+    /// Water pressure, Pa.
+    pub pw: f64,
+    /// Vertical displacement, m.
+    pub uy: f64,
+    pub d: f64,
 }
 
 /// Geometry of the cracked region (d ≥ 0.9 outside injection and initial-damage zones).
@@ -125,6 +135,8 @@ pub fn run(config: &CaseConfig, dir: &Path, mut progress: impl FnMut(Progress)) 
                 steps += 1;
                 rejected += step.rejections.len();
                 log_step(&mut log, &step);
+                // Flushed per step so that a long case can be followed with `tail -f`.
+                let _ = log.flush();
                 let s = sample(&sim, &setup);
                 if boundary_reached.is_none() && touches_outer_side(&sim, &setup) {
                     boundary_reached = Some(sim.state.t);
@@ -305,7 +317,15 @@ fn sample(sim: &Simulation, setup: &CaseSetup) -> Sample {
         p_inj: if area > 0.0 { pa / area } else { f64::NAN },
         max_d: sim.state.d.iter().copied().fold(0.0, f64::max),
         fracture_length: fracture_shape(sim, setup).map_or(0.0, |f| f.length),
-        monitors: setup.monitors.iter().map(|(_, n)| (p[*n], u[*n][1])).collect(),
+        monitors: setup
+            .monitors
+            .iter()
+            .map(|&(_, n)| MonitorValue {
+                pw: p[n],
+                uy: u[n][1],
+                d: sim.state.d[n],
+            })
+            .collect(),
     }
 }
 
@@ -423,6 +443,7 @@ fn write_timeseries(o: &CaseOutcome, path: &Path) -> std::io::Result<()> {
     for m in &o.monitor_names {
         header.push(format!("{m}_pw_mpa"));
         header.push(format!("{m}_uy_mm"));
+        header.push(format!("{m}_d"));
     }
     let rows: Vec<Vec<String>> = o
         .samples
@@ -434,9 +455,10 @@ fn write_timeseries(o: &CaseOutcome, path: &Path) -> std::io::Result<()> {
                 format!("{}", s.max_d),
                 format!("{}", s.fracture_length * 1e3),
             ];
-            for (p, uy) in &s.monitors {
-                r.push(format!("{}", p / 1e6));
-                r.push(format!("{}", uy * 1e3));
+            for m in &s.monitors {
+                r.push(format!("{}", m.pw / 1e6));
+                r.push(format!("{}", m.uy * 1e3));
+                r.push(format!("{}", m.d));
             }
             r
         })

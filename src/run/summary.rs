@@ -109,10 +109,13 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
         o.samples.iter().rev().find(|s| s.t <= time * (1.0 + 1e-9))
     };
     for &tq in &times {
+        let label = time_label(tq);
+        let s = at(tq);
         m.push((
-            format!("fracture_length_mm_at_{}", time_label(tq)),
-            opt(at(tq).map(|s| s.fracture_length * 1e3)),
+            format!("fracture_length_mm_at_{label}"),
+            opt(s.map(|s| s.fracture_length * 1e3)),
         ));
+        m.push((format!("p_inj_mpa_at_{label}"), opt(s.map(|s| s.p_inj / 1e6))));
     }
     m.push(("fracture_angle_deg".into(), opt(o.fracture.map(|f| f.angle_deg))));
     m.push((
@@ -126,11 +129,15 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
             let s = at(tq);
             m.push((
                 format!("{name}_pw_mpa_at_{}", time_label(tq)),
-                opt(s.map(|s| s.monitors[k].0 / 1e6)),
+                opt(s.map(|s| s.monitors[k].pw / 1e6)),
             ));
             m.push((
                 format!("{name}_uy_mm_at_{}", time_label(tq)),
-                opt(s.map(|s| s.monitors[k].1 * 1e3)),
+                opt(s.map(|s| s.monitors[k].uy * 1e3)),
+            ));
+            m.push((
+                format!("{name}_d_at_{}", time_label(tq)),
+                opt(s.map(|s| s.monitors[k].d)),
             ));
         }
     }

@@ -1,8 +1,9 @@
-# DRAFT (issue #5): the paper's Sect. 6.1.1 RFC cases. Not yet runnable through crack
-# initiation (README, "Known limitations"), so CI does not run it (it only runs
-# studies/*.yaml). Try: cargo run --release -- run studies/drafts/water_isotropic_rfc.yaml --profile ci
+# Sect. 6.1.1 with the Rankine-type criterion (RFC, Eq. 49): water injected into saturated
+# bentonite under isotropic initial stress σ0 = 3, 5, 7 MPa (MODEL.md, case 2).
+# Paper resolution by default (h = 0.25 mm in the band around mid-height, l = 0.5 mm);
+# `--profile ci` is a 1 mm mesh with l = 2 mm to 1000 s.
 name: water_isotropic_rfc
-description: Sect. 6.1.1, RFC, isotropic initial stress 3, 5, 7 MPa.
+description: Sect. 6.1.1, RFC (σ_cr = 0.5 MPa, ζ = 1), isotropic initial stress 3, 5, 7 MPa.
 base:
   geometry: { width: "25 mm", height: "50 mm" }
   mesh:
@@ -27,9 +28,9 @@ base:
   fracture: { criterion: rankine, sigma_cr: "0.5 MPa", zeta: 1.0, length: "0.5 mm" }
   time: { end: "5000 s", dt0: "1 s", dt_min: "1e-3 s", dt_max: "50 s" }
   outputs:
-    fields_at: ["2000 s"]
+    fields_at: ["2000 s", "4000 s"]
 metrics:
-  times: ["2000 s"]
+  times: ["1000 s", "2000 s", "4000 s"]
 sweep:
   zip:
     initial.sigma_v: ["3 MPa", "5 MPa", "7 MPa"]
@@ -44,4 +45,31 @@ profiles:
     "mesh.y[2].grade_to": "4 mm"
     fracture.length: "2 mm"
     time.end: "1000 s"
-    "outputs.fields_at[0]": "500 s"
+    "outputs.fields_at": ["500 s"]
+checks:
+  - name: "peak within 0.3 MPa of pw0 + σ0 + σ_cr (RFC: the stress criterion fails the clay at σ_cr above the confinement)"
+    kind: bounds
+    expr: "peak1_mpa - 1 - sigma_v_mpa - 0.5"
+    min: -0.3
+    max: 0.3
+  - name: peaks step with σ0 (slope 1 ± 0.15)
+    kind: slope
+    x: sigma_v_mpa
+    y: peak1_mpa
+    expected: 1.0
+    tolerance: 0.15
+  - name: a higher σ0 gives a shorter fracture at 1000 s
+    kind: monotonic
+    x: sigma_v_mpa
+    y: fracture_length_mm_at_1000s
+    direction: decreasing
+  - name: the σ0 = 3 MPa fracture is never shorter than the 5 MPa one
+    kind: ordering
+    series: fracture_length_mm
+    higher: sigma_v=3MPa_sigma_h=3MPa
+    lower: sigma_v=5MPa_sigma_h=5MPa
+  - name: fractures run horizontally (isotropic stress, the injection zone is a horizontal slot)
+    kind: equals
+    column: orientation
+    value: horizontal
+    where: { sigma_v_mpa: 3 }
