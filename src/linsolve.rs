@@ -22,6 +22,8 @@ pub struct SolveStats {
     pub solve_s: f64,
     pub n_symbolic: usize,
     pub n_numeric: usize,
+    /// Solves with a factorisation of an earlier matrix (`solve_reusing`).
+    pub n_reused: usize,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -79,6 +81,8 @@ pub struct DirectSolver {
     col_scale: Vec<f64>,
     scaled: Vec<f64>,
     scaled_rhs: Vec<f64>,
+    /// Whether `symbolic` holds a valid LU of the last factorised matrix (with its scales).
+    has_factor: bool,
 }
 
 /// Largest accepted ‖A x − b‖ / ‖b‖.
@@ -95,6 +99,59 @@ impl DirectSolver {
             col_scale: Vec::new(),
             scaled: Vec::new(),
             scaled_rhs: Vec::new(),
+            has_factor: false,
+        }
+    }
+
+    /// Whether `solve_reusing` can run for pattern `p`.
+    pub fn has_factor(&self, p: &SparsePattern) -> bool {
+        self.has_factor && self.symbolic.as_ref().is_some_and(|(id, _)| *id == p.id())
+    }
+
+    /// Solves Ã x = b with the LU of the last factorised matrix Ã (and its scales), not of
+    /// the matrix in `sys`: a chord step of modified Newton, about as cheap as one
+    /// substitution. Only the right-hand side of `sys` is used; the result is checked for
+    /// finiteness only, since it does not solve the current matrix.
+    pub fn solve_reusing(&mut self, p: &SparsePattern, sys: &SparseSystem, x: &mut [f64]) -> Result<(), SolveError> {
+        if !self.has_factor(p) {
+            return Err(SolveError::Factorisation("no factorisation to reuse".into()));
+        }
+        let n = p.n();
+        let t = Instant::now();
+        let rhs = &mut self.scaled_rhs;
+        rhs.clear();
+        rhs.extend(sys.rhs.iter().zip(&self.row_scale).map(|(b, r)| b * r));
+        if let Some((
+            _,
+            Symbolic::Lu {
+                symbolic,
+                numeric,
+                work,
+            },
+        )) = self.symbolic.as_mut()
+        {
+            // SAFETY: `has_factor` holds only after `numeric` was produced by `symbolic`.
+            let lu = unsafe { faer::sparse::linalg::lu::LuRef::new_unchecked(symbolic, numeric) };
+            lu.solve_in_place_with_conj(
+                Conj::No,
+                MatMut::from_column_major_slice_mut(rhs, n, 1),
+                faer::get_global_parallelism(),
+                MemStack::new(work),
+            );
+        } else {
+            return Err(SolveError::Factorisation("factorisation reuse needs LU".into()));
+        }
+        for i in 0..n {
+            x[i] = self.col_scale[i] * rhs[i];
+        }
+        self.stats.solve_s += t.elapsed().as_secs_f64();
+        self.stats.n_reused += 1;
+        if x.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(SolveError::BadSolution {
+                relative_residual: f64::INFINITY,
+            })
         }
     }
 
@@ -136,6 +193,7 @@ impl DirectSolver {
             self.stats.n_symbolic += 1;
         }
         let t = Instant::now();
+        self.has_factor = false;
         self.equilibrate(p, sys);
         let a = SparseColMatRef::new(p.symbolic().as_ref(), &self.scaled);
         let rhs = &mut self.scaled_rhs;
@@ -157,6 +215,7 @@ impl DirectSolver {
                 }))
                 .map_err(|_| SolveError::Factorisation("zero pivot (singular matrix)".into()))?;
                 lu.map_err(|e| SolveError::Factorisation(format!("{e:?}")))?;
+                self.has_factor = true;
                 self.stats.numeric_s += t.elapsed().as_secs_f64();
                 let t = Instant::now();
                 // SAFETY: `numeric` was just produced by `symbolic` for this matrix.
@@ -185,7 +244,9 @@ impl DirectSolver {
         for i in 0..n {
             x[i] = self.col_scale[i] * rhs[i];
         }
-        self.check(p, sys, x)
+        let checked = self.check(p, sys, x);
+        self.has_factor = checked.is_ok();
+        checked
     }
 
     /// Fills `scaled` with R A C and the scale vectors (identity for Cholesky).

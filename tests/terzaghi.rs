@@ -1,6 +1,7 @@
 //! Terzaghi consolidation against the closed-form series (see `verify::terzaghi` for the
 //! set-up and formula). Run: `cargo test --release --test terzaghi`.
 
+use bentofrac::solver::newton::NewtonSettings;
 use bentofrac::verify::terzaghi::Terzaghi;
 
 /// Time factors T = c t / H² and depths z/H below the drained face that are compared.
@@ -59,4 +60,34 @@ fn undrained_response_and_late_drainage() {
     // ... and at T = 2 almost all of it has drained (exact: 0.9 % of p0 at the bottom).
     let late = &profiles[1];
     assert!((late.pressure[0] - c.exact(c.height, 2.0)).abs() < 0.01 * c.load);
+}
+
+#[test]
+fn modified_newton_reaches_the_same_solution_with_fewer_factorisations() {
+    let full = level(1);
+    let chord = Terzaghi {
+        newton: NewtonSettings {
+            reuse_factorisation: true,
+            ..NewtonSettings::default()
+        },
+        ..level(1)
+    };
+    let (pf, sf) = full.run(&TIMES);
+    let (pc, sc) = chord.run(&TIMES);
+    let factorisations =
+        |s: &[bentofrac::solver::transient::StepRecord]| -> usize { s.iter().map(|r| r.newton.factorisations).sum() };
+    let (nf, nc) = (factorisations(&sf), factorisations(&sc));
+    let chord_steps: usize = sc.iter().map(|r| r.newton.iterations).sum();
+    println!("factorisations: full Newton {nf}, modified Newton {nc} ({chord_steps} corrections)");
+    assert_eq!(nf, sf.len());
+    assert!(nc * 4 < nf, "{nc} vs {nf}");
+    // Both meet the same residual tolerance, so the pressures agree far below the
+    // discretisation error (which is about 1e-2 of the load here).
+    let diff = pf
+        .iter()
+        .zip(&pc)
+        .flat_map(|(a, b)| a.pressure.iter().zip(&b.pressure))
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(diff < 1e-6 * full.load, "max difference {diff} Pa");
 }

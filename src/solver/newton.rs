@@ -43,14 +43,26 @@ pub trait NonlinearProblem {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NewtonSettings {
     pub rtol: f64,
+    /// Cap on iterations with a fresh factorisation.
     pub max_iterations: usize,
+    /// Modified Newton: correct with the solver's last factorisation (possibly from an
+    /// earlier solve) while each such chord step cuts the largest relative residual by at
+    /// least `CHORD_RATIO`; otherwise refactorise. The converged state meets the same
+    /// `rtol` either way; only the path to it changes.
+    pub reuse_factorisation: bool,
 }
+
+/// A chord step must reduce the largest relative residual at least this much to be kept.
+pub const CHORD_RATIO: f64 = 0.5;
+/// Cap on chord steps per solve.
+pub const MAX_CHORD_STEPS: usize = 60;
 
 impl Default for NewtonSettings {
     fn default() -> Self {
         Self {
             rtol: 1e-8,
             max_iterations: 25,
+            reuse_factorisation: false,
         }
     }
 }
@@ -61,7 +73,10 @@ pub struct NewtonReport {
     pub groups: Vec<&'static str>,
     /// history[i][g]: relative residual of group g before correction i.
     pub history: Vec<Vec<f64>>,
+    /// Corrections applied (chord steps included).
     pub iterations: usize,
+    /// Of those, corrections with a fresh factorisation.
+    pub factorisations: usize,
 }
 
 impl fmt::Display for NewtonReport {
@@ -113,23 +128,57 @@ pub fn solve(
     };
     problem.prepare(x);
     dx.resize(x.len(), 0.0);
+    let mut chord_steps = 0;
+    // Chord steps are tried while the iteration contracts: at the start (with whatever
+    // factorisation the solver holds) and after a fresh step that cut the residual by
+    // CHORD_RATIO. Once a fresh step fails to, this solve is plain Newton to the end.
+    let mut chord_ok = true;
+    // Largest relative residual before the last correction, and whether it was a chord step.
+    let mut last: Option<(f64, bool)> = None;
     loop {
         let norms = problem.assemble(x, sys);
         let rel: Vec<f64> = norms.iter().map(GroupNorm::relative).collect();
         let finite = norms.iter().all(|n| n.residual.is_finite() && n.scale.is_finite());
-        report.history.push(rel.clone());
+        let worst = rel.iter().copied().fold(0.0, f64::max);
+        match last.take() {
+            Some((prev, true)) if !finite || worst > prev => {
+                // The chord step made things worse: undo it and refactorise where it started.
+                for (xi, d) in x.iter_mut().zip(dx.iter()) {
+                    *xi -= d;
+                }
+                report.iterations -= 1;
+                chord_ok = false;
+                continue;
+            }
+            Some((prev, _)) => chord_ok = worst <= CHORD_RATIO * prev,
+            None => {}
+        }
+        report.history.push(rel);
         if !finite {
             return Err(NewtonError::NonFinite(report));
         }
-        if rel.iter().all(|&r| r <= settings.rtol) {
+        if worst <= settings.rtol {
             return Ok(report);
         }
-        if report.iterations == settings.max_iterations {
-            return Err(NewtonError::NotConverged(report));
+        let chord = settings.reuse_factorisation
+            && chord_ok
+            && chord_steps < MAX_CHORD_STEPS
+            && solver.has_factor(problem.pattern());
+        if chord {
+            chord_steps += 1;
+            if let Err(e) = solver.solve_reusing(problem.pattern(), sys, dx) {
+                return Err(NewtonError::Linear(e, report));
+            }
+        } else {
+            if report.factorisations == settings.max_iterations {
+                return Err(NewtonError::NotConverged(report));
+            }
+            if let Err(e) = solver.solve(problem.pattern(), sys, dx) {
+                return Err(NewtonError::Linear(e, report));
+            }
+            report.factorisations += 1;
         }
-        if let Err(e) = solver.solve(problem.pattern(), sys, dx) {
-            return Err(NewtonError::Linear(e, report));
-        }
+        last = Some((worst, chord));
         for (xi, d) in x.iter_mut().zip(dx.iter()) {
             *xi += d;
         }

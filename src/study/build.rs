@@ -533,6 +533,7 @@ pub fn build(c: &CaseConfig) -> Result<(Simulation, CaseSetup), CaseError> {
         newton: NewtonSettings {
             rtol: number_in("solver.rtol", s.rtol, 0.0, 1.0, "in (0, 1)")?,
             max_iterations: s.max_newton,
+            reuse_factorisation: s.reuse_factorisation,
         },
         max_iterations: s.max_staggered,
         d_tol: number_in("solver.d_tol", s.d_tol, 0.0, 1.0, "in (0, 1)")?,

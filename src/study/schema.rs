@@ -355,8 +355,14 @@ impl Default for HydraulicsConfig {
 pub struct SolverConfig {
     #[serde(default = "rtol")]
     pub rtol: f64,
+    /// Cap on Newton iterations with a fresh factorisation, per HM solve.
     #[serde(default = "max_newton")]
     pub max_newton: usize,
+    /// Modified Newton: reuse the last LU while it cuts the residual fast enough. Off by
+    /// default: it speeds up smooth runs, but through crack jumps it takes other paths
+    /// to the same tolerance and the coarse Sect. 6.1 cases then needed 2–3× the steps.
+    #[serde(default)]
+    pub reuse_factorisation: bool,
     #[serde(default = "max_staggered")]
     pub max_staggered: usize,
     #[serde(default = "d_tol")]
@@ -400,6 +406,7 @@ impl Default for SolverConfig {
         Self {
             rtol: rtol(),
             max_newton: max_newton(),
+            reuse_factorisation: false,
             max_staggered: max_staggered(),
             d_tol: d_tol(),
             stall_factor: stall_factor(),

@@ -28,6 +28,7 @@ pub struct Terzaghi {
     pub growth: f64,
     pub dt_max: f64,
     pub stabilisation: Stabilisation,
+    pub newton: NewtonSettings,
 }
 
 impl Default for Terzaghi {
@@ -42,6 +43,7 @@ impl Default for Terzaghi {
             growth: 1.2,
             dt_max: 0.01,
             stabilisation: Stabilisation::Ppp,
+            newton: NewtonSettings::default(),
         }
     }
 }
@@ -129,7 +131,7 @@ impl Terzaghi {
         let left = problem.setup.mesh.side_nodes(Side::Left);
         let nodes = problem.setup.mesh.nodes().to_vec();
         let mut profiles = Vec::new();
-        let records = run_fixed_damage(&problem, &mut x, &d, &times, &NewtonSettings::default(), |rec, x| {
+        let records = run_fixed_damage(&problem, &mut x, &d, &times, &self.newton, |rec, x| {
             if hits.iter().any(|h| (h - rec.t).abs() <= 1e-9 * h) {
                 observe(&problem, rec, x);
                 let (_, p) = problem.split_state(x);
