@@ -227,3 +227,23 @@ fn readme_example_study_is_valid() {
     assert_eq!(study.cases.len(), 8);
     assert_eq!(study.checks.len(), 5);
 }
+
+/// A check's `profiles:` entry replaces its fields under that profile only, and naming a
+/// profile the study does not have is an error that names it.
+#[test]
+fn checks_take_per_profile_overrides() {
+    let dir = tmp("check-profiles");
+    let text = STUDY.replace(
+        "tolerance: 0.0001, where: { label: soft } }",
+        "tolerance: 0.0001, where: { label: soft }, profiles: { ci: { tolerance: 0.0005 } } }",
+    ) + "profiles:\n  ci: { time.end: \"1 s\" }\n";
+    let tolerance = |profile: Option<&str>| match &run::load(&write_study(&dir, &text), profile).unwrap().checks[0] {
+        Check::Slope { tolerance, .. } => *tolerance,
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(tolerance(None), 0.0001);
+    assert_eq!(tolerance(Some("ci")), 0.0005);
+    let typo = text.replace("profiles: { ci: { tolerance", "profiles: { cl: { tolerance");
+    let err = load_err(&typo);
+    assert!(err.contains("checks[0]: profiles.cl") && err.contains("`ci`"), "{err}");
+}

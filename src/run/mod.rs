@@ -38,8 +38,48 @@ struct StudyShape {
     profiles: Option<serde_yaml::Value>,
     #[serde(default)]
     metrics: MetricsConfig,
+    /// Checks, each optionally with `profiles: { NAME: { key: value, ... } }`, fields that
+    /// replace the check's own under that profile (e.g. a looser bound on a coarse mesh).
     #[serde(default)]
-    checks: Vec<crate::report::checks::Check>,
+    checks: Vec<serde_yaml::Value>,
+}
+
+/// Resolves check `i` for the active profile and parses it.
+fn resolve_check(
+    file: &str,
+    i: usize,
+    raw: &serde_yaml::Value,
+    profile: Option<&str>,
+    known_profiles: &[String],
+) -> Result<crate::report::checks::Check, StudyError> {
+    let err = |m: String| StudyError(format!("{file}: checks[{i}]: {m}"));
+    let mut check = raw.clone();
+    if let Some(map) = check.as_mapping_mut() {
+        if let Some(per) = map.remove("profiles") {
+            let per = per
+                .as_mapping()
+                .ok_or_else(|| err("`profiles` must map profile names to field overrides".into()))?;
+            for (name, fields) in per {
+                let name = name.as_str().unwrap_or_default();
+                if !known_profiles.iter().any(|p| p == name) {
+                    let hint = sweep::nearest(known_profiles.iter().map(String::as_str), name)
+                        .map(|k| format!(" (did you mean `{k}`?)"))
+                        .unwrap_or_default();
+                    return Err(err(format!("profiles.{name}: the study has no such profile{hint}")));
+                }
+                if Some(name) != profile {
+                    continue;
+                }
+                let fields = fields
+                    .as_mapping()
+                    .ok_or_else(|| err(format!("profiles.{name} must be a mapping of check fields")))?;
+                for (k, v) in fields {
+                    map.insert(k.clone(), v.clone());
+                }
+            }
+        }
+    }
+    serde_yaml::from_value(check).map_err(|e| err(e.to_string()))
 }
 
 /// What the summary extracts beyond the fixed columns.
@@ -118,12 +158,24 @@ pub fn load(path: &Path, profile: Option<&str>) -> Result<LoadedStudy, StudyErro
         q.finite_si(Dimension::Time)
             .map_err(|e| StudyError(format!("{file}: metrics.times[{i}]: {e}")))?;
     }
+    let known_profiles: Vec<String> = shape
+        .profiles
+        .as_ref()
+        .and_then(|p| p.as_mapping())
+        .map(|m| m.keys().filter_map(|k| k.as_str().map(str::to_string)).collect())
+        .unwrap_or_default();
+    let checks = shape
+        .checks
+        .iter()
+        .enumerate()
+        .map(|(i, c)| resolve_check(&file, i, c, profile, &known_profiles))
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(LoadedStudy {
         name: study.name,
         file,
         cases,
         metrics: shape.metrics,
-        checks: shape.checks,
+        checks,
         profile: profile.map(str::to_string),
     })
 }

@@ -45,10 +45,11 @@ pub struct StaggeredSettings {
     pub max_iterations: usize,
     /// Tolerance on max|Δd| between staggered iterations.
     pub d_tol: f64,
-    /// At the minimum step, a step whose staggered iterations reach the cap is accepted
-    /// (and logged) when the last max|Δd| is below `stall_factor · d_tol`: brittle crack
-    /// growth makes the fixed-point iteration crawl, and a smaller step does not help.
-    /// 0 turns this off.
+    /// A step whose staggered iterations reach the cap while the last max|Δd| is below
+    /// `stall_factor · d_tol` (a crawl) is accepted and logged at the minimum step, or once
+    /// `CRAWL_CUTS` smaller steps crawled as well: near the onset of crack growth the
+    /// fixed-point iteration contracts very slowly, and a smaller step does not help. The
+    /// next step carries on from the accepted state. 0 turns this off.
     pub stall_factor: f64,
     /// Anderson acceleration of the phase-field update: how many previous iterates are
     /// mixed (0: plain staggered iteration).
@@ -68,6 +69,10 @@ pub struct State {
 /// A retried step whose Δd stays above this fraction of the previous attempt's is a jump
 /// at fixed load, not rate-limited growth (which shrinks with the step, by `cut`).
 pub const JUMP_RATIO: f64 = 0.75;
+
+/// A step whose staggered iterations still crawl at the cap after this many cuts is
+/// accepted (see `StaggeredSettings::stall_factor`): cutting further only repeats the crawl.
+pub const CRAWL_CUTS: usize = 3;
 
 /// A rejected attempt and why.
 #[derive(Clone, Debug, PartialEq)]
@@ -177,13 +182,17 @@ struct Attempt {
 /// Whether a linearly converging fixed-point iteration whose last two increments (max
 /// norm) were `dd` and `dd_prev` is within `tol` of its limit. The distance left is about
 /// dd·ρ/(1 − ρ) with ρ = dd/dd_prev, so a crawl (ρ near 1) is not mistaken for convergence;
-/// increments below tol/100 count as converged whatever ρ (round-off level).
+/// increments below tol/100 count as converged whatever ρ (round-off level). A first
+/// increment (no `dd_prev`) above that says nothing about ρ, so it is not convergence.
 pub fn fixed_point_converged(dd: f64, dd_prev: f64, tol: f64) -> bool {
     if dd > tol {
         return false;
     }
     if dd <= 0.01 * tol {
         return true;
+    }
+    if !dd_prev.is_finite() {
+        return false;
     }
     let rho = dd / dd_prev;
     rho < 1.0 && dd * rho / (1.0 - rho) <= tol
@@ -246,6 +255,7 @@ impl Simulation {
         let ts = self.settings.time;
         let mut rejections = Vec::new();
         let mut rejected_dd: Option<f64> = None;
+        let mut capped_crawls = 0;
         loop {
             let remaining = t_stop - self.state.t;
             let dt = self.dt.min(remaining);
@@ -279,12 +289,20 @@ impl Simulation {
                     let crawl = e
                         .stalled
                         .is_some_and(|dd| dd <= self.settings.stall_factor * self.settings.d_tol);
-                    if at_min && crawl {
+                    if crawl {
+                        capped_crawls += 1;
+                    }
+                    if crawl && (at_min || capped_crawls > CRAWL_CUTS) {
                         let a = Attempt {
                             iterations: self.settings.max_iterations,
                             newton_iterations: e.newton_iterations,
                         };
-                        let note = Some(format!("accepted at the minimum step: {}", e.reason));
+                        let when = if at_min {
+                            "at the minimum step".to_string()
+                        } else {
+                            format!("after {CRAWL_CUTS} smaller steps crawled too")
+                        };
+                        let note = Some(format!("accepted {when}: {}", e.reason));
                         return Ok(self.accept(dt, a, rejections, note));
                     }
                     e.reason
@@ -428,8 +446,9 @@ mod tests {
         assert!(!fixed_point_converged(5e-5, 5e-5 / 0.9, 1e-4));
         // Fast contraction: ρ = 0.1 leaves 5.6e-6.
         assert!(fixed_point_converged(5e-5, 5e-4, 1e-4));
-        // First increment (nothing before it) and round-off-level increments.
-        assert!(fixed_point_converged(5e-5, f64::INFINITY, 1e-4));
+        // A first increment (nothing before it) shows no rate; round-off-level ones pass.
+        assert!(!fixed_point_converged(5e-5, f64::INFINITY, 1e-4));
+        assert!(fixed_point_converged(5e-7, f64::INFINITY, 1e-4));
         assert!(fixed_point_converged(1e-7, 1e-7, 1e-4));
         assert!(!fixed_point_converged(2e-4, f64::INFINITY, 1e-4));
     }

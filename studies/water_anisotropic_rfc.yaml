@@ -1,0 +1,84 @@
+# Sect. 6.1.2: water injection under anisotropic initial stress with the RFC (MODEL.md,
+# case 3). The fine band is 30 mm tall (y = 9.875 to 40.125 mm) so that the (7,5)
+# fracture, which turns vertical, stays in it. `--profile ci`: 1 mm mesh, l = 2 mm, 1000 s.
+name: water_anisotropic_rfc
+description: Sect. 6.1.2, RFC, (σ_v, σ_h) = (3,5), (4,5), (5,6), (5,7), (7,5) MPa.
+base:
+  geometry: { width: "25 mm", height: "50 mm" }
+  mesh:
+    x: [{ length: "25 mm", size: "0.25 mm" }]
+    y:
+      - { length: "9.875 mm", size: "2 mm", grade_to: "0.25 mm" }
+      - { length: "30.25 mm", size: "0.25 mm" }
+      - { length: "9.875 mm", size: "0.25 mm", grade_to: "2 mm" }
+  materials:
+    clay: { young: "307 MPa", poisson: 0.4, porosity: 0.044, permeability: "3.4e-21 m^2" }
+  default_material: clay
+  flow: water
+  zones:
+    injection: { kind: injection, x: ["0 mm", "3 mm"], y: ["24.875 mm", "25.125 mm"], rate: "0.3 kg/(m^3 s)" }
+  initial: { pw: "1 MPa", sigma_v: "5 MPa", sigma_h: "5 MPa" }
+  boundaries:
+    left: { mechanical: symmetry, flow: no_flow }
+    right: { mechanical: confining, flow: drained }
+    top: { mechanical: confining, flow: drained }
+    bottom: { mechanical: confining, flow: drained }
+    fixed_points: [{ corner: bottom_left, direction: y }]
+  fracture: { criterion: rankine, sigma_cr: "0.5 MPa", zeta: 1.0, length: "0.5 mm" }
+  time: { end: "4000 s", dt0: "1 s", dt_min: "1e-3 s", dt_max: "50 s" }
+  outputs:
+    fields_at: ["2000 s"]
+metrics:
+  times: ["1000 s", "2000 s"]
+sweep:
+  cases:
+    - { label: "3-5", set: { initial.sigma_v: "3 MPa", initial.sigma_h: "5 MPa" } }
+    - { label: "4-5", set: { initial.sigma_v: "4 MPa", initial.sigma_h: "5 MPa" } }
+    - { label: "5-6", set: { initial.sigma_v: "5 MPa", initial.sigma_h: "6 MPa" } }
+    - { label: "5-7", set: { initial.sigma_v: "5 MPa", initial.sigma_h: "7 MPa" } }
+    - { label: "7-5", set: { initial.sigma_v: "7 MPa", initial.sigma_h: "5 MPa" } }
+profiles:
+  ci:
+    "mesh.x[0].size": "1 mm"
+    "mesh.y[0].size": "4 mm"
+    "mesh.y[0].grade_to": "1 mm"
+    "mesh.y[1].size": "1 mm"
+    "mesh.y[2].size": "1 mm"
+    "mesh.y[2].grade_to": "4 mm"
+    fracture.length: "2 mm"
+    time.end: "1000 s"
+    "outputs.fields_at": ["500 s"]
+checks:
+  - name: "peak within 0.3 MPa of pw0 + σ_v + σ_cr: the horizontal slot opens against σ_v"
+    kind: bounds
+    expr: "peak1_mpa - 1 - sigma_v_mpa - 0.5"
+    min: -0.3
+    max: 0.3
+    # On the 1 mm ci mesh the 0.25 mm slot lies inside one row of elements, whose stress
+    # at the slot end is smoothed over 1 mm, so the threshold is reached at a higher
+    # pressure (0.34-0.38 MPa above it when σ_h > σ_v).
+    profiles: { ci: { max: 0.5 } }
+  - name: horizontal fracture when σ_h > σ_v (perpendicular to the least principal stress)
+    kind: equals
+    column: orientation
+    value: horizontal
+    cases: ["3-5", "4-5", "5-6", "5-7"]
+  - name: vertical fracture for (7,5)
+    kind: equals
+    column: orientation
+    value: vertical
+    cases: ["7-5"]
+  - name: "at σ_v = 5 MPa the propagation pressure hardly depends on σ_h (within 0.3 MPa per MPa of σ_h)"
+    kind: slope
+    x: sigma_h_mpa
+    y: p_inj_mpa_at_1000s
+    expected: 0.0
+    tolerance: 0.3
+    cases: ["5-6", "5-7"]
+  - name: the propagation pressure follows σ_v at σ_h = 5 MPa (slope 1 ± 0.15)
+    kind: slope
+    x: sigma_v_mpa
+    y: peak1_mpa
+    expected: 1.0
+    tolerance: 0.15
+    cases: ["3-5", "4-5"]

@@ -1,0 +1,73 @@
+# Sect. 6.1.2, the RFC's ζ (Eq. 49): ζ = 1 and 0.1 under (σ_v, σ_h) = (3,5) and (5,7) MPa
+# (MODEL.md, case 4). Same mesh as water_anisotropic_rfc. `--profile ci`: 1 mm mesh, 1000 s.
+name: water_zeta
+description: Sect. 6.1.2, RFC with ζ = 1 and 0.1 under (3,5) and (5,7) MPa.
+base:
+  geometry: { width: "25 mm", height: "50 mm" }
+  mesh:
+    x: [{ length: "25 mm", size: "0.25 mm" }]
+    y:
+      - { length: "9.875 mm", size: "2 mm", grade_to: "0.25 mm" }
+      - { length: "30.25 mm", size: "0.25 mm" }
+      - { length: "9.875 mm", size: "0.25 mm", grade_to: "2 mm" }
+  materials:
+    clay: { young: "307 MPa", poisson: 0.4, porosity: 0.044, permeability: "3.4e-21 m^2" }
+  default_material: clay
+  flow: water
+  zones:
+    injection: { kind: injection, x: ["0 mm", "3 mm"], y: ["24.875 mm", "25.125 mm"], rate: "0.3 kg/(m^3 s)" }
+  initial: { pw: "1 MPa", sigma_v: "5 MPa", sigma_h: "5 MPa" }
+  boundaries:
+    left: { mechanical: symmetry, flow: no_flow }
+    right: { mechanical: confining, flow: drained }
+    top: { mechanical: confining, flow: drained }
+    bottom: { mechanical: confining, flow: drained }
+    fixed_points: [{ corner: bottom_left, direction: y }]
+  fracture: { criterion: rankine, sigma_cr: "0.5 MPa", zeta: 1.0, length: "0.5 mm" }
+  time: { end: "4000 s", dt0: "1 s", dt_min: "1e-3 s", dt_max: "50 s" }
+  outputs:
+    fields_at: ["2000 s"]
+metrics:
+  times: ["1000 s", "2000 s"]
+sweep:
+  cases:
+    - { label: "3-5", set: { initial.sigma_v: "3 MPa", initial.sigma_h: "5 MPa" } }
+    - { label: "5-7", set: { initial.sigma_v: "5 MPa", initial.sigma_h: "7 MPa" } }
+  grid:
+    fracture.zeta: [1.0, 0.1]
+profiles:
+  ci:
+    "mesh.x[0].size": "1 mm"
+    "mesh.y[0].size": "4 mm"
+    "mesh.y[0].grade_to": "1 mm"
+    "mesh.y[1].size": "1 mm"
+    "mesh.y[2].size": "1 mm"
+    "mesh.y[2].grade_to": "4 mm"
+    fracture.length: "2 mm"
+    time.end: "1000 s"
+    "outputs.fields_at": ["500 s"]
+checks:
+  - name: "(3,5): ζ = 0.1 gives a shorter fracture at 1000 s (a smaller driving force above the threshold)"
+    kind: monotonic
+    x: zeta
+    y: fracture_length_mm_at_1000s
+    direction: increasing
+    where: { label: "3-5" }
+  - name: "(5,7): ζ = 0.1 gives a shorter fracture at 1000 s"
+    kind: monotonic
+    x: zeta
+    y: fracture_length_mm_at_1000s
+    direction: increasing
+    where: { label: "5-7" }
+  - name: "(3,5): ζ = 0.1 gives a narrower band"
+    kind: monotonic
+    x: zeta
+    y: band_width_mm
+    direction: increasing
+    where: { label: "3-5" }
+  - name: "(5,7): ζ = 0.1 gives a narrower band"
+    kind: monotonic
+    x: zeta
+    y: band_width_mm
+    direction: increasing
+    where: { label: "5-7" }
