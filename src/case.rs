@@ -32,6 +32,11 @@ pub enum Status {
     Failed(String),
 }
 
+/// A time as it appears in column and file names: `2000s`, `12p5s`.
+pub fn time_label(t: f64) -> String {
+    format!("{}s", format!("{t}").replace('.', "p"))
+}
+
 /// One sample of the time series.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sample {
@@ -147,10 +152,18 @@ pub fn run(config: &CaseConfig, dir: &Path, mut progress: impl FnMut(Progress)) 
                     .get(next_field)
                     .is_some_and(|&tf| sim.state.t >= tf * (1.0 - 1e-12))
                 {
+                    let label = time_label(setup.fields_at[next_field]);
                     next_field += 1;
                     sample_profiles(&sim, &setup, &mut profile_rows);
                     if let Err(e) = fields.write(&sim.hm, &sim.state.x, &sim.state.d, sim.state.t) {
                         status = Status::Failed(format!("cannot write fields: {e}"));
+                        break;
+                    }
+                    let snapshot = dir.join("snapshots").join(format!("state_{label}.csv"));
+                    if let Err(e) =
+                        std::fs::create_dir_all(dir.join("snapshots")).and_then(|()| write_nodal_state(&sim, &snapshot))
+                    {
+                        status = Status::Failed(format!("cannot write {}: {e}", snapshot.display()));
                         break;
                     }
                 }
@@ -184,7 +197,7 @@ pub fn run(config: &CaseConfig, dir: &Path, mut progress: impl FnMut(Progress)) 
             status = Status::Failed(format!("cannot write profiles.csv: {e}"));
         }
     }
-    if let Err(e) = write_final_state(&sim, &dir.join("final_state.csv")) {
+    if let Err(e) = write_nodal_state(&sim, &dir.join("final_state.csv")) {
         status = Status::Failed(format!("cannot write final_state.csv: {e}"));
     }
     let fracture = fracture_shape(&sim, &setup);
@@ -411,7 +424,8 @@ pub fn orientation(f: Option<&FractureShape>) -> &'static str {
 }
 
 /// Nodal coordinates, d and pw of the last state (for figures and quick post-processing).
-fn write_final_state(sim: &Simulation, path: &Path) -> std::io::Result<()> {
+/// Nodal x, y, d and pw of the current state (`final_state.csv`, `snapshots/state_<t>.csv`).
+fn write_nodal_state(sim: &Simulation, path: &Path) -> std::io::Result<()> {
     let (_, p) = sim.hm.split_state(&sim.state.x);
     let rows: Vec<Vec<String>> = sim
         .hm

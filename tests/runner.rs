@@ -247,3 +247,40 @@ fn checks_take_per_profile_overrides() {
     let err = load_err(&typo);
     assert!(err.contains("checks[0]: profiles.cl") && err.contains("`ci`"), "{err}");
 }
+
+/// The study figures from a real (tiny) run: monitor series, water-pressure maps at the
+/// requested time and at the end, and cut-line profiles, each a PNG and an SVG.
+#[test]
+fn study_figures_cover_fields_at_times_and_profiles() {
+    let dir = tmp("figures");
+    let text = STUDY
+        .replace("    - { label: broken, set: { solver.rtol: 1e-30 } }\n", "")
+        .replace(
+            "    monitors: { bottom: [\"0 m\", \"0 m\"] }",
+            "    monitors: { bottom: [\"0 m\", \"0 m\"] }\n    fields_at: [\"0.5 s\"]\n    profiles: { axis: { from: [\"0 m\", \"0 m\"], to: [\"0 m\", \"1 m\"], points: 11 } }",
+        );
+    let study = run::load(&write_study(&dir, &text), None).unwrap();
+    let out = dir.join("out");
+    run::run(&study, &opts(&out, 2)).unwrap();
+    let cases: Vec<_> = study.cases.iter().map(|(c, cfg)| (c.id.clone(), cfg.clone())).collect();
+    let written = run::plots::study_plots(&out, &cases).unwrap();
+    for stem in [
+        "monitor_bottom_pw",
+        "pw_0p5s",
+        "pw_end",
+        "profile_axis_pw",
+        "profile_axis_d",
+    ] {
+        for ext in ["png", "svg"] {
+            let p = out.join("plots").join(format!("{stem}.{ext}"));
+            assert!(
+                p.metadata().is_ok_and(|m| m.len() > 1000),
+                "{} missing; wrote {written:?}",
+                p.display()
+            );
+        }
+    }
+    // No damage anywhere, so no phase-field maps.
+    assert!(!out.join("plots").join("phase_field_end.png").exists());
+    assert!(out.join(&cases[0].0).join("snapshots").join("state_0p5s.csv").exists());
+}

@@ -1,8 +1,10 @@
 //! A study's figures: the injection pressure of every case against time with its
-//! reference line pw0 + σ0 (+ σ_cr), every monitor's pressure, and the final phase field
-//! of every case side by side (mirrored about the symmetry axis).
+//! reference line pw0 + σ0 (+ σ_cr), every monitor's pressure, the phase field and water
+//! pressure of every case side by side (mirrored about the symmetry axis) at each
+//! `outputs.fields_at` time and at the end, and the cut-line profiles.
 
-use crate::plot::{field_maps_labelled, time_series, Curve, FieldMap, PlotError};
+use crate::mesh::Mesh;
+use crate::plot::{field_maps_labelled, profile, time_series, Curve, FieldMap, PlotError};
 use crate::study::build::build;
 use crate::study::schema::CaseConfig;
 use std::path::Path;
@@ -104,49 +106,191 @@ pub fn study_plots(out: &Path, cases: &[(String, CaseConfig)]) -> Result<Vec<Str
         .map_err(err)?;
         written.push(stem.display().to_string());
     }
-    // Final phase field of every case, side by side.
-    let mut meshes = Vec::new();
+    // Nodal fields at every requested time and at the end, all cases side by side.
+    let mut labels: Vec<(f64, String)> = Vec::new();
+    for (id, _) in cases {
+        let Ok(entries) = std::fs::read_dir(out.join(id).join("snapshots")) else {
+            continue;
+        };
+        for e in entries.flatten() {
+            let name = e.file_name().to_string_lossy().to_string();
+            let Some(label) = name.strip_prefix("state_").and_then(|n| n.strip_suffix(".csv")) else {
+                continue;
+            };
+            let t = label
+                .trim_end_matches('s')
+                .replace('p', ".")
+                .parse::<f64>()
+                .unwrap_or(f64::NAN);
+            if !labels.iter().any(|l| l.1 == label) {
+                labels.push((t, label.to_string()));
+            }
+        }
+    }
+    labels.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut sets: Vec<(String, String)> = labels
+        .into_iter()
+        .map(|(_, l)| (format!("snapshots/state_{l}.csv"), l))
+        .collect();
+    sets.push(("final_state.csv".into(), "end".into()));
+    for (file, label) in &sets {
+        let states = nodal_states(out, cases, file)?;
+        if states.is_empty() {
+            continue;
+        }
+        // The phase field only where something is damaged.
+        if states.iter().any(|s| s.d.iter().any(|&d| d > 0.0)) {
+            let stem = dir.join(format!("phase_field_{label}"));
+            draw_maps(&stem, &states, |s| &s.d, (0.0, 1.0), "phase field d").map_err(err)?;
+            written.push(stem.display().to_string());
+        }
+        let range = states
+            .iter()
+            .flat_map(|s| s.pw_mpa.iter().copied())
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+        if range.0 < range.1 {
+            let stem = dir.join(format!("pw_{label}"));
+            draw_maps(&stem, &states, |s| &s.pw_mpa, range, "water pressure pw (MPa)").map_err(err)?;
+            written.push(stem.display().to_string());
+        }
+    }
+    // Cut-line profiles: one figure per profile and quantity, a curve per case and time.
+    let mut profiles: Vec<(String, Vec<Curve>, Vec<Curve>)> = Vec::new();
+    for (id, _) in cases {
+        let path = out.join(id).join("profiles.csv");
+        if !path.exists() {
+            continue;
+        }
+        for (name, t, s_mm, pw, d) in read_profiles(&path)? {
+            let entry = match profiles.iter_mut().find(|p| p.0 == name) {
+                Some(e) => e,
+                None => {
+                    profiles.push((name.clone(), Vec::new(), Vec::new()));
+                    profiles.last_mut().unwrap()
+                }
+            };
+            let label = format!("{id}, t = {t:.0} s");
+            entry.1.push(Curve {
+                label: label.clone(),
+                t: s_mm.clone(),
+                y: pw,
+                reference: None,
+            });
+            entry.2.push(Curve {
+                label,
+                t: s_mm,
+                y: d,
+                reference: None,
+            });
+        }
+    }
+    for (name, pw, d) in &profiles {
+        for (what, curves, y_label) in [("pw", pw, "pw (MPa)"), ("d", d, "phase field d")] {
+            let stem = dir.join(format!("profile_{name}_{what}"));
+            profile(&stem, &format!("{y_label} along {name}"), y_label, curves, (1000, 650)).map_err(err)?;
+            written.push(stem.display().to_string());
+        }
+    }
+    Ok(written)
+}
+
+/// One case's nodal state from a `final_state.csv`-style file.
+struct NodalState {
+    title: String,
+    mesh: Mesh,
+    d: Vec<f64>,
+    pw_mpa: Vec<f64>,
+}
+
+/// The nodal states in `<case>/<file>` of every case that has one.
+fn nodal_states(out: &Path, cases: &[(String, CaseConfig)], file: &str) -> Result<Vec<NodalState>, String> {
+    let mut states = Vec::new();
     for (id, config) in cases {
-        let fs = out.join(id).join("final_state.csv");
-        if !fs.exists() {
+        let path = out.join(id).join(file);
+        if !path.exists() {
             continue;
         }
         let Ok((sim, _)) = build(config) else { continue };
-        let (header, cols) = read_columns(&fs)?;
-        let (Some(it), Some(id_col)) = (
-            header.iter().position(|h| h == "t_s"),
-            header.iter().position(|h| h == "d"),
-        ) else {
-            continue;
+        let (header, cols) = read_columns(&path)?;
+        let col = |name: &str| header.iter().position(|h| h == name);
+        let (Some(it), Some(id_col), Some(ip)) = (col("t_s"), col("d"), col("pw_pa")) else {
+            return Err(format!("{}: needs columns t_s, d and pw_pa", path.display()));
         };
         let mesh = sim.hm.setup.mesh.clone();
         if cols[id_col].len() != mesh.n_nodes() {
             return Err(format!(
                 "{}: {} nodes, the case's mesh has {}",
-                fs.display(),
+                path.display(),
                 cols[id_col].len(),
                 mesh.n_nodes()
             ));
         }
         let t = cols[it].first().copied().unwrap_or(f64::NAN);
-        meshes.push((format!("{id}, t = {t:.0} s"), mesh, cols[id_col].clone()));
+        states.push(NodalState {
+            title: format!("{id}, t = {t:.0} s"),
+            mesh,
+            d: cols[id_col].clone(),
+            pw_mpa: cols[ip].iter().map(|p| p / 1e6).collect(),
+        });
     }
-    // Nothing to show when no case has any damage.
-    if meshes.iter().any(|m| m.2.iter().any(|&d| d > 0.0)) {
-        let maps: Vec<FieldMap> = meshes
+    Ok(states)
+}
+
+/// One field of every state side by side, mirrored about the symmetry axis.
+fn draw_maps(
+    stem: &Path,
+    states: &[NodalState],
+    field: impl Fn(&NodalState) -> &Vec<f64>,
+    range: (f64, f64),
+    bar_label: &str,
+) -> Result<(), PlotError> {
+    let maps: Vec<FieldMap> = states
+        .iter()
+        .map(|s| FieldMap {
+            title: s.title.clone(),
+            nodes: s.mesh.nodes(),
+            cells: s.mesh.elems(),
+            values: field(s),
+            range,
+        })
+        .collect();
+    let width = (420 * maps.len() as u32).clamp(600, 2400);
+    field_maps_labelled(stem, &maps, bar_label, true, None, (width, 520))
+}
+
+/// Rows of a `profiles.csv` grouped into (profile, t, s mm, pw MPa, d) per profile and time.
+#[allow(clippy::type_complexity)]
+fn read_profiles(path: &Path) -> Result<Vec<(String, f64, Vec<f64>, Vec<f64>, Vec<f64>)>, String> {
+    let mut r = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let header: Vec<String> = r
+        .headers()
+        .map_err(|e| e.to_string())?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    let col = |name: &str| {
+        header
             .iter()
-            .map(|(title, mesh, d)| FieldMap {
-                title: title.clone(),
-                nodes: mesh.nodes(),
-                cells: mesh.elems(),
-                values: d,
-                range: (0.0, 1.0),
-            })
-            .collect();
-        let stem = dir.join("phase_field_end");
-        let width = (420 * maps.len() as u32).clamp(600, 2400);
-        field_maps_labelled(&stem, &maps, "phase field d", true, None, (width, 520)).map_err(err)?;
-        written.push(stem.display().to_string());
+            .position(|h| h == name)
+            .ok_or_else(|| format!("{}: no column {name}", path.display()))
+    };
+    let (ip, it, is, iw, id) = (col("profile")?, col("t_s")?, col("s_mm")?, col("pw_mpa")?, col("d")?);
+    let mut out: Vec<(String, f64, Vec<f64>, Vec<f64>, Vec<f64>)> = Vec::new();
+    for rec in r.records() {
+        let rec = rec.map_err(|e| format!("{}: {e}", path.display()))?;
+        let num = |i: usize| rec.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(f64::NAN);
+        let (name, t) = (rec.get(ip).unwrap_or_default().to_string(), num(it));
+        let entry = match out.iter_mut().position(|e| e.0 == name && e.1 == t) {
+            Some(k) => &mut out[k],
+            None => {
+                out.push((name, t, Vec::new(), Vec::new(), Vec::new()));
+                out.last_mut().unwrap()
+            }
+        };
+        entry.2.push(num(is));
+        entry.3.push(num(iw));
+        entry.4.push(num(id));
     }
-    Ok(written)
+    Ok(out)
 }

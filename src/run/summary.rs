@@ -52,9 +52,7 @@ pub fn param_name(path: &str, unit: Option<&str>) -> String {
     }
 }
 
-fn time_label(t: f64) -> String {
-    format!("{}s", format!("{t}").replace('.', "p"))
-}
+use crate::case::time_label;
 
 fn opt(v: Option<f64>) -> Cell {
     v.filter(|x| x.is_finite()).map_or(Cell::Empty, Cell::Num)
