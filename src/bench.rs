@@ -148,6 +148,7 @@ pub fn paper_water_simulation(sigma_v: f64, sigma_h: f64) -> Simulation {
             },
             initial_damage: vec![],
             mass: ReactionMass::Lumped,
+            viscosity: 0.0,
         },
     )
     .expect("phase-field zones");

@@ -64,6 +64,7 @@ fn bar(mat: PoroMaterial, criterion: Criterion, l: f64, rate: f64) -> Simulation
             criterion,
             initial_damage: vec![],
             mass: ReactionMass::Lumped,
+            viscosity: 0.0,
         },
     )
     .unwrap();
@@ -215,6 +216,7 @@ fn poisson_block(sv: f64, sh: f64) -> (Vec<f64>, Vec<f64>) {
                 criterion,
                 initial_damage: vec![],
                 mass: ReactionMass::Lumped,
+                viscosity: 0.0,
             },
         )
         .unwrap();
@@ -288,6 +290,7 @@ fn sneddon_case(split: EnergySplit) -> (f64, f64, f64) {
             criterion: Criterion::Griffith { gc: 1.0 },
             initial_damage: vec![crack],
             mass: ReactionMass::Lumped,
+            viscosity: 0.0,
         },
     )
     .unwrap();
@@ -311,6 +314,7 @@ fn sneddon_case(split: EnergySplit) -> (f64, f64, f64) {
         &hm.geometry,
         &mesh,
         &zero_h,
+        None,
         &mut DirectSolver::new(Method::Cholesky),
         &mut sys,
         &mut d,
@@ -380,4 +384,45 @@ fn sneddon_pressurised_crack() {
         "Sneddon, spectral split: volume error {err:.3e} against a_eff ({err_a0:.3e} against a0), \
          opening {opening:.3e}"
     );
+}
+
+/// The viscous phase-field equation η ḋ = (1 − d)H − (d − l²∇²d), one backward-Euler step
+/// of Δt on a uniform field (no gradients): d = (H + c dₙ)/(1 + H + c), c = η/Δt, exactly;
+/// η = 0 gives the rate-independent d = H/(1 + H).
+#[test]
+fn viscous_phase_field_step_matches_backward_euler() {
+    let mesh = Mesh::uniform(1.0, 0.5, 4, 2);
+    let geometry = bentofrac::fem::MeshGeometry::new(&mesh);
+    let (h, d_n, dt) = (0.7, 0.2, 0.5);
+    for eta in [0.0, 0.1, 2.0] {
+        let pf = PhaseFieldProblem::new(
+            &mesh,
+            PhaseFieldSetup {
+                length: 0.1,
+                criterion: Criterion::Griffith { gc: 1.0 },
+                initial_damage: vec![],
+                mass: ReactionMass::Lumped,
+                viscosity: eta,
+            },
+        )
+        .unwrap();
+        let history = vec![[h; 4]; mesh.n_elems()];
+        let previous = vec![d_n; mesh.n_nodes()];
+        let mut d = vec![0.0; mesh.n_nodes()];
+        let mut sys = SparseSystem::new(&pf.pattern);
+        pf.solve(
+            &geometry,
+            &mesh,
+            &history,
+            Some((dt, &previous)),
+            &mut DirectSolver::new(Method::Cholesky),
+            &mut sys,
+            &mut d,
+        )
+        .unwrap();
+        let c = eta / dt;
+        let exact = (h + c * d_n) / (1.0 + h + c);
+        let dev = d.iter().map(|v| (v - exact).abs()).fold(0.0, f64::max);
+        assert!(dev < 1e-12, "η = {eta}: {d:?} vs {exact}");
+    }
 }

@@ -57,6 +57,11 @@ pub struct PhaseFieldSetup {
     /// Rectangles held at d = 1 (pre-existing cracks).
     pub initial_damage: Vec<Rect>,
     pub mass: ReactionMass,
+    /// Viscosity η of the phase-field equation, s: (1 − d)H − (d − l²∇²d) = η ḋ.
+    /// 0 (the default) is the paper's rate-independent Eq. 38; a small η spreads an
+    /// unstable crack jump over a time of order η, which the staggered iteration can
+    /// follow step by step (Miehe et al. 2010 use the same regularisation).
+    pub viscosity: f64,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -154,16 +159,24 @@ impl PhaseFieldProblem {
     }
 
     /// Solves Eq. 67 for d given the history field H (per element and Gauss point).
+    /// `previous` = (Δt, d at the start of the step) adds the viscous term
+    /// (η/Δt) ∫ φ (d − dₙ), lumped (so the maximum principle still holds); it is ignored
+    /// when the viscosity is 0.
     pub fn solve(
         &self,
         geometry: &MeshGeometry,
         mesh: &Mesh,
         history: &[[f64; 4]],
+        previous: Option<(f64, &[f64])>,
         solver: &mut DirectSolver,
         sys: &mut SparseSystem,
         d: &mut [f64],
     ) -> Result<(), PhaseFieldError> {
         let l2 = self.setup.length * self.setup.length;
+        let (rate, d_n) = match previous {
+            Some((dt, d_n)) if self.setup.viscosity > 0.0 => (self.setup.viscosity / dt, Some(d_n)),
+            _ => (0.0, None),
+        };
         sys.clear();
         let mut k = [0.0; 16];
         let mut kd = [0.0; 16];
@@ -177,6 +190,10 @@ impl PhaseFieldProblem {
                 let (w, n, dn, h) = (g.wdet[q], &g.n[q], &g.grad[q], history[e][q]);
                 for a in 0..4 {
                     r[a] += w * n[a] * h;
+                    if let Some(d_n) = d_n {
+                        k[a * 4 + a] += w * rate * n[a];
+                        r[a] += w * rate * n[a] * d_n[nodes[a]];
+                    }
                     for b in 0..4 {
                         let reaction = w * (1.0 + h) * n[a] * n[b];
                         match self.setup.mass {

@@ -404,6 +404,7 @@ impl Simulation {
                     &self.hm.geometry,
                     &self.hm.setup.mesh,
                     &self.h_trial,
+                    Some((dt, &self.state.d)),
                     &mut self.pf_solver,
                     &mut self.pf_sys,
                     &mut self.d_new,

@@ -448,6 +448,7 @@ pub fn build(c: &CaseConfig) -> Result<(Simulation, CaseSetup), CaseError> {
                 },
                 initial_damage: damage.clone(),
                 mass: ReactionMass::Lumped,
+                viscosity: 0.0,
             },
             EnergySplit::Spectral,
             1e-6,
@@ -504,6 +505,10 @@ pub fn build(c: &CaseConfig) -> Result<(Simulation, CaseSetup), CaseError> {
                     criterion,
                     initial_damage: damage.clone(),
                     mass,
+                    viscosity: match &f.viscosity {
+                        Some(q) => non_negative("fracture.viscosity", q, Dimension::Time)?,
+                        None => 0.0,
+                    },
                 },
                 split,
                 k,

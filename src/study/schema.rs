@@ -239,6 +239,9 @@ pub struct FractureConfig {
     /// Reaction-term mass of the phase-field equation: `lumped` or `consistent`.
     #[serde(default = "lumped")]
     pub mass: String,
+    /// Phase-field viscosity η (a time, default 0: the paper's rate-independent model).
+    #[serde(default)]
+    pub viscosity: Option<RawQuantity>,
 }
 
 fn one() -> f64 {

@@ -1,14 +1,16 @@
-# DRAFT (issue #5), not run by CI: it runs to the end, but its checks fail. Measured (isotropic split, default mesh, 162 s wall): p at 12.5 s
-# 30 % below the closed form, p after V > 2 V_c 36-37 % above it, a 24-29 % short; the
-# ci mesh gives much the same. The likely reason (not yet proven by a separate run): an
-# impermeable matrix deforms undrained, and the phase
-# field (Eq. 38) is driven by the skeleton's energy ψ(ε̃) only: the fluid's share of the
-# stored energy, M(ε_v + φp/K_w)²/2, is never released by crack growth, so the crack
-# needs more than √(E'_u Gc) to grow. Fitting Gc = pV/(2a) and E' = 4πGc a³/V² to the
-# run gives Gc ≈ 2.3 J/m² (not 1.25) and E' ≈ 1.3 GPa (between the drained 1.04 and the
-# undrained 1.65 GPa). A fair test of the chain needs a drained but impermeable matrix,
-# e.g. a Biot coefficient blended through Z(d) (1 in the crack, 0 in the matrix); that is
-# the next step. Try: cargo run --release -- run studies/drafts/verify_kregime.yaml --profile ci
+# DRAFT (issue #5), not run by CI: it runs to the end, but its checks fail. Measured
+# (isotropic split, default mesh, 162 s wall): p at 12.5 s is 30 % below the closed form,
+# p after V > 2 V_c 36-37 % above it and a 24-29 % short; the ci mesh gives much the
+# same. The cause is not established. Two observations: (1) below V_c the stiffness
+# p/V lies between the drained (E' = 1.04 GPa, 11 % below the run) and the undrained
+# (1.65 GPa, 30 % above) Sneddon values with a_eff, so the impermeable matrix is not
+# simply undrained as assumed below; (2) beyond V_c, fitting Gc = pV/(2a) and
+# E' = 4πGc a³/V² to the run gives Gc ≈ 2.3 J/m² (1.25 expected) and E' ≈ 1.3 GPa. A
+# suspect: the phase field is driven by the skeleton's energy ψ(ε̃) only, so the share
+# of the stored energy held by the pore fluid is never released by crack growth. A
+# drained but impermeable matrix (e.g. a Biot coefficient blended through Z(d)) would
+# separate that from the rest of the chain. Try:
+#   cargo run --release -- run studies/drafts/verify_kregime.yaml --profile ci
 #
 # Verification of the coupled chain injection → crack pressure → opening → propagation
 # (issue #5): a toughness-dominated, volume-controlled fracture. A pre-existing crack of
