@@ -10,7 +10,9 @@ use bentofrac::material::split::EnergySplit;
 use bentofrac::mesh::{AxisSegment, Mesh, MeshSpec, Rect};
 use bentofrac::model::boundary::{Boundaries, FlowBc, MechanicalBc, SideBc};
 use bentofrac::model::hm::{Flow, HmProblem, HmSetup, PoroMaterial};
-use bentofrac::model::phase_field::{Criterion, PhaseFieldProblem, PhaseFieldSetup, RankineStress, ReactionMass};
+use bentofrac::model::phase_field::{
+    Criterion, PhaseFieldInput, PhaseFieldProblem, PhaseFieldSetup, RankineStress, ReactionMass,
+};
 use bentofrac::solver::newton::NewtonSettings;
 use bentofrac::solver::staggered::{Simulation, StaggeredSettings, TimeStepping};
 use bentofrac::solver::transient::run_fixed_damage;
@@ -313,8 +315,10 @@ fn sneddon_case(split: EnergySplit) -> (f64, f64, f64) {
     pf.solve(
         &hm.geometry,
         &mesh,
-        &zero_h,
-        None,
+        PhaseFieldInput {
+            history: &zero_h,
+            previous: None,
+        },
         &mut DirectSolver::new(Method::Cholesky),
         &mut sys,
         &mut d,
@@ -413,8 +417,10 @@ fn viscous_phase_field_step_matches_backward_euler() {
         pf.solve(
             &geometry,
             &mesh,
-            &history,
-            Some((dt, &previous)),
+            PhaseFieldInput {
+                history: &history,
+                previous: Some((dt, &previous)),
+            },
             &mut DirectSolver::new(Method::Cholesky),
             &mut sys,
             &mut d,

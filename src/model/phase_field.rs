@@ -64,6 +64,15 @@ pub struct PhaseFieldSetup {
     pub viscosity: f64,
 }
 
+/// What one phase-field solve depends on besides the mesh.
+#[derive(Clone, Copy, Debug)]
+pub struct PhaseFieldInput<'a> {
+    /// History H per element and Gauss point.
+    pub history: &'a [[f64; 4]],
+    /// (Δt, d at the start of the step), for the viscous term; ignored when η = 0.
+    pub previous: Option<(f64, &'a [f64])>,
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub enum PhaseFieldError {
     Solve(SolveError),
@@ -158,20 +167,19 @@ impl PhaseFieldProblem {
         });
     }
 
-    /// Solves Eq. 67 for d given the history field H (per element and Gauss point).
-    /// `previous` = (Δt, d at the start of the step) adds the viscous term
-    /// (η/Δt) ∫ φ (d − dₙ), lumped (so the maximum principle still holds); it is ignored
-    /// when the viscosity is 0.
+    /// Solves Eq. 67 for d given the history field H (per element and Gauss point) and,
+    /// with a viscosity, the viscous term (η/Δt) ∫ φ (d − dₙ), lumped (so the maximum
+    /// principle still holds).
     pub fn solve(
         &self,
         geometry: &MeshGeometry,
         mesh: &Mesh,
-        history: &[[f64; 4]],
-        previous: Option<(f64, &[f64])>,
+        input: PhaseFieldInput,
         solver: &mut DirectSolver,
         sys: &mut SparseSystem,
         d: &mut [f64],
     ) -> Result<(), PhaseFieldError> {
+        let PhaseFieldInput { history, previous } = input;
         let l2 = self.setup.length * self.setup.length;
         let (rate, d_n) = match previous {
             Some((dt, d_n)) if self.setup.viscosity > 0.0 => (self.setup.viscosity / dt, Some(d_n)),

@@ -11,7 +11,7 @@
 use crate::fem::SparseSystem;
 use crate::linsolve::{DirectSolver, Method, SolveStats};
 use crate::model::hm::HmProblem;
-use crate::model::phase_field::PhaseFieldProblem;
+use crate::model::phase_field::{PhaseFieldInput, PhaseFieldProblem};
 use crate::solver::anderson::Anderson;
 use crate::solver::newton::{self, NewtonSettings};
 use std::fmt;
@@ -403,8 +403,10 @@ impl Simulation {
                 .solve(
                     &self.hm.geometry,
                     &self.hm.setup.mesh,
-                    &self.h_trial,
-                    Some((dt, &self.state.d)),
+                    PhaseFieldInput {
+                        history: &self.h_trial,
+                        previous: Some((dt, &self.state.d)),
+                    },
                     &mut self.pf_solver,
                     &mut self.pf_sys,
                     &mut self.d_new,
