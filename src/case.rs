@@ -32,6 +32,9 @@ pub enum Status {
     Failed(String),
 }
 
+/// Wall-clock seconds between rewrites of a running case's `timeseries.csv`.
+const SERIES_WRITE_INTERVAL_S: f64 = 10.0;
+
 /// A time as it appears in column and file names: `2000s`, `12p5s`.
 pub fn time_label(t: f64) -> String {
     format!("{}s", format!("{t}").replace('.', "p"))
@@ -122,6 +125,8 @@ pub fn run(config: &CaseConfig, dir: &Path, mut progress: impl FnMut(Progress)) 
         Err(e) => return CaseOutcome::failed_setup(format!("cannot create fields/: {e}"), 0.0),
     };
     let mut samples = vec![sample(&sim, &setup)];
+    let monitor_names: Vec<String> = setup.monitors.iter().map(|m| m.0.clone()).collect();
+    let mut last_series_write = Instant::now();
     let mut profile_rows = Vec::new();
     let mut boundary_reached = None;
     let mut next_field = 0;
@@ -147,6 +152,12 @@ pub fn run(config: &CaseConfig, dir: &Path, mut progress: impl FnMut(Progress)) 
                     boundary_reached = Some(sim.state.t);
                 }
                 samples.push(s);
+                // A long case keeps a current time series on disk (rewritten atomically), so
+                // that stopping it early loses nothing already computed.
+                if last_series_write.elapsed().as_secs_f64() > SERIES_WRITE_INTERVAL_S {
+                    let _ = write_timeseries(&monitor_names, &samples, &dir.join("timeseries.csv"));
+                    last_series_write = Instant::now();
+                }
                 if setup
                     .fields_at
                     .get(next_field)
@@ -210,7 +221,7 @@ pub fn run(config: &CaseConfig, dir: &Path, mut progress: impl FnMut(Progress)) 
     let _ = log.flush();
     let outcome = CaseOutcome {
         status,
-        monitor_names: setup.monitors.iter().map(|m| m.0.clone()).collect(),
+        monitor_names,
         samples,
         fracture,
         boundary_reached,
@@ -220,7 +231,7 @@ pub fn run(config: &CaseConfig, dir: &Path, mut progress: impl FnMut(Progress)) 
         rejected_steps: rejected,
         wall_s,
     };
-    if let Err(e) = write_timeseries(&outcome, &dir.join("timeseries.csv")) {
+    if let Err(e) = write_timeseries(&outcome.monitor_names, &outcome.samples, &dir.join("timeseries.csv")) {
         return CaseOutcome {
             status: Status::Failed(format!("cannot write timeseries.csv: {e}")),
             ..outcome
@@ -447,20 +458,19 @@ fn write_nodal_state(sim: &Simulation, path: &Path) -> std::io::Result<()> {
     write_csv(path, &["t_s", "x_m", "y_m", "d", "pw_pa"], &rows)
 }
 
-fn write_timeseries(o: &CaseOutcome, path: &Path) -> std::io::Result<()> {
+fn write_timeseries(monitor_names: &[String], samples: &[Sample], path: &Path) -> std::io::Result<()> {
     let mut header = vec![
         "t_s".to_string(),
         "p_inj_mpa".into(),
         "max_d".into(),
         "fracture_length_mm".into(),
     ];
-    for m in &o.monitor_names {
+    for m in monitor_names {
         header.push(format!("{m}_pw_mpa"));
         header.push(format!("{m}_uy_mm"));
         header.push(format!("{m}_d"));
     }
-    let rows: Vec<Vec<String>> = o
-        .samples
+    let rows: Vec<Vec<String>> = samples
         .iter()
         .map(|s| {
             let mut r = vec![

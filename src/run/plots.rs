@@ -198,6 +198,7 @@ pub fn study_plots(out: &Path, cases: &[(String, CaseConfig)]) -> Result<Vec<Str
 /// One case's nodal state from a `final_state.csv`-style file.
 struct NodalState {
     title: String,
+    mirror: bool,
     mesh: Mesh,
     d: Vec<f64>,
     pw_mpa: Vec<f64>,
@@ -229,6 +230,7 @@ fn nodal_states(out: &Path, cases: &[(String, CaseConfig)], file: &str) -> Resul
         let t = cols[it].first().copied().unwrap_or(f64::NAN);
         states.push(NodalState {
             title: format!("{id}, t = {t:.0} s"),
+            mirror: config.outputs.mirror.unwrap_or(true),
             mesh,
             d: cols[id_col].clone(),
             pw_mpa: cols[ip].iter().map(|p| p / 1e6).collect(),
@@ -237,7 +239,8 @@ fn nodal_states(out: &Path, cases: &[(String, CaseConfig)], file: &str) -> Resul
     Ok(states)
 }
 
-/// One field of every state side by side, mirrored about the symmetry axis.
+/// One field of every state side by side, mirrored about the symmetry axis unless every
+/// case asks for the half domain (`outputs.mirror: false`).
 fn draw_maps(
     stem: &Path,
     states: &[NodalState],
@@ -256,7 +259,8 @@ fn draw_maps(
         })
         .collect();
     let width = (420 * maps.len() as u32).clamp(600, 2400);
-    field_maps_labelled(stem, &maps, bar_label, true, None, (width, 520))
+    let mirror = states.iter().any(|s| s.mirror);
+    field_maps_labelled(stem, &maps, bar_label, mirror, None, (width, 520))
 }
 
 /// Rows of a `profiles.csv` grouped into (profile, t, s mm, pw MPa, d) per profile and time.

@@ -431,6 +431,9 @@ pub struct OutputsConfig {
     /// Named cut lines sampled into `profiles.csv` at every `fields_at` time and at the end.
     #[serde(default)]
     pub profiles: BTreeMap<String, ProfileConfig>,
+    /// Draw field maps mirrored about the symmetry axis x = 0 (default true).
+    #[serde(default)]
+    pub mirror: Option<bool>,
 }
 
 /// A straight cut line from `from` to `to` ([x, y] each), sampled at `points` points.

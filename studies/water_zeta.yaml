@@ -1,12 +1,13 @@
-# DRAFT (issue #5), not run by CI. On the ci mesh the (5,7), ζ = 0.1 case reaches the
-# onset of unstable growth at 528 s and the staggered iteration then crawls (README,
-# "Known limitations"): over 10 minutes without getting past it. With the ci end time
-# cut to 500 s the case runs (14 s for all four) but neither (5,7) case has cracked by
-# then and the (3,5), ζ = 0.1 case has not either, so the band-width check has nothing
-# to compare (4/5 checks pass). It becomes a CI study once crack growth converges.
-#
 # Sect. 6.1.2, the RFC's ζ (Eq. 49): ζ = 1 and 0.1 under (σ_v, σ_h) = (3,5) and (5,7) MPa
 # (MODEL.md, case 4). Same mesh as water_anisotropic_rfc. `--profile ci`: 1 mm mesh, 1000 s.
+#
+# The phase field has a small viscosity, η = 1 s (`fracture.viscosity`; the paper's model
+# has none). Without it the (5,7), ζ = 0.1 case on the ci mesh approaches the onset of
+# unstable growth at 528 s through ever smaller converged steps and runs for over 10
+# minutes (README, "Known limitations"); with it the whole study takes 47 s. η = 1 s is
+# small here: on water_isotropic_rfc's ci profile it moves the peaks by less than
+# 0.001 MPa and leaves lengths, steps and checks unchanged, while η = 5 s already shifts
+# the σ0 = 7 MPa peak by 0.15 MPa (8.78 → 8.92 MPa).
 name: water_zeta
 description: Sect. 6.1.2, RFC with ζ = 1 and 0.1 under (3,5) and (5,7) MPa.
 base:
@@ -30,12 +31,12 @@ base:
     top: { mechanical: confining, flow: drained }
     bottom: { mechanical: confining, flow: drained }
     fixed_points: [{ corner: bottom_left, direction: y }]
-  fracture: { criterion: rankine, sigma_cr: "0.5 MPa", zeta: 1.0, length: "0.5 mm" }
+  fracture: { criterion: rankine, sigma_cr: "0.5 MPa", zeta: 1.0, length: "0.5 mm", viscosity: "1 s" }
   time: { end: "4000 s", dt0: "1 s", dt_min: "1e-3 s", dt_max: "50 s" }
   outputs:
     fields_at: ["2000 s"]
 metrics:
-  times: ["500 s", "1000 s", "2000 s"]
+  times: ["1000 s", "2000 s"]
 sweep:
   cases:
     - { label: "3-5", set: { initial.sigma_v: "3 MPa", initial.sigma_h: "5 MPa" } }
@@ -51,11 +52,8 @@ profiles:
     "mesh.y[2].size": "1 mm"
     "mesh.y[2].grade_to": "4 mm"
     fracture.length: "2 mm"
-    # 500 s, not 1000 s: on this mesh the (5,7), ζ = 0.1 case reaches the onset of
-    # unstable growth at 528 s, where the staggered iteration crawls (README, "Known
-    # limitations") and the case takes over 10 minutes.
-    time.end: "500 s"
-    "outputs.fields_at": ["250 s"]
+    time.end: "1000 s"
+    "outputs.fields_at": ["500 s"]
 checks:
   - name: "(3,5): ζ = 0.1 gives a shorter fracture at 1000 s (a smaller driving force above the threshold)"
     kind: monotonic
@@ -63,7 +61,6 @@ checks:
     y: fracture_length_mm_at_1000s
     direction: increasing
     where: { label: "3-5" }
-    profiles: { ci: { name: "(3,5): ζ = 0.1 gives a shorter fracture at 500 s", y: fracture_length_mm_at_500s } }
   - name: "(3,5): ζ = 0.1 gives a narrower band"
     kind: monotonic
     x: zeta
