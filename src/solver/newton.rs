@@ -52,7 +52,8 @@ pub struct NewtonSettings {
     pub reuse_factorisation: bool,
 }
 
-/// A chord step must reduce the largest relative residual at least this much to be kept.
+/// Chord steps go on while each cuts the largest relative residual by at least this factor
+/// (one that makes it grow is undone).
 pub const CHORD_RATIO: f64 = 0.5;
 /// Cap on chord steps per solve.
 pub const MAX_CHORD_STEPS: usize = 60;

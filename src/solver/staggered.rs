@@ -2,10 +2,11 @@
 //!
 //! Each time step iterates: Newton on the HM unknowns with d frozen → history
 //! H = max(Hₙ, driving force) → linear phase-field solve, until the estimated distance of
-//! d from the fixed point is below `d_tol`, and then solves the HM state at that d. A step is cut back
-//! and retried when Newton fails, when the iteration cap is hit, or when d changes by more
-//! than a set amount; the case fails, keeping its last good state, once the step would
-//! fall below the minimum. History, d and the HM state are committed only when a step is
+//! d from the fixed point is below `d_tol`, and then solves the HM state at that d. A
+//! step is cut back and retried when Newton fails, when the iteration cap is hit, or when
+//! d changes by more than a set amount (except for crack jumps and crawls, see
+//! `TimeStepping::max_dd` and `StaggeredSettings::stall_factor`); the case fails, keeping
+//! its last good state, once the step would fall below the minimum. History, d and the HM state are committed only when a step is
 //! accepted.
 
 use crate::fem::SparseSystem;
