@@ -9,18 +9,20 @@ use crate::study::build::build;
 use crate::study::schema::CaseConfig;
 use std::path::Path;
 
+/// Reads a CSV written by this program into (header, records).
+fn read_table(path: &Path) -> Result<(Vec<String>, Vec<csv::StringRecord>), String> {
+    let at = |e: csv::Error| format!("{}: {e}", path.display());
+    let mut r = csv::Reader::from_path(path).map_err(at)?;
+    let header = r.headers().map_err(at)?.iter().map(str::to_string).collect();
+    let records = r.records().collect::<Result<Vec<_>, _>>().map_err(at)?;
+    Ok((header, records))
+}
+
 /// Reads numeric columns of a CSV written by this program into (header, columns).
 fn read_columns(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
-    let mut r = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let header: Vec<String> = r
-        .headers()
-        .map_err(|e| e.to_string())?
-        .iter()
-        .map(str::to_string)
-        .collect();
+    let (header, records) = read_table(path)?;
     let mut cols = vec![Vec::new(); header.len()];
-    for rec in r.records() {
-        let rec = rec.map_err(|e| format!("{}: {e}", path.display()))?;
+    for rec in &records {
         for (c, v) in cols.iter_mut().zip(rec.iter()) {
             c.push(v.parse::<f64>().unwrap_or(f64::NAN));
         }
@@ -162,25 +164,25 @@ pub fn study_plots(out: &Path, cases: &[(String, CaseConfig)]) -> Result<Vec<Str
         if !path.exists() {
             continue;
         }
-        for (name, t, s_mm, pw, d) in read_profiles(&path)? {
-            let entry = match profiles.iter_mut().find(|p| p.0 == name) {
+        for cut in read_profiles(&path)? {
+            let entry = match profiles.iter_mut().find(|p| p.0 == cut.name) {
                 Some(e) => e,
                 None => {
-                    profiles.push((name.clone(), Vec::new(), Vec::new()));
+                    profiles.push((cut.name.clone(), Vec::new(), Vec::new()));
                     profiles.last_mut().unwrap()
                 }
             };
-            let label = format!("{id}, t = {t:.0} s");
+            let label = format!("{id}, t = {:.0} s", cut.t);
             entry.1.push(Curve {
                 label: label.clone(),
-                t: s_mm.clone(),
-                y: pw,
+                t: cut.s_mm.clone(),
+                y: cut.pw_mpa,
                 reference: None,
             });
             entry.2.push(Curve {
                 label,
-                t: s_mm,
-                y: d,
+                t: cut.s_mm,
+                y: cut.d,
                 reference: None,
             });
         }
@@ -263,16 +265,18 @@ fn draw_maps(
     field_maps_labelled(stem, &maps, bar_label, mirror, None, (width, 520))
 }
 
-/// Rows of a `profiles.csv` grouped into (profile, t, s mm, pw MPa, d) per profile and time.
-#[allow(clippy::type_complexity)]
-fn read_profiles(path: &Path) -> Result<Vec<(String, f64, Vec<f64>, Vec<f64>, Vec<f64>)>, String> {
-    let mut r = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let header: Vec<String> = r
-        .headers()
-        .map_err(|e| e.to_string())?
-        .iter()
-        .map(str::to_string)
-        .collect();
+/// One cut line at one time, from a `profiles.csv`.
+struct ProfileCut {
+    name: String,
+    t: f64,
+    s_mm: Vec<f64>,
+    pw_mpa: Vec<f64>,
+    d: Vec<f64>,
+}
+
+/// The rows of a `profiles.csv` grouped per profile and time.
+fn read_profiles(path: &Path) -> Result<Vec<ProfileCut>, String> {
+    let (header, records) = read_table(path)?;
     let col = |name: &str| {
         header
             .iter()
@@ -280,21 +284,26 @@ fn read_profiles(path: &Path) -> Result<Vec<(String, f64, Vec<f64>, Vec<f64>, Ve
             .ok_or_else(|| format!("{}: no column {name}", path.display()))
     };
     let (ip, it, is, iw, id) = (col("profile")?, col("t_s")?, col("s_mm")?, col("pw_mpa")?, col("d")?);
-    let mut out: Vec<(String, f64, Vec<f64>, Vec<f64>, Vec<f64>)> = Vec::new();
-    for rec in r.records() {
-        let rec = rec.map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut out: Vec<ProfileCut> = Vec::new();
+    for rec in &records {
         let num = |i: usize| rec.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(f64::NAN);
         let (name, t) = (rec.get(ip).unwrap_or_default().to_string(), num(it));
-        let entry = match out.iter_mut().position(|e| e.0 == name && e.1 == t) {
-            Some(k) => &mut out[k],
+        let k = match out.iter().position(|c| c.name == name && c.t == t) {
+            Some(k) => k,
             None => {
-                out.push((name, t, Vec::new(), Vec::new(), Vec::new()));
-                out.last_mut().unwrap()
+                out.push(ProfileCut {
+                    name,
+                    t,
+                    s_mm: Vec::new(),
+                    pw_mpa: Vec::new(),
+                    d: Vec::new(),
+                });
+                out.len() - 1
             }
         };
-        entry.2.push(num(is));
-        entry.3.push(num(iw));
-        entry.4.push(num(id));
+        out[k].s_mm.push(num(is));
+        out[k].pw_mpa.push(num(iw));
+        out[k].d.push(num(id));
     }
     Ok(out)
 }
