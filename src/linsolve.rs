@@ -71,6 +71,27 @@ enum Symbolic {
     Llt(SymbolicLlt<usize>),
 }
 
+/// Overwrites `rhs` with the solution of L U x = rhs.
+///
+/// # Safety
+/// `numeric` must have been produced by `symbolic`.
+unsafe fn lu_substitute(
+    symbolic: &SymbolicLu<usize>,
+    numeric: &NumericLu<usize, f64>,
+    work: &mut MemBuffer,
+    rhs: &mut [f64],
+) {
+    let n = rhs.len();
+    // SAFETY: the caller's guarantee.
+    let lu = unsafe { faer::sparse::linalg::lu::LuRef::new_unchecked(symbolic, numeric) };
+    lu.solve_in_place_with_conj(
+        Conj::No,
+        MatMut::from_column_major_slice_mut(rhs, n, 1),
+        faer::get_global_parallelism(),
+        MemStack::new(work),
+    );
+}
+
 /// A direct solver bound to whatever pattern it last saw.
 pub struct DirectSolver {
     method: Method,
@@ -131,13 +152,7 @@ impl DirectSolver {
         )) = self.symbolic.as_mut()
         {
             // SAFETY: `has_factor` holds only after `numeric` was produced by `symbolic`.
-            let lu = unsafe { faer::sparse::linalg::lu::LuRef::new_unchecked(symbolic, numeric) };
-            lu.solve_in_place_with_conj(
-                Conj::No,
-                MatMut::from_column_major_slice_mut(rhs, n, 1),
-                faer::get_global_parallelism(),
-                MemStack::new(work),
-            );
+            unsafe { lu_substitute(symbolic, numeric, work, rhs) };
         } else {
             return Err(SolveError::Factorisation("factorisation reuse needs LU".into()));
         }
@@ -219,13 +234,7 @@ impl DirectSolver {
                 self.stats.numeric_s += t.elapsed().as_secs_f64();
                 let t = Instant::now();
                 // SAFETY: `numeric` was just produced by `symbolic` for this matrix.
-                let lu = unsafe { faer::sparse::linalg::lu::LuRef::new_unchecked(symbolic, numeric) };
-                lu.solve_in_place_with_conj(
-                    Conj::No,
-                    MatMut::from_column_major_slice_mut(rhs, n, 1),
-                    par,
-                    MemStack::new(work),
-                );
+                unsafe { lu_substitute(symbolic, numeric, work, rhs) };
                 self.stats.solve_s += t.elapsed().as_secs_f64();
             }
             Symbolic::Llt(s) => {
