@@ -7,9 +7,9 @@ use crate::linsolve::{DirectSolver, Method};
 use crate::material::elasticity::{Elastic, Sym2};
 use crate::mesh::{AxisSegment, Corner, Mesh, MeshSpec, Rect};
 use crate::model::boundary::{Boundaries, FixedPoint, FlowBc, MechanicalBc, SideBc};
-use crate::model::hm::{Flow, FracturePermeability, HmProblem, HmSetup, Hydraulics, PoroMaterial};
+use crate::model::hm::{Flow, HmProblem, HmSetup, Hydraulics, PoroMaterial};
 use crate::model::phase_field::{Criterion, PhaseFieldProblem, PhaseFieldSetup, RankineStress, ReactionMass};
-use crate::solver::newton::{NewtonSettings, NonlinearProblem};
+use crate::solver::newton::{LinearSolver, NewtonSettings, NonlinearProblem};
 use crate::solver::staggered::{Simulation, StaggeredSettings, TimeStepping};
 use crate::verify::terzaghi::Terzaghi;
 use std::time::Instant;
@@ -93,7 +93,7 @@ pub fn run(repeats: usize) {
 /// 0.25 mm elements in a band around mid-height graded to 2 mm, water injected into
 /// the 3 × 0.25 mm zone on the symmetry axis, RFC, boundary pressures σ0 + p0,
 /// Kozeny–Carman matrix permeability without fracture flow.
-pub fn paper_water_simulation(sigma_v: f64, sigma_h: f64) -> Simulation {
+pub fn paper_water_simulation(sigma_v: f64, sigma_h: f64, hydraulics: Hydraulics, linear: LinearSolver) -> Simulation {
     let (h, p0) = (0.25e-3, 1e6);
     let zone = Rect::new(0.0, 3e-3, 0.025 - 0.5 * h, 0.025 + 0.5 * h);
     let mesh = Mesh::build(&MeshSpec {
@@ -131,12 +131,7 @@ pub fn paper_water_simulation(sigma_v: f64, sigma_h: f64) -> Simulation {
         outer_bcs,
     );
     setup.elem_source = source;
-    // Matrix hydraulics only: with the cubic law the staggered iterations still stall at
-    // crack initiation (README, "Known limitations"), which would time the stall.
-    setup.hydraulics = Hydraulics {
-        fracture: FracturePermeability::None,
-        ..Hydraulics::DEFAULT
-    };
+    setup.hydraulics = hydraulics;
     let pf = PhaseFieldProblem::new(
         &mesh,
         PhaseFieldSetup {
@@ -153,7 +148,10 @@ pub fn paper_water_simulation(sigma_v: f64, sigma_h: f64) -> Simulation {
     )
     .expect("phase-field zones");
     let settings = StaggeredSettings {
-        newton: NewtonSettings::default(),
+        newton: NewtonSettings {
+            linear,
+            ..NewtonSettings::default()
+        },
         max_iterations: 50,
         d_tol: 1e-4,
         stall_factor: 10.0,
@@ -171,15 +169,16 @@ pub fn paper_water_simulation(sigma_v: f64, sigma_h: f64) -> Simulation {
     Simulation::new(HmProblem::new(setup), pf, settings, p0)
 }
 
-/// Times `steps` accepted staggered steps of the paper's set-up and prints where the
+/// Times `steps` accepted staggered steps of the paper's set-up (σ0 = 5 MPa, MODEL.md
+/// hydraulics with the cubic law) with the given HM linear solver and prints where the
 /// time goes.
-pub fn staggered(steps: usize) {
+pub fn staggered(steps: usize, linear: LinearSolver) {
     faer::set_global_parallelism(faer::Par::Seq);
     let t0 = Instant::now();
-    let mut sim = paper_water_simulation(5e6, 5e6);
+    let mut sim = paper_water_simulation(5e6, 5e6, Hydraulics::DEFAULT, linear);
     let setup_s = t0.elapsed().as_secs_f64();
     println!(
-        "\nStaggered HM–phase-field steps, paper mesh: {} elements, {} HM dofs ({} nnz), {} phase-field dofs",
+        "\nStaggered HM–phase-field steps ({linear:?}), paper mesh: {} elements, {} HM dofs ({} nnz), {} phase-field dofs",
         sim.hm.setup.mesh.n_elems(),
         sim.hm.dofs.n_dofs(),
         sim.hm.pattern.nnz(),
@@ -206,14 +205,20 @@ pub fn staggered(steps: usize) {
         "{} accepted steps to t = {:.1} s ({} rejected), {} staggered iterations, {} HM factorisations; set-up {:.0} ms",
         tm.accepted_steps, sim.state.t, tm.rejected_steps, tm.staggered_iterations, hs.n_numeric, 1e3 * setup_s
     );
+    if hs.krylov_iterations > 0 {
+        println!(
+            "HM solves: {} with a kept factorisation, {} GMRES iterations in all; {} LDLᵀ and {} LU factorisations",
+            hs.n_reused, hs.krylov_iterations, hs.n_numeric, hs.n_fallback
+        );
+    }
     println!(
         "{:>28} {:>10} {:>14} {:>12}",
         "part", "total_s", "per_iter_ms", "per_step_ms"
     );
     for (name, s) in [
         ("HM assembly (Newton)", hm_assembly),
-        ("HM LU symbolic + numeric", hm_factor),
-        ("HM LU solve", hs.solve_s),
+        ("HM factorisations", hm_factor),
+        ("HM solves (substitution, GMRES)", hs.solve_s),
         ("driving force", tm.driving_force_s),
         ("phase-field assembly", pf_assembly),
         ("phase-field Cholesky", pf_factor),

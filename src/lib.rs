@@ -17,6 +17,7 @@
 pub mod bench;
 pub mod case;
 pub mod fem;
+pub mod krylov;
 pub mod linsolve;
 pub mod material;
 pub mod mesh;

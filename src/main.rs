@@ -3,6 +3,7 @@
 use bentofrac::output::{fields::FieldWriter, write_csv};
 use bentofrac::report::{checks, compare, read_csv, write_csv_atomic};
 use bentofrac::run::{self as runner, summary, LoadedStudy, RunOptions};
+use bentofrac::solver::newton::LinearSolver;
 use bentofrac::verify::terzaghi::Terzaghi;
 use clap::{Parser, Subcommand, ValueEnum};
 use polars::prelude::*;
@@ -87,13 +88,23 @@ enum Command {
     },
     /// Time assembly, symbolic and numeric factorisation and solve on growing meshes.
     Bench {
-        /// Assemblies and factorisations averaged per mesh.
+        /// Assemblies and factorisations averaged per mesh (0 skips the u–p table).
         #[arg(long, default_value_t = 3)]
         repeats: usize,
-        /// Accepted staggered steps timed on the paper's mesh.
+        /// Accepted staggered steps timed on the paper's mesh (0 skips them).
         #[arg(long, default_value_t = 20)]
         steps: usize,
+        /// HM linear solver of the staggered steps: `ldlt-gmres` (the default) or `lu`.
+        #[arg(long, value_enum, default_value_t = LinearArg::LdltGmres)]
+        linear: LinearArg,
     },
+}
+
+/// HM linear solver of `bench`.
+#[derive(Clone, Copy, ValueEnum)]
+enum LinearArg {
+    Lu,
+    LdltGmres,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -158,9 +169,19 @@ fn main() -> ExitCode {
             out,
             elements,
         } => code(verify_terzaghi(out, elements).map_err(|e| e.to_string())),
-        Command::Bench { repeats, steps } => {
-            bentofrac::bench::run(repeats);
-            bentofrac::bench::staggered(steps);
+        Command::Bench { repeats, steps, linear } => {
+            if repeats > 0 {
+                bentofrac::bench::run(repeats);
+            }
+            if steps > 0 {
+                bentofrac::bench::staggered(
+                    steps,
+                    match linear {
+                        LinearArg::Lu => LinearSolver::Lu,
+                        LinearArg::LdltGmres => LinearSolver::LdltGmres,
+                    },
+                );
+            }
             ExitCode::SUCCESS
         }
     }

@@ -197,3 +197,90 @@ fn ppp_removes_early_time_oscillation() {
     );
     assert!(ppp < 1e-3, "PPP lower half should be flat: {ppp}");
 }
+
+/// The quasi-definite solver (GMRES with a kept factorisation) returns the LU's Newton
+/// correction on a cracked, deforming HM Jacobian, and keeps its factorisation for the
+/// next, different Jacobian. With Kozeny–Carman alone the symmetrised LDLᵀ serves; the
+/// cubic law's strain derivative in the crack makes the Jacobian so nonsymmetric that it
+/// does not, and an LU is computed and kept instead.
+#[test]
+fn quasi_definite_solve_matches_lu_on_a_cracked_jacobian() {
+    use bentofrac::model::hm::{FracturePermeability, Hydraulics};
+    let matrix_only = Hydraulics {
+        fracture: FracturePermeability::None,
+        ..Hydraulics::DEFAULT
+    };
+    // (LDLᵀ factorisations, solves with a kept factorisation, LU factorisations).
+    assert_eq!(kept_solver_counts(matrix_only), (1, 1, 0));
+    assert_eq!(kept_solver_counts(Hydraulics::DEFAULT), (1, 1, 1));
+}
+
+fn kept_solver_counts(hydraulics: bentofrac::model::hm::Hydraulics) -> (usize, usize, usize) {
+    use bentofrac::fem::SparseSystem;
+    use bentofrac::linsolve::{DirectSolver, Method};
+    use bentofrac::solver::newton::NonlinearProblem;
+    let (w, n) = (0.02, 16);
+    let mesh = Mesh::uniform(w, w, n, n);
+    let load = |p: f64| SideBc::new(MechanicalBc::Pressure(p), FlowBc::Pressure(1e6));
+    let bcs = Boundaries {
+        left: SideBc::new(MechanicalBc::Symmetry, FlowBc::NoFlow),
+        right: load(6e6),
+        bottom: SideBc::new(MechanicalBc::Symmetry, FlowBc::NoFlow),
+        top: load(4e6),
+        points: vec![],
+    };
+    let mut s = setup(mesh.clone(), Sym2::new(-5e6, -3e6, 0.0), bcs);
+    s.hydraulics = hydraulics;
+    let problem = HmProblem::new(s);
+    // A crack along the bottom (the symmetry plane) into the middle of the domain.
+    let d: Vec<f64> = mesh
+        .nodes()
+        .iter()
+        .map(|p| {
+            if p[1] < 1.5 * w / n as f64 && p[0] < 0.5 * w {
+                0.95
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let x_n = problem.initial_state(1e6);
+    let trial = |amp: f64| -> Vec<f64> {
+        // Opening near the crack, a pressure bump at the mouth.
+        let mut x = x_n.clone();
+        for (i, p) in mesh.nodes().iter().enumerate() {
+            let bump = (-((p[0] / (0.3 * w)).powi(2) + (p[1] / (0.2 * w)).powi(2))).exp();
+            x[3 * i + 1] += amp * 2e-6 * bump;
+            x[3 * i] += amp * 0.5e-6 * bump * (p[0] / w);
+            x[3 * i + 2] += amp * 3e6 * bump;
+        }
+        x
+    };
+    let step = problem.step(&x_n, &d, 10.0, 10.0);
+    let mut sys = SparseSystem::new(&problem.pattern);
+    let mut lu = DirectSolver::new(Method::Lu);
+    let mut qd = DirectSolver::quasi_definite(problem.symmetrising_signs());
+    let (mut a, mut b) = (vec![0.0; x_n.len()], vec![0.0; x_n.len()]);
+    for amp in [1.0, 1.3] {
+        step.assemble(&trial(amp), &mut sys);
+        lu.solve(&problem.pattern, &sys, &mut a).unwrap();
+        qd.solve(&problem.pattern, &sys, &mut b).unwrap();
+        for f in 0..3 {
+            let scale = a.iter().skip(f).step_by(3).fold(0.0f64, |m, v| m.max(v.abs()));
+            let err = a
+                .iter()
+                .zip(&b)
+                .skip(f)
+                .step_by(3)
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            assert!(
+                scale > 0.0 && err <= 1e-7 * scale,
+                "field {f}, amplitude {amp}: {err:e} of {scale:e}"
+            );
+        }
+    }
+    let st = qd.stats;
+    // A symmetric S J would need one or two iterations per solve.
+    assert!(st.krylov_iterations > 4, "{st:?}");
+    (st.n_numeric, st.n_reused, st.n_fallback)
+}

@@ -66,6 +66,11 @@ impl SparsePattern {
         }
     }
 
+    /// Slot of the diagonal entry of row `i`.
+    pub fn diag_slot(&self, i: usize) -> usize {
+        self.diag_slots[i]
+    }
+
     /// Unique identity, so solvers can tell when their symbolic factorisation is stale.
     pub fn id(&self) -> u64 {
         self.id

@@ -291,6 +291,22 @@ impl HmProblem {
         self.nf == 3
     }
 
+    /// Row signs S that make the Jacobian's Biot coupling symmetric: the mass-balance rows
+    /// change sign, so S J has the (positive definite) mechanical block, the negative
+    /// definite flow block and, but for the permeability's and storage's strain
+    /// derivatives, transposed coupling blocks (`linsolve::DirectSolver::quasi_definite`).
+    pub fn symmetrising_signs(&self) -> Vec<f64> {
+        (0..self.dofs.n_dofs())
+            .map(|i| {
+                if self.has_flow() && i % self.nf == OFF_P {
+                    -1.0
+                } else {
+                    1.0
+                }
+            })
+            .collect()
+    }
+
     /// Initial state at t = 0: u = 0, p = p0, with the Dirichlet values imposed.
     pub fn initial_state(&self, p0: f64) -> Vec<f64> {
         let mut x = vec![0.0; self.dofs.n_dofs()];

@@ -50,6 +50,19 @@ pub struct NewtonSettings {
     /// least `CHORD_RATIO`; otherwise refactorise. The converged state meets the same
     /// `rtol` either way; only the path to it changes.
     pub reuse_factorisation: bool,
+    pub linear: LinearSolver,
+}
+
+/// How each Newton correction is solved.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LinearSolver {
+    /// Pivoting sparse LU of the Jacobian.
+    Lu,
+    /// GMRES preconditioned by the LDLᵀ of the Jacobian's symmetric part after the flow
+    /// rows change sign (`linsolve::Method::QuasiDefinite`), a factorisation kept while it
+    /// serves; LU where GMRES does not converge. On the paper's mesh its factorisation is
+    /// 6–10× cheaper than the LU's.
+    LdltGmres,
 }
 
 /// Chord steps go on while each cuts the largest relative residual by at least this factor
@@ -64,6 +77,7 @@ impl Default for NewtonSettings {
             rtol: 1e-8,
             max_iterations: 25,
             reuse_factorisation: false,
+            linear: LinearSolver::LdltGmres,
         }
     }
 }

@@ -14,7 +14,7 @@ use crate::linsolve::{DirectSolver, Method, SolveStats};
 use crate::model::hm::HmProblem;
 use crate::model::phase_field::{PhaseFieldInput, PhaseFieldProblem};
 use crate::solver::anderson::Anderson;
-use crate::solver::newton::{self, NewtonSettings};
+use crate::solver::newton::{self, LinearSolver, NewtonSettings};
 use std::fmt;
 use std::time::Instant;
 
@@ -214,7 +214,10 @@ impl Simulation {
         Self {
             hm_sys: SparseSystem::new(&hm.pattern),
             pf_sys: SparseSystem::new(&pf.pattern),
-            hm_solver: DirectSolver::new(Method::Lu),
+            hm_solver: match settings.newton.linear {
+                LinearSolver::Lu => DirectSolver::new(Method::Lu),
+                LinearSolver::LdltGmres => DirectSolver::quasi_definite(hm.symmetrising_signs()),
+            },
             pf_solver: DirectSolver::new(Method::Cholesky),
             dx: vec![0.0; x.len()],
             x_trial: x,

@@ -9,7 +9,7 @@ use crate::mesh::{AxisSegment, Corner, Mesh, MeshSpec, Rect, Side};
 use crate::model::boundary::{Boundaries, FixedPoint, FlowBc, MechanicalBc, SideBc, Stiffness};
 use crate::model::hm::{Flow, FracturePermeability, HmProblem, HmSetup, Hydraulics, PoroMaterial, Stabilisation};
 use crate::model::phase_field::{Criterion, PhaseFieldProblem, PhaseFieldSetup, RankineStress, ReactionMass};
-use crate::solver::newton::NewtonSettings;
+use crate::solver::newton::{LinearSolver, NewtonSettings};
 use crate::solver::staggered::{Simulation, StaggeredSettings, TimeStepping};
 use crate::units::{Dimension, RawQuantity, Value};
 use std::fmt;
@@ -539,6 +539,10 @@ pub fn build(c: &CaseConfig) -> Result<(Simulation, CaseSetup), CaseError> {
             rtol: number_in("solver.rtol", s.rtol, 0.0, 1.0, "in (0, 1)")?,
             max_iterations: s.max_newton,
             reuse_factorisation: s.reuse_factorisation,
+            linear: match word("solver.linear", &s.linear, &["ldlt_gmres", "lu"])? {
+                "lu" => LinearSolver::Lu,
+                _ => LinearSolver::LdltGmres,
+            },
         },
         max_iterations: s.max_staggered,
         d_tol: number_in("solver.d_tol", s.d_tol, 0.0, 1.0, "in (0, 1)")?,

@@ -366,6 +366,10 @@ pub struct SolverConfig {
     /// to the same tolerance and the coarse Sect. 6.1 cases then needed 2–3× the steps.
     #[serde(default)]
     pub reuse_factorisation: bool,
+    /// HM linear solver: `ldlt_gmres` (default; GMRES preconditioned by a kept LDLᵀ of the
+    /// Jacobian's symmetric part, LU where it does not converge) or `lu`.
+    #[serde(default = "ldlt_gmres")]
+    pub linear: String,
     #[serde(default = "max_staggered")]
     pub max_staggered: usize,
     #[serde(default = "d_tol")]
@@ -387,6 +391,9 @@ fn rtol() -> f64 {
 }
 fn max_newton() -> usize {
     25
+}
+fn ldlt_gmres() -> String {
+    "ldlt_gmres".into()
 }
 fn max_staggered() -> usize {
     50
@@ -410,6 +417,7 @@ impl Default for SolverConfig {
             rtol: rtol(),
             max_newton: max_newton(),
             reuse_factorisation: false,
+            linear: ldlt_gmres(),
             max_staggered: max_staggered(),
             d_tol: d_tol(),
             stall_factor: stall_factor(),

@@ -6,10 +6,13 @@
 use crate::fem::{SparsePattern, SparseSystem};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::solvers::Solve;
+mod kept;
+
 use faer::sparse::linalg::lu::{factorize_symbolic_lu, NumericLu, SymbolicLu};
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
 use faer::sparse::SparseColMatRef;
 use faer::{ColMut, Conj, MatMut, Side};
+use kept::KeptSolver;
 use std::fmt;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::Instant;
@@ -22,8 +25,13 @@ pub struct SolveStats {
     pub solve_s: f64,
     pub n_symbolic: usize,
     pub n_numeric: usize,
-    /// Solves with a factorisation of an earlier matrix (`solve_reusing`).
+    /// Solves with a factorisation of an earlier matrix (`solve_reusing`, or a kept
+    /// preconditioner of `QuasiDefinite`).
     pub n_reused: usize,
+    /// GMRES iterations (`QuasiDefinite`).
+    pub krylov_iterations: usize,
+    /// `QuasiDefinite` solves by a fresh LU (GMRES did not converge with the LDLᵀ).
+    pub n_fallback: usize,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -58,6 +66,10 @@ pub enum Method {
     Lu,
     /// Sparse Cholesky for symmetric positive definite systems (the phase field).
     Cholesky,
+    /// GMRES preconditioned by the LDLᵀ factorisation of the symmetric part of S A, where
+    /// S changes the sign of chosen rows (see [`DirectSolver::quasi_definite`]); the
+    /// factorisation is kept for later matrices while GMRES converges quickly with it.
+    QuasiDefinite,
 }
 
 enum Symbolic {
@@ -104,6 +116,8 @@ pub struct DirectSolver {
     scaled_rhs: Vec<f64>,
     /// Whether `symbolic` holds a valid LU of the last factorised matrix (with its scales).
     has_factor: bool,
+    /// The solver of `Method::QuasiDefinite`.
+    kept: Option<Box<KeptSolver>>,
 }
 
 /// Largest accepted ‖A x − b‖ / ‖b‖.
@@ -121,12 +135,29 @@ impl DirectSolver {
             scaled: Vec::new(),
             scaled_rhs: Vec::new(),
             has_factor: false,
+            kept: None,
+        }
+    }
+
+    /// A `QuasiDefinite` solver for matrices A such that S A, with S = diag(`signs`)
+    /// (each ±1), is nearly symmetric with a positive definite block (rows +1) and a
+    /// negative definite block (rows −1). The symmetric part of such a matrix is
+    /// quasi-definite, so its LDLᵀ exists for any ordering without pivoting, at a fraction
+    /// of the cost of a pivoting LU; GMRES then removes the difference between A and it.
+    pub fn quasi_definite(signs: Vec<f64>) -> Self {
+        Self {
+            kept: Some(Box::new(KeptSolver::new(signs))),
+            ..Self::new(Method::QuasiDefinite)
         }
     }
 
     /// Whether `solve_reusing` can run for pattern `p`.
     pub fn has_factor(&self, p: &SparsePattern) -> bool {
-        self.has_factor && self.symbolic.as_ref().is_some_and(|(id, _)| *id == p.id())
+        self.has_factor
+            && self
+                .symbolic
+                .as_ref()
+                .is_some_and(|(id, s)| *id == p.id() && matches!(s, Symbolic::Lu { .. }))
     }
 
     /// Solves Ã x = b with the LU of the last factorised matrix Ã (and its scales), not of
@@ -170,6 +201,27 @@ impl DirectSolver {
         }
     }
 
+    /// Overwrites v with C (R Ã C)⁻¹ v = (R Ã)⁻¹ v for the last factorised matrix Ã:
+    /// the preconditioner of GMRES on R A (with R the kept row scales).
+    fn precondition(&mut self, v: &mut [f64]) {
+        assert!(self.has_factor, "no LU to precondition with");
+        if let Some((
+            _,
+            Symbolic::Lu {
+                symbolic,
+                numeric,
+                work,
+            },
+        )) = self.symbolic.as_mut()
+        {
+            // SAFETY: `has_factor` holds only after `numeric` was produced by `symbolic`.
+            unsafe { lu_substitute(symbolic, numeric, work, v) };
+        }
+        for (vi, c) in v.iter_mut().zip(&self.col_scale) {
+            *vi *= c;
+        }
+    }
+
     /// Solves A x = b for the assembled system, writing x into `x`.
     ///
     /// LU factorises the equilibrated matrix R A C (rows, then columns scaled to unit
@@ -177,6 +229,9 @@ impl DirectSolver {
     /// in SI units, and pivoting on the raw values loses accuracy. Cholesky keeps the
     /// matrix as it is, since a symmetric matrix must stay symmetric.
     pub fn solve(&mut self, p: &SparsePattern, sys: &SparseSystem, x: &mut [f64]) -> Result<(), SolveError> {
+        if let Some(kept) = self.kept.as_mut() {
+            return kept.solve(p, sys, x, &mut self.stats);
+        }
         let n = p.n();
         if self.symbolic.as_ref().map(|(id, _)| *id) != Some(p.id()) {
             let t = Instant::now();
@@ -202,6 +257,7 @@ impl DirectSolver {
                 Method::Cholesky => {
                     Symbolic::Llt(SymbolicLlt::try_new(a.symbolic(), Side::Lower).map_err(factorisation_error)?)
                 }
+                Method::QuasiDefinite => unreachable!("solved by the kept solver"),
             };
             self.symbolic = Some((p.id(), sym));
             self.stats.symbolic_s += t.elapsed().as_secs_f64();
