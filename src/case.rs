@@ -108,8 +108,10 @@ impl CaseOutcome {
     }
 }
 
-/// Runs a case into `dir` (which must exist), reporting progress after every step.
-pub fn run(config: &CaseConfig, dir: &Path, mut progress: impl FnMut(Progress)) -> CaseOutcome {
+/// Runs a case into `dir` (which must exist), reporting progress after every step. The
+/// steps land on every `outputs.fields_at` time and on every time in `stops` (the times
+/// the study's metrics are read at), so that a value "at t" is the state at t.
+pub fn run(config: &CaseConfig, dir: &Path, stops: &[f64], mut progress: impl FnMut(Progress)) -> CaseOutcome {
     let start = Instant::now();
     let (mut sim, setup) = match build(config) {
         Ok(b) => b,
@@ -133,13 +135,20 @@ pub fn run(config: &CaseConfig, dir: &Path, mut progress: impl FnMut(Progress)) 
     let mut status = Status::Ok;
     let (mut steps, mut rejected) = (0, 0);
     let _ = fields.write(&sim.hm, &sim.state.x, &sim.state.d, 0.0);
+    let mut landings: Vec<f64> = setup
+        .fields_at
+        .iter()
+        .chain(stops)
+        .copied()
+        .filter(|&t| t < setup.end)
+        .collect();
+    landings.sort_by(f64::total_cmp);
     while sim.state.t < setup.end * (1.0 - 1e-12) {
-        let stop = setup
-            .fields_at
-            .get(next_field)
+        let stop = landings
+            .iter()
             .copied()
-            .unwrap_or(setup.end)
-            .min(setup.end);
+            .find(|&tl| tl > sim.state.t * (1.0 + 1e-12))
+            .unwrap_or(setup.end);
         match sim.advance(stop) {
             Ok(step) => {
                 steps += 1;

@@ -344,7 +344,7 @@ fn run_case(path: &Path, out: &Path) -> Result<bool, String> {
     bentofrac::study::build::build(&config).map_err(|e| format!("{}: {e}", path.display()))?;
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     faer::set_global_parallelism(faer::Par::Seq);
-    let o = bentofrac::case::run(&config, out, |p| {
+    let o = bentofrac::case::run(&config, out, &[], |p| {
         eprint!("\rt = {:.4e} / {:.4e} s, dt {:.2e} s   ", p.t, p.end, p.dt);
     });
     eprintln!();

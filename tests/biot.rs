@@ -284,3 +284,37 @@ fn kept_solver_counts(hydraulics: bentofrac::model::hm::Hydraulics) -> (usize, u
     assert!(st.krylov_iterations > 4, "{st:?}");
     (st.n_numeric, st.n_reused, st.n_fallback)
 }
+
+/// With an intact-material Biot coefficient of 0 the pore fluid neither carries load nor
+/// feels the skeleton's volume change: a loaded column settles at once by the drained
+/// (oedometric) amount σ H/(λ + 2μ), and the pressure stays at its initial value, where
+/// α = 1 gives Terzaghi's undrained response (p = load, no settlement at first).
+#[test]
+fn zero_biot_coefficient_decouples_the_intact_material() {
+    let mut t = Terzaghi::default();
+    t.material.biot_intact = 0.0;
+    let problem = HmProblem::new(t.setup());
+    let mut x = problem.initial_state(0.0);
+    run_fixed_damage(
+        &problem,
+        &mut x,
+        &zeros(&problem),
+        &[1e-6 * t.time_scale()],
+        &NewtonSettings::default(),
+        |_, _| {},
+    )
+    .unwrap();
+    let (u, p) = problem.split_state(&x);
+    let e = t.material.elastic;
+    let drained = -t.load * t.height / (e.lambda + 2.0 * e.mu);
+    let top = problem.setup.mesh.side_nodes(Side::Top);
+    for &n in &top {
+        assert!(
+            (u[n][1] / drained - 1.0).abs() < 1e-6,
+            "top node {n}: u_y = {} vs {drained}",
+            u[n][1]
+        );
+    }
+    let pmax = p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(pmax < 1e-6 * t.load, "max |p| = {pmax} Pa");
+}

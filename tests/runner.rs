@@ -89,6 +89,9 @@ fn bad_input_is_rejected_naming_the_key() {
     // A wrong unit.
     let e = load_err(&STUDY.replace("young: \"10 MPa\", poisson", "young: \"10 mm\", poisson"));
     assert!(e.contains("materials.soil.young") && e.contains("10 mm"), "{e}");
+    // A Biot coefficient outside [0, 1].
+    let e = load_err(&STUDY.replace("porosity: 0.3,", "porosity: 0.3, biot_intact: 1.5,"));
+    assert!(e.contains("materials.soil.biot_intact") && e.contains("1.5"), "{e}");
     // A negative stiffness on a spring boundary.
     let e = load_err(&STUDY.replace(
         "mechanical: { kind: pressure, pressure: \"100 kPa\" }",
@@ -283,4 +286,38 @@ fn study_figures_cover_fields_at_times_and_profiles() {
     // No damage anywhere, so no phase-field maps.
     assert!(!out.join("plots").join("phase_field_end.png").exists());
     assert!(out.join(&cases[0].0).join("snapshots").join("state_0p5s.csv").exists());
+}
+
+/// The steps land on every `metrics.times` time, so that a value "at t" is the state at
+/// t and not the last step before it (without the landing the steps go 0.25 → 0.475 s).
+#[test]
+fn steps_land_on_metric_times() {
+    let dir = tmp("land");
+    let text = STUDY.replace(r#"times: ["0.1 s", "2 s"]"#, r#"times: ["0.1 s", "0.37 s", "2 s"]"#);
+    let study = run::load(&write_study(&dir, &text), None).unwrap();
+    let out = dir.join("out");
+    let rows = run::run(
+        &study,
+        &RunOptions {
+            only: Some("soft".into()),
+            ..opts(&out, 1)
+        },
+    )
+    .unwrap();
+    assert!(!rows.is_empty() && rows.iter().all(|r| r.status == "ok"), "{rows:?}");
+    for r in &rows {
+        let series = std::fs::read_to_string(out.join(&r.case).join("timeseries.csv")).unwrap();
+        let times: Vec<f64> = series
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').next().unwrap().parse().unwrap())
+            .collect();
+        for want in [0.1, 0.37, 2.0] {
+            assert!(
+                times.iter().any(|&t| (t - want).abs() < 1e-9 * want),
+                "{}: no step at {want} s in {times:?}",
+                r.case
+            );
+        }
+    }
 }

@@ -54,6 +54,14 @@ pub struct PoroMaterial {
     pub fluid_bulk: f64,
     /// Water density, kg/m³ (turns mass sources into volume sources).
     pub fluid_density: f64,
+    /// Biot coefficient of the intact material, α_m ∈ [0, 1]; the fractured material's is
+    /// 1, and α(d) = α_m + (1 − α_m) Z(d) with the transition function of Eq. 55. The
+    /// paper's model is α = 1 everywhere (the default). α_m = 0 makes the intact material
+    /// purely elastic, as the closed forms of a fluid-driven crack in an impermeable
+    /// elastic solid assume (`studies/verify_kregime.yaml`): with α = 1 the pore fluid of
+    /// an impermeable matrix stiffens it to its undrained moduli, and that of the
+    /// not yet permeable elements at a crack tip resists their opening.
+    pub biot_intact: f64,
 }
 
 impl PoroMaterial {
@@ -67,6 +75,7 @@ impl PoroMaterial {
             viscosity: 1e-3,
             fluid_bulk: 2.2e9,
             fluid_density: 1000.0,
+            biot_intact: 1.0,
         }
     }
 
@@ -672,6 +681,12 @@ pub fn hm_element(
             ..
         } = split_stress(inp.split, lam, mu, &eps, degradation(dq, inp.degradation_k));
         let (mut div_inc, mut p, mut dp, mut gpx, mut gpy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        let alpha = if flow && m.biot_intact != 1.0 {
+            let h = &inp.hydraulics;
+            m.biot_intact + (1.0 - m.biot_intact) * transition(dq, h.theta_t, h.d_cr)
+        } else {
+            1.0
+        };
         if flow {
             for a in 0..4 {
                 let pa = x[nf * a + OFF_P];
@@ -687,10 +702,11 @@ pub fn hm_element(
             let (ax, ay) = (dn[a][0], dn[a][1]);
             let (ia, ja) = (nf * a, nf * a + 1);
             // Bᵀσ with B_a = [[ax, 0], [0, ay], [ay, ax]].
-            r[ia] += w * (ax * sig[0] + ay * sig[2] - p * ax + pc * n[a] * ddx);
-            r[ja] += w * (ay * sig[1] + ax * sig[2] - p * ay + pc * n[a] * ddy);
-            rref[ia] += w * ((ax * sig[0]).abs() + (ay * sig[2]).abs() + (p * ax).abs() + (pc * n[a] * ddx).abs());
-            rref[ja] += w * ((ay * sig[1]).abs() + (ax * sig[2]).abs() + (p * ay).abs() + (pc * n[a] * ddy).abs());
+            let (ap, pcn) = (alpha * p, pc * n[a]);
+            r[ia] += w * (ax * sig[0] + ay * sig[2] - ap * ax + pcn * ddx);
+            r[ja] += w * (ay * sig[1] + ax * sig[2] - ap * ay + pcn * ddy);
+            rref[ia] += w * ((ax * sig[0]).abs() + (ay * sig[2]).abs() + (ap * ax).abs() + (pcn * ddx).abs());
+            rref[ja] += w * ((ay * sig[1]).abs() + (ax * sig[2]).abs() + (ap * ay).abs() + (pcn * ddy).abs());
             for b in 0..4 {
                 let (bx, by) = (dn[b][0], dn[b][1]);
                 let (ib, jb) = (nf * b, nf * b + 1);
@@ -729,22 +745,23 @@ pub fn hm_element(
             let (ax, ay) = (dn[a][0], dn[a][1]);
             let (ia, ja, pa) = (nf * a, nf * a + 1, nf * a + OFF_P);
             let flux = dt * (ax * qx + ay * qy);
-            r[pa] += w * (n[a] * (div_inc + storage * dp - dt * inp.source) + flux);
-            rref[pa] +=
-                w * (n[a] * (div_inc.abs() + storage * (dp.abs() + p.abs()) + (dt * inp.source).abs()) + flux.abs());
+            r[pa] += w * (n[a] * (alpha * div_inc + storage * dp - dt * inp.source) + flux);
+            rref[pa] += w
+                * (n[a] * ((alpha * div_inc).abs() + storage * (dp.abs() + p.abs()) + (dt * inp.source).abs())
+                    + flux.abs());
             mvec[a] += w * n[a];
             for b in 0..4 {
                 let (bx, by) = (dn[b][0], dn[b][1]);
                 let (ib, jb, pb) = (nf * b, nf * b + 1, nf * b + OFF_P);
-                // Coupling −∫ p ∇·η and ∫ θ ∇·u.
-                k[ia * ne + pb] -= w * ax * n[b];
-                k[ja * ne + pb] -= w * ay * n[b];
+                // Coupling −∫ α p ∇·η and ∫ θ α ∇·u.
+                k[ia * ne + pb] -= w * alpha * ax * n[b];
+                k[ja * ne + pb] -= w * alpha * ay * n[b];
                 // dε/du_bx = (bx, 0, by), dε/du_by = (0, by, bx) in Voigt form.
                 let dflux_x = ax * (dq_de[0][0] * bx + dq_de[0][2] * by) + ay * (dq_de[1][0] * bx + dq_de[1][2] * by);
                 let dflux_y = ax * (dq_de[0][1] * by + dq_de[0][2] * bx) + ay * (dq_de[1][1] * by + dq_de[1][2] * bx);
                 let dstore = n[a] * hp.dstorage_dev * dp;
-                k[pa * ne + ib] += w * (n[a] * bx + dstore * bx + dt * dflux_x);
-                k[pa * ne + jb] += w * (n[a] * by + dstore * by + dt * dflux_y);
+                k[pa * ne + ib] += w * (alpha * n[a] * bx + dstore * bx + dt * dflux_x);
+                k[pa * ne + jb] += w * (alpha * n[a] * by + dstore * by + dt * dflux_y);
                 let kgrad = ax * (kxx * bx + kxy * by) + ay * (kxy * bx + kyy * by);
                 k[pa * ne + pb] += w * (storage * n[a] * n[b] + dt * kgrad / visc);
                 mass[a][b] += w * n[a] * n[b];
@@ -780,8 +797,8 @@ mod tests {
     #[test]
     fn element_tangent_matches_finite_differences() {
         let g = ElementGeometry::new(&[[0.0, 0.0], [1.1e-3, 0.1e-3], [1.2e-3, 0.9e-3], [-0.1e-3, 1.0e-3]]);
-        let mat = clay();
-        for nf in [2, 3] {
+        for (nf, biot_intact) in [(2, 1.0), (3, 1.0), (3, 0.3)] {
+            let mat = PoroMaterial { biot_intact, ..clay() };
             let ne = 4 * nf;
             let inp = ElementInput {
                 mat: &mat,
@@ -823,7 +840,7 @@ mod tests {
                     let row_max = (0..ne).map(|c| k[i * ne + c].abs()).fold(0.0, f64::max);
                     assert!(
                         (fd - k[i * ne + j]).abs() <= 1e-6 * row_max,
-                        "nf {nf}: K[{i}][{j}] = {} vs fd {fd}",
+                        "nf {nf}, α_m {biot_intact}: K[{i}][{j}] = {} vs fd {fd}",
                         k[i * ne + j]
                     );
                 }

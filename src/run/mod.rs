@@ -112,6 +112,8 @@ pub struct LoadedStudy {
     pub file: String,
     pub cases: Vec<(ExpandedCase, CaseConfig)>,
     pub metrics: MetricsConfig,
+    /// `metrics.times` in seconds: the steps land on them.
+    pub metric_times: Vec<f64>,
     pub checks: Vec<crate::report::checks::Check>,
     pub profile: Option<String>,
 }
@@ -154,10 +156,16 @@ pub fn load(path: &Path, profile: Option<&str>) -> Result<LoadedStudy, StudyErro
     if let Err(e) = prominence {
         return Err(StudyError(format!("{file}: metrics.prominence: {e}")));
     }
-    for (i, q) in shape.metrics.times.iter().enumerate() {
-        q.finite_si(Dimension::Time)
-            .map_err(|e| StudyError(format!("{file}: metrics.times[{i}]: {e}")))?;
-    }
+    let metric_times = shape
+        .metrics
+        .times
+        .iter()
+        .enumerate()
+        .map(|(i, q)| {
+            q.finite_si(Dimension::Time)
+                .map_err(|e| StudyError(format!("{file}: metrics.times[{i}]: {e}")))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     let known_profiles: Vec<String> = shape
         .profiles
         .as_ref()
@@ -175,6 +183,7 @@ pub fn load(path: &Path, profile: Option<&str>) -> Result<LoadedStudy, StudyErro
         file,
         cases,
         metrics: shape.metrics,
+        metric_times,
         checks,
         profile: profile.map(str::to_string),
     })
@@ -310,15 +319,17 @@ fn run_one(
             p.t, p.end, p.dt, p.staggered_iterations, p.rejected
         ));
     };
-    let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| case::run(config, &dir, progress)))
-        .unwrap_or_else(|panic| {
-            let msg = panic
-                .downcast_ref::<String>()
-                .cloned()
-                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
-                .unwrap_or_else(|| "unknown panic".into());
-            CaseOutcome::failed_setup(format!("panic: {msg}"), 0.0)
-        });
+    let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        case::run(config, &dir, &study.metric_times, progress)
+    }))
+    .unwrap_or_else(|panic| {
+        let msg = panic
+            .downcast_ref::<String>()
+            .cloned()
+            .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+            .unwrap_or_else(|| "unknown panic".into());
+        CaseOutcome::failed_setup(format!("panic: {msg}"), 0.0)
+    });
     let row = summary::row(expanded, &outcome, &study.metrics);
     let text = serde_yaml::to_string(&row).map_err(|e| StudyError(format!("{}: {e}", expanded.id)))?;
     write_atomic(&dir.join(RESULT_FILE), text.as_bytes()).map_err(io)

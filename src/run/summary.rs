@@ -99,7 +99,8 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
         .iter()
         .filter_map(|q| q.finite_si(Dimension::Time).ok())
         .collect();
-    // The last sample at or before each requested time (none if the case stopped before it).
+    // The sample at each requested time (the steps land on them; a case run without the
+    // landings gives the last sample before), none if the case stopped before it.
     let at = |time: f64| -> Option<&crate::case::Sample> {
         if o.samples.last().is_none_or(|s| s.t < time * (1.0 - 1e-9)) {
             return None;

@@ -202,6 +202,11 @@ pub fn build(c: &CaseConfig) -> Result<(Simulation, CaseSetup), CaseError> {
         let nu = number_in(&format!("{k}.poisson"), m.poisson, -1.0, 0.5, "in (-1, 0.5)")?;
         let porosity = number_in(&format!("{k}.porosity"), m.porosity, 0.0, 1.0, "in (0, 1)")?;
         let permeability = positive(&format!("{k}.permeability"), &m.permeability, Dimension::Permeability)?;
+        let biot_intact = if (0.0..=1.0).contains(&m.biot_intact) {
+            m.biot_intact
+        } else {
+            return Err(err(&format!("{k}.biot_intact"), m.biot_intact, "must be in [0, 1]"));
+        };
         materials.push(PoroMaterial {
             elastic: Elastic::from_young_poisson(young, nu),
             porosity,
@@ -209,6 +214,7 @@ pub fn build(c: &CaseConfig) -> Result<(Simulation, CaseSetup), CaseError> {
             viscosity,
             fluid_bulk: bulk,
             fluid_density: density,
+            biot_intact,
         });
     }
     let material_index = |key: &str, name: &str| -> Result<usize, CaseError> {

@@ -71,6 +71,10 @@ pub struct MaterialConfig {
     pub poisson: f64,
     pub porosity: f64,
     pub permeability: RawQuantity,
+    /// Biot coefficient of the intact material (default 1, the paper's model); the
+    /// fractured material's is 1, blended through Z(d).
+    #[serde(default = "one")]
+    pub biot_intact: f64,
 }
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]

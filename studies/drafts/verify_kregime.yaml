@@ -1,40 +1,32 @@
-# DRAFT (issue #5), not run by CI: it runs to the end, but its checks fail. Measured
-# (isotropic split, default mesh, 162 s wall): p at 12.5 s is 30 % below the closed form,
-# p after V > 2 V_c 36-37 % above it and a 24-29 % short; the ci mesh gives much the
-# same. The cause is not established. Two observations: (1) below V_c the stiffness
-# p/V lies between the drained (E' = 1.04 GPa, 11 % below the run) and the undrained
-# (1.65 GPa, 30 % above) Sneddon values with a_eff, so the impermeable matrix is not
-# simply undrained as assumed below; (2) beyond V_c, fitting Gc = pV/(2a) and
-# E' = 4πGc a³/V² to the run gives Gc ≈ 2.3 J/m² (1.25 expected) and E' ≈ 1.3 GPa. A
-# suspect: the phase field is driven by the skeleton's energy ψ(ε̃) only, so the share
-# of the stored energy held by the pore fluid is never released by crack growth. A
-# drained but impermeable matrix (e.g. a Biot coefficient blended through Z(d)) would
-# separate that from the rest of the chain. Try:
-#   cargo run --release -- run studies/drafts/verify_kregime.yaml --profile ci
-#
 # Verification of the coupled chain injection → crack pressure → opening → propagation
 # (issue #5): a toughness-dominated, volume-controlled fracture. A pre-existing crack of
-# half-length a0 = 5 mm (an initial-damage band) in an impermeable matrix is filled at a
-# constant rate; the fluid spreads through the crack at once (fracture permeability 1e14 ×
-# the matrix's). Quarter domain: the crack lies on the bottom symmetry line, the left side
-# is the other symmetry line, the far sides (20 a0 away) are free.
+# half-length a0 = 5 mm (an initial-damage band) in an impermeable elastic matrix is
+# filled at a constant rate; the fluid spreads through the crack at once (fracture
+# permeability 1e14 × the matrix's). Quarter domain: the crack lies on the bottom
+# symmetry line, the left side is the other symmetry line, the far sides (20 a0 away)
+# are free.
+#
+# The closed forms are for an elastic solid with fluid in the crack only. With the
+# paper's Biot coefficient of 1 an impermeable matrix responds undrained (its pore fluid
+# stiffens it) and the elements at the crack tip, damaged but not yet permeable, resist
+# opening through their pore fluid; so the intact material here has a Biot coefficient of
+# nearly 0 (`biot_intact: 0.001`, α = 0.001 + 0.999 Z(d): 1 in the crack). Exactly 0
+# leaves the matrix's pressure held by its tiny storage alone, and the first
+# factorisation's residual (1.6e-6) then misses the 1e-6 acceptance.
 #
 # Closed forms (plane strain, K_I = p√(πa) = √(E'Gc), V the volume of the whole crack):
 #   V < V_c:  p = E'V/(2π a²)       V_c = √(4π Gc a0³/E')
 #   V > V_c:  p = [2E'Gc²/(πV)]^(1/3),  a = [E'V²/(4πGc)]^(1/3)
-# with Gc → Gc(1 + h/(2l)) = 1.25 J/m² (AT2 on a mesh of size h, l = 2h) and, below V_c,
-# the AT2 crack's effective half-length a_eff = a0[1 + πl/(4a0(h/(2l) + 1))] (5.314 mm;
-# 5.628 mm on the ci mesh).
-# The matrix is impermeable, so it deforms undrained: with Biot coefficient 1 and fluid
-# storage φ/K_w, K_u = K + K_w/φ. For E = 1 GPa, ν = 0.2, φ = 0.044, K_w = 2.2 GPa:
-# G = 416.7 MPa, K_u = 50.56 GPa, ν_u = 0.49589, E' = 2G/(1 − ν_u) = 1.6531 GPa.
-# Then V_c = 3.4464e-8 m² (p_c = 0.3627 MPa); the rate 5.5143 kg/(m³ s) into the
+# with E' = E/(1 − ν²) = 1.0417 GPa, Gc → Gc(1 + h/(2l)) = 1.25 J/m² (AT2 on a mesh of
+# size h, l = 2h) and, below V_c, the AT2 crack's effective half-length
+# a_eff = a0[1 + πl/(4a0(h/(2l) + 1))] (5.314 mm; 5.628 mm on the ci mesh).
+# Then V_c = 4.3416e-8 m² (p_c = 0.2879 MPa); the rate 6.9466 kg/(m³ s) into the
 # 0.25 × 0.25 mm quarter injection zone gives V = 4 V_c t/(100 s) (the quarter holds
 # V/4), so V = V_c at 25 s and 2 V_c at 50 s. Closed-form values used below:
-#   t = 12.5 s (V = 0.5 V_c): p = 0.1605 MPa (a_eff = 5.314 mm), 0.1432 MPa (5.628 mm)
-#   t = 60 s  (2.4 V_c): p = 0.2709 MPa, a = 8.963 mm
-#   t = 80 s  (3.2 V_c): p = 0.2461 MPa, a = 10.858 mm
-#   t = 100 s (4.0 V_c): p = 0.2285 MPa, a = 12.599 mm
+#   t = 12.5 s (V = 0.5 V_c): p = 0.1274 MPa (a_eff = 5.314 mm), 0.1136 MPa (5.628 mm)
+#   t = 60 s  (2.4 V_c): p = 0.2150 MPa, a = 8.963 mm
+#   t = 80 s  (3.2 V_c): p = 0.1954 MPa, a = 10.858 mm
+#   t = 100 s (4.0 V_c): p = 0.1814 MPa, a = 12.599 mm
 # The reported fracture length is measured from the injection-zone centre (0.125 mm from
 # the axis) to the centroid of the farthest cracked element (h/2 inside the tip), so
 # a ≈ fracture_length + 0.125 mm + h/2.
@@ -50,12 +42,12 @@ base:
       - { length: "2 mm", size: "0.25 mm" }
       - { length: "98 mm", size: "0.25 mm", grade_to: "10 mm" }
   materials:
-    solid: { young: "1 GPa", poisson: 0.2, porosity: 0.044, permeability: "1e-24 m^2" }
+    solid: { young: "1 GPa", poisson: 0.2, porosity: 0.044, permeability: "1e-24 m^2", biot_intact: 0.001 }
   default_material: solid
   flow: water
   zones:
     crack: { kind: damage, x: ["0 mm", "5 mm"], y: ["0 mm", "0.25 mm"] }
-    injection: { kind: injection, x: ["0 mm", "0.25 mm"], y: ["0 mm", "0.25 mm"], rate: "5.5143 kg/(m^3 s)" }
+    injection: { kind: injection, x: ["0 mm", "0.25 mm"], y: ["0 mm", "0.25 mm"], rate: "6.9466 kg/(m^3 s)" }
   initial: { pw: "0 MPa", sigma_v: "0 MPa", sigma_h: "0 MPa" }
   boundaries:
     left: { mechanical: symmetry, flow: no_flow }
@@ -85,30 +77,30 @@ profiles:
     zones.injection.x: ["0 mm", "0.5 mm"]
     zones.injection.y: ["0 mm", "0.5 mm"]
     # Four times the zone area: the same volume rate.
-    zones.injection.rate: "1.3786 kg/(m^3 s)"
+    zones.injection.rate: "1.7366 kg/(m^3 s)"
 checks:
   - name: "below V_c (V = 0.5 V_c): p = E'V/(2π a_eff²) within 10 %"
     kind: bounds
-    expr: "p_inj_mpa_at_12p5s / 0.1605 - 1"
+    expr: "p_inj_mpa_at_12p5s / 0.1274 - 1"
     min: -0.1
     max: 0.1
     cases: [isotropic]
-    profiles: { ci: { expr: "p_inj_mpa_at_12p5s / 0.1432 - 1" } }
+    profiles: { ci: { expr: "p_inj_mpa_at_12p5s / 0.1136 - 1" } }
   - name: "V = 2.4 V_c: p = [2E'Gc²/(πV)]^(1/3) within 10 %"
     kind: bounds
-    expr: "p_inj_mpa_at_60s / 0.2709 - 1"
+    expr: "p_inj_mpa_at_60s / 0.2150 - 1"
     min: -0.1
     max: 0.1
     cases: [isotropic]
   - name: "V = 3.2 V_c: p within 10 %"
     kind: bounds
-    expr: "p_inj_mpa_at_80s / 0.2461 - 1"
+    expr: "p_inj_mpa_at_80s / 0.1954 - 1"
     min: -0.1
     max: 0.1
     cases: [isotropic]
   - name: "V = 4 V_c: p within 10 %"
     kind: bounds
-    expr: "p_inj_mpa_at_100s / 0.2285 - 1"
+    expr: "p_inj_mpa_at_100s / 0.1814 - 1"
     min: -0.1
     max: 0.1
     cases: [isotropic]
