@@ -249,6 +249,9 @@ fn summarise_and_check(study: &LoadedStudy, out: &Path) -> Result<bool, String> 
 }
 
 fn run_checks(study: &LoadedStudy, out: &Path, df: &DataFrame) -> Result<bool, String> {
+    for why in &study.skipped_checks {
+        println!("skipped in this profile: {why}");
+    }
     if study.checks.is_empty() {
         println!("no checks declared");
         return Ok(true);

@@ -249,6 +249,24 @@ fn checks_take_per_profile_overrides() {
     let typo = text.replace("profiles: { ci: { tolerance", "profiles: { cl: { tolerance");
     let err = load_err(&typo);
     assert!(err.contains("checks[0]: profiles.cl") && err.contains("`ci`"), "{err}");
+    // A profile may skip a check, giving the reason; the base profile still runs it.
+    let skipping = text.replace(
+        "profiles: { ci: { tolerance: 0.0005 } }",
+        "profiles: { ci: { skip: \"ends at 1 s\" } }",
+    );
+    let ci = run::load(&write_study(&dir, &skipping), Some("ci")).unwrap();
+    assert!(ci.checks.is_empty(), "{:?}", ci.checks);
+    assert_eq!(ci.skipped_checks, vec!["load steps: ends at 1 s".to_string()]);
+    assert_eq!(run::load(&write_study(&dir, &skipping), None).unwrap().checks.len(), 1);
+    let no_reason = text.replace(
+        "profiles: { ci: { tolerance: 0.0005 } }",
+        "profiles: { ci: { skip: true } }",
+    );
+    let err = match run::load(&write_study(&dir, &no_reason), Some("ci")) {
+        Ok(_) => panic!("a skip without a reason should not load"),
+        Err(e) => e.to_string(),
+    };
+    assert!(err.contains("checks[0]: profiles.ci.skip"), "{err}");
 }
 
 /// The study figures from a real (tiny) run: monitor series, water-pressure maps at the

@@ -51,9 +51,10 @@ fn resolve_check(
     raw: &serde_yaml::Value,
     profile: Option<&str>,
     known_profiles: &[String],
-) -> Result<crate::report::checks::Check, StudyError> {
+) -> Result<Resolved, StudyError> {
     let err = |m: String| StudyError(format!("{file}: checks[{i}]: {m}"));
     let mut check = raw.clone();
+    let mut skip = None;
     if let Some(map) = check.as_mapping_mut() {
         if let Some(per) = map.remove("profiles") {
             let per = per
@@ -74,12 +75,30 @@ fn resolve_check(
                     .as_mapping()
                     .ok_or_else(|| err(format!("profiles.{name} must be a mapping of check fields")))?;
                 for (k, v) in fields {
-                    map.insert(k.clone(), v.clone());
+                    if k.as_str() == Some("skip") {
+                        match v.as_str() {
+                            Some(why) if !why.trim().is_empty() => skip = Some(why.to_string()),
+                            _ => return Err(err(format!("profiles.{name}.skip must give the reason as text"))),
+                        }
+                    } else {
+                        map.insert(k.clone(), v.clone());
+                    }
                 }
             }
         }
     }
-    serde_yaml::from_value(check).map_err(|e| err(e.to_string()))
+    let check: crate::report::checks::Check = serde_yaml::from_value(check).map_err(|e| err(e.to_string()))?;
+    Ok(match skip {
+        Some(why) => Resolved::Skipped(format!("{}: {why}", check.name())),
+        None => Resolved::Check(check),
+    })
+}
+
+/// A check as the selected profile sees it: evaluated, or skipped with its reason
+/// (`profiles: { <name>: { skip: "<why>" } }`, e.g. a time the coarse profile does not reach).
+enum Resolved {
+    Check(crate::report::checks::Check),
+    Skipped(String),
 }
 
 /// What the summary extracts beyond the fixed columns.
@@ -115,6 +134,8 @@ pub struct LoadedStudy {
     /// `metrics.times` in seconds: the steps land on them.
     pub metric_times: Vec<f64>,
     pub checks: Vec<crate::report::checks::Check>,
+    /// Checks the selected profile skips, as "name: reason".
+    pub skipped_checks: Vec<String>,
     pub profile: Option<String>,
 }
 
@@ -172,12 +193,13 @@ pub fn load(path: &Path, profile: Option<&str>) -> Result<LoadedStudy, StudyErro
         .and_then(|p| p.as_mapping())
         .map(|m| m.keys().filter_map(|k| k.as_str().map(str::to_string)).collect())
         .unwrap_or_default();
-    let checks = shape
-        .checks
-        .iter()
-        .enumerate()
-        .map(|(i, c)| resolve_check(&file, i, c, profile, &known_profiles))
-        .collect::<Result<Vec<_>, _>>()?;
+    let (mut checks, mut skipped_checks) = (Vec::new(), Vec::new());
+    for (i, c) in shape.checks.iter().enumerate() {
+        match resolve_check(&file, i, c, profile, &known_profiles)? {
+            Resolved::Check(c) => checks.push(c),
+            Resolved::Skipped(why) => skipped_checks.push(why),
+        }
+    }
     Ok(LoadedStudy {
         name: study.name,
         file,
@@ -185,6 +207,7 @@ pub fn load(path: &Path, profile: Option<&str>) -> Result<LoadedStudy, StudyErro
         metrics: shape.metrics,
         metric_times,
         checks,
+        skipped_checks,
         profile: profile.map(str::to_string),
     })
 }

@@ -1,4 +1,5 @@
-//! Newton's method with a consistent tangent and a convergence report per step.
+//! Newton's method with a consistent tangent, a backtracking line search and a
+//! convergence report per step.
 //!
 //! A problem supplies its residual R(x) and tangent at a trial state; convergence is
 //! judged per field group: ‖R_g‖ ≤ rtol · ‖scale_g‖, where scale_g collects the magnitude of
@@ -70,6 +71,10 @@ pub enum LinearSolver {
 pub const CHORD_RATIO: f64 = 0.5;
 /// Cap on chord steps per solve.
 pub const MAX_CHORD_STEPS: usize = 60;
+/// Halvings of a fresh Newton correction that made the largest relative residual grow
+/// (backtracking line search); the last halving is kept whatever it gives, so that a
+/// solve never stops for want of descent.
+pub const MAX_BACKTRACKS: usize = 4;
 
 impl Default for NewtonSettings {
     fn default() -> Self {
@@ -92,6 +97,8 @@ pub struct NewtonReport {
     pub iterations: usize,
     /// Of those, corrections with a fresh factorisation.
     pub factorisations: usize,
+    /// Halvings of corrections by the line search.
+    pub backtracks: usize,
 }
 
 impl fmt::Display for NewtonReport {
@@ -150,6 +157,8 @@ pub fn solve(
     let mut chord_ok = true;
     // Largest relative residual before the last correction, and whether it was a chord step.
     let mut last: Option<(f64, bool)> = None;
+    // Halvings of the current fresh correction so far.
+    let mut halvings = 0;
     loop {
         let norms = problem.assemble(x, sys);
         let rel: Vec<f64> = norms.iter().map(GroupNorm::relative).collect();
@@ -165,9 +174,22 @@ pub fn solve(
                 chord_ok = false;
                 continue;
             }
+            Some((prev, false)) if (!finite || worst > prev) && halvings < MAX_BACKTRACKS => {
+                // A fresh correction that overshot: take half of it (x − dx/2 with the
+                // halved dx is the start plus the halved correction).
+                for (xi, d) in x.iter_mut().zip(dx.iter_mut()) {
+                    *d *= 0.5;
+                    *xi -= *d;
+                }
+                halvings += 1;
+                report.backtracks += 1;
+                last = Some((prev, false));
+                continue;
+            }
             Some((prev, _)) => chord_ok = worst <= CHORD_RATIO * prev,
             None => {}
         }
+        halvings = 0;
         report.history.push(rel);
         if !finite {
             return Err(NewtonError::NonFinite(report));
@@ -198,5 +220,70 @@ pub fn solve(
             *xi += d;
         }
         report.iterations += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linsolve::Method;
+
+    /// R(x) = atan(x) − c: from x0 = 2 plain Newton overshoots further every step
+    /// (2 → −3.54 → 13.95 → …); the line search brings it in.
+    struct Arctan {
+        pattern: SparsePattern,
+        c: f64,
+    }
+
+    impl NonlinearProblem for Arctan {
+        fn pattern(&self) -> &SparsePattern {
+            &self.pattern
+        }
+        fn group_names(&self) -> &'static [&'static str] {
+            &["x"]
+        }
+        fn prepare(&self, _: &mut [f64]) {}
+        fn assemble(&self, x: &[f64], sys: &mut SparseSystem) -> Vec<GroupNorm> {
+            sys.clear();
+            let r = x[0].atan() - self.c;
+            sys.values[self.pattern.diag_slot(0)] = 1.0 / (1.0 + x[0] * x[0]);
+            sys.rhs[0] = -r;
+            vec![GroupNorm {
+                residual: r.abs(),
+                scale: 1.0,
+            }]
+        }
+    }
+
+    fn arctan(c: f64, x0: f64) -> (Result<NewtonReport, NewtonError>, f64) {
+        let dofs = [0usize];
+        let problem = Arctan {
+            pattern: SparsePattern::new(1, std::iter::once(&dofs[..])),
+            c,
+        };
+        let mut x = vec![x0];
+        let mut sys = SparseSystem::new(&problem.pattern);
+        let mut solver = DirectSolver::new(Method::Lu);
+        let r = solve(
+            &problem,
+            &mut x,
+            &mut solver,
+            &mut sys,
+            &mut Vec::new(),
+            &NewtonSettings::default(),
+        );
+        (r, x[0])
+    }
+
+    #[test]
+    fn line_search_converges_where_plain_newton_overshoots() {
+        let (r, x) = arctan(0.0, 2.0);
+        let report = r.expect("converges");
+        assert!(x.abs() < 1e-8, "x = {x}");
+        assert!(report.backtracks > 0, "{report:?}");
+        // Near the root the full step is taken: quadratic convergence, no halving.
+        let (r, x) = arctan(0.5, 0.5f64.tan() + 0.1);
+        let report = r.expect("converges");
+        assert!((x - 0.5f64.tan()).abs() < 1e-8 && report.backtracks == 0, "{report:?}");
     }
 }
