@@ -227,6 +227,24 @@ pub fn run(config: &CaseConfig, dir: &Path, stops: &[f64], mut progress: impl Fn
         "end: t = {:.6e} s, {steps} steps, {rejected} rejected, {wall_s:.2} s wall",
         sim.state.t
     );
+    let tm = sim.timings();
+    let (hs, ps) = (tm.hm_solver, tm.pf_solver);
+    let _ = writeln!(
+        log,
+        "time: HM Newton {:.2} s (factorisations {:.2} s: {} numeric; solves {:.2} s, {} GMRES iterations, \
+         {} LU fallbacks), phase field {:.2} s (factorisations {:.2} s), driving force {:.2} s; \
+         {} staggered iterations in all",
+        tm.hm_newton_s,
+        hs.symbolic_s + hs.numeric_s,
+        hs.n_numeric,
+        hs.solve_s,
+        hs.krylov_iterations,
+        hs.n_fallback,
+        tm.pf_total_s,
+        ps.symbolic_s + ps.numeric_s,
+        tm.driving_force_s,
+        tm.staggered_iterations
+    );
     let _ = log.flush();
     let outcome = CaseOutcome {
         status,
