@@ -263,7 +263,7 @@ fn run_checks(study: &LoadedStudy, out: &Path, df: &DataFrame) -> Result<bool, S
             series.insert(c.id.clone(), read_csv(&p).map_err(|e| format!("{}: {e}", p.display()))?);
         }
     }
-    let results = checks::evaluate(&study.checks, df, &series).map_err(|e| format!("{}: checks: {e}", study.file))?;
+    let results = runner::evaluate_checks(study, df, &series)?;
     println!("{}", checks::print_table(&results));
     let mut table = checks::results_frame(&results);
     write_csv_atomic(&mut table, &out.join("checks.csv")).map_err(|e| e.to_string())?;

@@ -216,6 +216,25 @@ fn checks_pass_on_the_run_and_fail_on_a_violating_summary() {
     let results = checks::evaluate(&study.checks, &bad, &HashMap::new()).unwrap();
     assert!(results.iter().any(|r| !r.pass), "{}", checks::print_table(&results));
     let _: Vec<Check> = study.checks.clone();
+
+    // A check naming a case of the matrix without a result (here: left out of the run)
+    // fails on its own; the others are still evaluated. A case the matrix lacks is an error.
+    let extra = "  - { name: soft above stiff, kind: ordering, series: bottom_pw_mpa, higher: soft_pressure=100kPa, lower: stiff_pressure=100kPa }\n";
+    let with_pair = text.clone() + extra;
+    let study = run::load(&write_study(&dir, &with_pair), None).unwrap();
+    let partial: Vec<_> = rows
+        .iter()
+        .filter(|r| r.case != "stiff_pressure=100kPa")
+        .cloned()
+        .collect();
+    let results = run::evaluate_checks(&study, &summary::frame(&partial).unwrap(), &HashMap::new()).unwrap();
+    assert_eq!(results.len(), 2, "{}", checks::print_table(&results));
+    assert!(results[0].pass, "{}", checks::print_table(&results));
+    assert!(!results[1].pass && results[1].value.contains("no result for case 'stiff_pressure=100kPa'"));
+    let typo = text + &extra.replace("lower: stiff_", "lower: stif_");
+    let study = run::load(&write_study(&dir, &typo), None).unwrap();
+    let err = run::evaluate_checks(&study, &summary::frame(&partial).unwrap(), &HashMap::new()).unwrap_err();
+    assert!(err.contains("stif_pressure=100kPa"), "{err}");
 }
 
 /// The annotated study in the README is a valid study: it loads, expands and every case

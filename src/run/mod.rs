@@ -8,6 +8,7 @@ pub mod summary;
 
 use crate::case::{self, CaseOutcome, Progress};
 use crate::output::vtu::write_atomic;
+use crate::report::checks::{CheckError, CheckResult};
 use crate::study::schema::CaseConfig;
 use crate::study::sweep::{self, ExpandedCase};
 use crate::units::{Dimension, RawQuantity};
@@ -382,4 +383,36 @@ pub fn param_cell(v: &serde_yaml::Value) -> (Cell, Option<String>) {
         serde_yaml::Value::Bool(b) => (Cell::Text(b.to_string()), None),
         other => (Cell::Text(show_value(other)), None),
     }
+}
+
+/// Evaluates the study's checks one at a time, so that a check naming a case of the
+/// matrix that has no result (not run yet, or failed) fails on its own and the others
+/// are still evaluated; a case the matrix does not have is a configuration error.
+pub fn evaluate_checks(
+    study: &LoadedStudy,
+    summary: &polars::prelude::DataFrame,
+    series: &std::collections::HashMap<String, polars::prelude::DataFrame>,
+) -> Result<Vec<CheckResult>, String> {
+    let mut results = Vec::new();
+    for c in &study.checks {
+        match crate::report::checks::evaluate(std::slice::from_ref(c), summary, series) {
+            Ok(r) => results.extend(r),
+            Err(CheckError::UnknownCase { check, case })
+                if study
+                    .cases
+                    .iter()
+                    .any(|(e, _)| e.id == case || e.label.as_deref() == Some(case.as_str())) =>
+            {
+                results.push(CheckResult {
+                    check,
+                    cases: case.clone(),
+                    value: format!("no result for case '{case}'"),
+                    expected: "a result for every case the check names".into(),
+                    pass: false,
+                })
+            }
+            Err(e) => return Err(format!("{}: checks: {e}", study.file)),
+        }
+    }
+    Ok(results)
 }
