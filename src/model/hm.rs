@@ -60,7 +60,9 @@ pub struct PoroMaterial {
     /// purely elastic, as the closed forms of a fluid-driven crack in an impermeable
     /// elastic solid assume (`studies/verify_kregime.yaml`): with α = 1 the pore fluid of
     /// an impermeable matrix stiffens it to its undrained moduli, and that of the
-    /// not yet permeable elements at a crack tip resists their opening.
+    /// not yet permeable elements at a crack tip resists their opening. The porosity
+    /// still follows ε_v (incompressible grains, MODEL.md), which is exact only at α = 1;
+    /// the K-regime study, the one user of α_m < 1, holds the porosity fixed.
     pub biot_intact: f64,
 }
 

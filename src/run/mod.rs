@@ -8,7 +8,7 @@ pub mod summary;
 
 use crate::case::{self, CaseOutcome, Progress};
 use crate::output::vtu::write_atomic;
-use crate::report::checks::{CheckError, CheckResult};
+use crate::report::checks::{self as checks, Check, CheckError, CheckResult};
 use crate::study::schema::CaseConfig;
 use crate::study::sweep::{self, ExpandedCase};
 use crate::units::{Dimension, RawQuantity};
@@ -88,7 +88,7 @@ fn resolve_check(
             }
         }
     }
-    let check: crate::report::checks::Check = serde_yaml::from_value(check).map_err(|e| err(e.to_string()))?;
+    let check: Check = serde_yaml::from_value(check).map_err(|e| err(e.to_string()))?;
     Ok(match skip {
         Some(why) => Resolved::Skipped(format!("{}: {why}", check.name())),
         None => Resolved::Check(check),
@@ -98,7 +98,7 @@ fn resolve_check(
 /// A check as the selected profile sees it: evaluated, or skipped with its reason
 /// (`profiles: { <name>: { skip: "<why>" } }`, e.g. a time the coarse profile does not reach).
 enum Resolved {
-    Check(crate::report::checks::Check),
+    Check(Check),
     Skipped(String),
 }
 
@@ -134,7 +134,7 @@ pub struct LoadedStudy {
     pub metrics: MetricsConfig,
     /// `metrics.times` in seconds: the steps land on them.
     pub metric_times: Vec<f64>,
-    pub checks: Vec<crate::report::checks::Check>,
+    pub checks: Vec<Check>,
     /// Checks the selected profile skips, as "name: reason".
     pub skipped_checks: Vec<String>,
     pub profile: Option<String>,
@@ -395,7 +395,7 @@ pub fn evaluate_checks(
 ) -> Result<Vec<CheckResult>, String> {
     let mut results = Vec::new();
     for c in &study.checks {
-        match crate::report::checks::evaluate(std::slice::from_ref(c), summary, series) {
+        match checks::evaluate(std::slice::from_ref(c), summary, series) {
             Ok(r) => results.extend(r),
             Err(CheckError::UnknownCase { check, case })
                 if study
