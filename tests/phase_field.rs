@@ -14,7 +14,7 @@ use bentofrac::model::phase_field::{
     Criterion, PhaseFieldInput, PhaseFieldProblem, PhaseFieldSetup, RankineStress, ReactionMass,
 };
 use bentofrac::solver::newton::NewtonSettings;
-use bentofrac::solver::staggered::{Simulation, StaggeredSettings, TimeStepping};
+use bentofrac::solver::staggered::{Simulation, StaggeredSettings, TimeStepping, MIN_STEP_CAP_FACTOR};
 use bentofrac::solver::transient::run_fixed_damage;
 
 fn solid(e: f64, nu: f64) -> PoroMaterial {
@@ -250,11 +250,20 @@ fn adaptive_stepping_cuts_retries_and_fails_cleanly() {
     let log = sim.advance(10.0).unwrap();
     assert!(!log.rejections.is_empty() && log.rejections.iter().all(|r| r.reason.contains("max|Δd|")));
     assert!(log.max_dd <= 0.05 && log.dt < 1.0);
-    let before = sim.state.clone();
+    // Capped at one staggered iteration, the step is cut back to the minimum, where the
+    // cap is MIN_STEP_CAP_FACTOR times larger and the step (two iterations) passes.
     sim.settings.max_iterations = 1;
+    let log = sim.advance(10.0).unwrap();
+    assert!(log.rejections.len() >= 2 && log.rejections.iter().all(|r| r.reason.contains("cap of 1 ")));
+    assert!((log.dt - sim.settings.time.dt_min).abs() < 1e-15);
+    assert!(log.staggered_iterations > 1 && log.staggered_iterations <= MIN_STEP_CAP_FACTOR);
+    // A Newton solve that cannot converge: cut back to the minimum, then a failure.
+    let before = sim.state.clone();
+    sim.settings.newton.rtol = 1e-30;
+    sim.set_next_dt(1.0);
     let failure = sim.advance(10.0).unwrap_err();
     println!("{failure}");
-    assert!(failure.reason.contains("cap of 1"), "{}", failure.reason);
+    assert!(failure.reason.contains("Newton did not converge"), "{}", failure.reason);
     assert!(failure.rejections.len() >= 2);
     assert!((failure.dt - sim.settings.time.dt_min).abs() < 1e-15);
     assert_eq!(sim.state, before);

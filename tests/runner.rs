@@ -104,6 +104,19 @@ fn bad_input_is_rejected_naming_the_key() {
     // An unknown word, with a suggestion.
     let e = load_err(&STUDY.replace("flow: water", "flow: watr"));
     assert!(e.contains("flow") && e.contains("did you mean `water`"), "{e}");
+    // A residual aperture: negative, in the wrong unit, or set without the cubic law.
+    for (value, why) in [("\"-1e-6 m\"", "-1e-6 m"), ("\"1e-6 Pa\"", "1e-6 Pa")] {
+        let e = load_err(&STUDY.replace(
+            "fracture: none }",
+            &format!("fracture: cubic_law, residual_aperture: {value} }}"),
+        ));
+        assert!(e.contains("hydraulics.residual_aperture") && e.contains(why), "{e}");
+    }
+    let e = load_err(&STUDY.replace("fracture: none }", "fracture: none, residual_aperture: \"1e-6 m\" }"));
+    assert!(
+        e.contains("hydraulics.residual_aperture") && e.contains("cubic_law"),
+        "{e}"
+    );
     // A sweep over a key the base does not have.
     let e = load_err(&STUDY.replace("materials.soil.young: \"20 MPa\"", "materials.soil.yung: \"20 MPa\""));
     assert!(

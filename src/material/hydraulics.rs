@@ -35,21 +35,23 @@ pub fn transition(d: f64, theta_t: f64, d_cr: f64) -> f64 {
     0.5 * ((theta_t * (d - d_cr)).tanh() - (-d_cr * theta_t).tanh())
 }
 
-/// Cubic-law fracture permeability (Eq. 57) k_f = w²/12 (I − n⊗n) with the aperture
-/// w = h_e ⟨n·ε·n⟩₊ (the bracket is a MODEL.md choice), in stress-Voigt order (xx, yy, xy),
-/// and its derivative with respect to the strain in Voigt form (engineering shear):
+/// Cubic-law fracture permeability (Eq. 57) k_f = (w² + w_r²)/12 (I − n⊗n) with the
+/// aperture w = h_e ⟨n·ε·n⟩₊ (the bracket is a MODEL.md choice) and a residual hydraulic
+/// aperture w_r of a shut crack (0 in the paper), in stress-Voigt order (xx, yy, xy), and
+/// its derivative with respect to the strain in Voigt form (engineering shear):
 /// dk[i][j] = ∂k_i/∂ε_j.
 pub struct CubicLaw {
     pub k: [f64; 3],
     pub dk: [[f64; 3]; 3],
 }
 
-pub fn cubic_law(h_e: f64, n: [f64; 2], eps: &Sym2) -> CubicLaw {
+pub fn cubic_law(h_e: f64, n: [f64; 2], eps: &Sym2, w_r: f64) -> CubicLaw {
     let opening = n[0] * n[0] * eps.xx + n[1] * n[1] * eps.yy + 2.0 * n[0] * n[1] * eps.xy;
     let p = [1.0 - n[0] * n[0], 1.0 - n[1] * n[1], -n[0] * n[1]];
+    let kr = w_r * w_r / 12.0;
     if opening <= 0.0 {
         return CubicLaw {
-            k: [0.0; 3],
+            k: [kr * p[0], kr * p[1], kr * p[2]],
             dk: [[0.0; 3]; 3],
         };
     }
@@ -63,7 +65,7 @@ pub fn cubic_law(h_e: f64, n: [f64; 2], eps: &Sym2) -> CubicLaw {
         }
     }
     CubicLaw {
-        k: [w * w / 12.0 * p[0], w * w / 12.0 * p[1], w * w / 12.0 * p[2]],
+        k: [0, 1, 2].map(|i| (w * w / 12.0 + kr) * p[i]),
         dk,
     }
 }
@@ -116,22 +118,30 @@ mod tests {
     fn cubic_law_of_an_opening_horizontal_crack() {
         // Normal along y: flow along x only, k_xx = w²/12 with w = h ε_yy.
         let eps = Sym2::new(1e-4, 2e-2, 0.0);
-        let c = cubic_law(0.25e-3, [0.0, 1.0], &eps);
+        let c = cubic_law(0.25e-3, [0.0, 1.0], &eps, 0.0);
         let w = 0.25e-3 * 2e-2;
         assert!((c.k[0] - w * w / 12.0).abs() < 1e-24 && c.k[1].abs() < 1e-30 && c.k[2].abs() < 1e-30);
         // Closed (compressive normal strain): no fracture flow.
-        assert_eq!(cubic_law(0.25e-3, [0.0, 1.0], &Sym2::new(0.0, -1e-3, 0.0)).k, [0.0; 3]);
+        let closed = Sym2::new(0.0, -1e-3, 0.0);
+        assert_eq!(cubic_law(0.25e-3, [0.0, 1.0], &closed, 0.0).k, [0.0; 3]);
+        // A residual aperture: the shut crack conducts w_r²/12 along itself, the open one
+        // (w² + w_r²)/12.
+        let wr = 1e-6;
+        let shut = cubic_law(0.25e-3, [0.0, 1.0], &closed, wr).k;
+        assert!((shut[0] - wr * wr / 12.0).abs() < 1e-15 * shut[0] && shut[1].abs() < 1e-30);
+        let open = cubic_law(0.25e-3, [0.0, 1.0], &eps, wr).k;
+        assert!((open[0] - (w * w + wr * wr) / 12.0).abs() < 1e-12 * open[0]);
         // Derivative against central differences, for an inclined normal.
         let n = [0.6, 0.8];
         let eps = Sym2::new(3e-3, 5e-3, 1e-3);
-        let c = cubic_law(1e-3, n, &eps);
+        let c = cubic_law(1e-3, n, &eps, 1e-6);
         let v = [eps.xx, eps.yy, 2.0 * eps.xy];
         for j in 0..3 {
             let (mut a, mut b) = (v, v);
             a[j] += 1e-8;
             b[j] -= 1e-8;
-            let kp = cubic_law(1e-3, n, &Sym2::new(a[0], a[1], 0.5 * a[2])).k;
-            let km = cubic_law(1e-3, n, &Sym2::new(b[0], b[1], 0.5 * b[2])).k;
+            let kp = cubic_law(1e-3, n, &Sym2::new(a[0], a[1], 0.5 * a[2]), 1e-6).k;
+            let km = cubic_law(1e-3, n, &Sym2::new(b[0], b[1], 0.5 * b[2]), 1e-6).k;
             for i in 0..3 {
                 let fd = (kp[i] - km[i]) / 2e-8;
                 assert!(

@@ -538,7 +538,7 @@ impl Hydraulics {
     pub const DEFAULT: Hydraulics = Hydraulics {
         porosity_update: true,
         kozeny_carman: true,
-        fracture: FracturePermeability::CubicLaw,
+        fracture: FracturePermeability::CubicLaw { residual_aperture: 0.0 },
         theta_t: 50.0,
         d_cr: 0.9,
     };
@@ -549,8 +549,9 @@ impl Hydraulics {
 pub enum FracturePermeability {
     /// No fracture flow: the matrix permeability everywhere.
     None,
-    /// Eq. 57 with the aperture from the strain.
-    CubicLaw,
+    /// Eq. 57 with the aperture from the strain, plus a residual hydraulic aperture, m,
+    /// with which a shut crack still conducts along itself (0 in the paper).
+    CubicLaw { residual_aperture: f64 },
     /// k_f = f k_p I (Sect. 6.2 uses f = 10).
     Multiplier(f64),
 }
@@ -609,8 +610,8 @@ fn hydraulic_point(inp: &ElementInput, eps_tilde: &Vector3<f64>, d: f64, grad_d:
                 }
             }
         }
-        FracturePermeability::CubicLaw => {
-            let c = cubic_law(inp.h_e, crack_normal(grad_d, inp.h_e, &eps), &eps);
+        FracturePermeability::CubicLaw { residual_aperture } => {
+            let c = cubic_law(inp.h_e, crack_normal(grad_d, inp.h_e, &eps), &eps, residual_aperture);
             for i in 0..3 {
                 k[i] += z * c.k[i];
                 for j in 0..3 {

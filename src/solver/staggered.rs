@@ -6,8 +6,15 @@
 //! step is cut back and retried when Newton fails, when the iteration cap is hit, or when
 //! d changes by more than a set amount (except for crack jumps and crawls, see
 //! `TimeStepping::max_dd` and `StaggeredSettings::stall_factor`); the case fails, keeping
-//! its last good state, once the step would fall below the minimum. History, d and the HM state are committed only when a step is
-//! accepted.
+//! its last good state, once the step would fall below the minimum. History, d and the HM
+//! state are committed only when a step is accepted.
+//!
+//! At the minimum step, where the step cannot be cut, a crack that grows unstably at fixed
+//! load gets `MIN_STEP_CAP_FACTOR` times the iterations, and the history keeps the largest
+//! driving force of all the step's iterations rather than the latest one's, so that d
+//! cannot fall back between iterations. Without that, the fracture of
+//! `studies/drafts/breakthrough_rfc3.yaml` did not converge through its last ligament to
+//! the drained side in 300 iterations (max|Δd| stayed about 0.1).
 
 use crate::fem::SparseSystem;
 use crate::linsolve::{DirectSolver, Method, SolveStats};
@@ -74,6 +81,12 @@ pub const JUMP_RATIO: f64 = 0.75;
 /// A step whose staggered iterations still crawl at the cap after this many cuts is
 /// accepted (see `StaggeredSettings::stall_factor`): cutting further only repeats the crawl.
 pub const CRAWL_CUTS: usize = 3;
+
+/// At the minimum step the staggered cap is this many times `max_iterations`: there the
+/// step cannot be cut further, and a crack that grows unstably at fixed load (such as
+/// through the last ligament to a drained boundary) advances about one element per
+/// staggered iteration, so it needs more iterations than a rate-limited step.
+pub const MIN_STEP_CAP_FACTOR: usize = 6;
 
 /// A rejected attempt and why.
 #[derive(Clone, Debug, PartialEq)]
@@ -161,6 +174,8 @@ pub struct Simulation {
 struct AttemptError {
     reason: String,
     stalled: Option<f64>,
+    /// Staggered iterations taken.
+    iterations: usize,
     newton_iterations: usize,
 }
 
@@ -169,6 +184,7 @@ impl From<String> for AttemptError {
         Self {
             reason,
             stalled: None,
+            iterations: 0,
             newton_iterations: 0,
         }
     }
@@ -264,7 +280,12 @@ impl Simulation {
             let remaining = t_stop - self.state.t;
             let dt = self.dt.min(remaining);
             let at_min = dt <= ts.dt_min * (1.0 + 1e-12);
-            let reason = match self.attempt(dt) {
+            let cap = if at_min {
+                self.settings.max_iterations * MIN_STEP_CAP_FACTOR
+            } else {
+                self.settings.max_iterations
+            };
+            let reason = match self.attempt(dt, cap, at_min) {
                 Ok(a) => {
                     let max_dd = self.trial_change();
                     let jump = rejected_dd.is_some_and(|prev| max_dd > JUMP_RATIO * prev);
@@ -298,7 +319,7 @@ impl Simulation {
                     }
                     if crawl && (at_min || capped_crawls > CRAWL_CUTS) {
                         let a = Attempt {
-                            iterations: self.settings.max_iterations,
+                            iterations: e.iterations,
                             newton_iterations: e.newton_iterations,
                         };
                         let when = if at_min {
@@ -362,17 +383,20 @@ impl Simulation {
         self.state.history.copy_from_slice(&self.h_trial);
     }
 
-    /// One staggered solve over `dt` into the trial buffers.
-    fn attempt(&mut self, dt: f64) -> Result<Attempt, AttemptError> {
+    /// One staggered solve over `dt` into the trial buffers, of at most `cap` iterations.
+    /// With `monotone` the history keeps the largest driving force of all iterations
+    /// (otherwise that of the latest one), so that d cannot fall back between iterations.
+    fn attempt(&mut self, dt: f64, mut cap: usize, monotone: bool) -> Result<Attempt, AttemptError> {
         let s = self.settings;
         let t1 = self.state.t + dt;
         self.x_trial.copy_from_slice(&self.state.x);
         self.d_trial.copy_from_slice(&self.state.d);
+        self.h_trial.copy_from_slice(&self.state.history);
         self.anderson.reset();
         let mut newton_iterations = 0;
         let mut last_dd = f64::INFINITY;
         let mut prev_dd = f64::INFINITY;
-        for it in 1..=s.max_iterations {
+        for it in 1..=cap {
             let step = self.hm.step(&self.state.x, &self.d_trial, t1, dt);
             let t = Instant::now();
             let report = newton::solve(
@@ -398,7 +422,8 @@ impl Simulation {
                 .driving_force(&self.hm, &self.x_trial, &self.d_trial, &mut self.force);
             for ((h, f), hn) in self.h_trial.iter_mut().zip(&self.force).zip(&self.state.history) {
                 for q in 0..4 {
-                    h[q] = hn[q].max(f[q]);
+                    let floor = if monotone { h[q] } else { hn[q] };
+                    h[q] = floor.max(f[q]);
                 }
             }
             self.times.driving_force_s += t.elapsed().as_secs_f64();
@@ -431,13 +456,18 @@ impl Simulation {
                 *v = v.clamp(0.0, 1.0);
             }
             std::mem::swap(&mut self.d_mixed, &mut self.d_trial);
+            // A crawl past the ordinary cap ends here: more iterations do not change it.
+            if it >= s.max_iterations && it < cap && last_dd <= s.stall_factor * s.d_tol {
+                cap = it;
+                break;
+            }
         }
         Err(AttemptError {
             reason: format!(
-                "staggered iterations reached the cap of {} (last max|Δd| = {last_dd:.3e}, the one before {prev_dd:.3e})",
-                s.max_iterations
+                "staggered iterations reached the cap of {cap} (last max|Δd| = {last_dd:.3e}, the one before {prev_dd:.3e})"
             ),
             stalled: Some(last_dd),
+            iterations: cap,
             newton_iterations,
         })
     }

@@ -649,7 +649,19 @@ pub fn build(c: &CaseConfig) -> Result<(Simulation, CaseSetup), CaseError> {
                 "applies only to `fracture: multiplier`",
             ))
         }
-        "cubic_law" => FracturePermeability::CubicLaw,
+        "multiplier" | "none" if hy.residual_aperture.is_some() => {
+            return Err(err(
+                "hydraulics.residual_aperture",
+                "",
+                "applies only to `fracture: cubic_law`",
+            ))
+        }
+        "cubic_law" => FracturePermeability::CubicLaw {
+            residual_aperture: match &hy.residual_aperture {
+                Some(q) => non_negative("hydraulics.residual_aperture", q, Dimension::Length)?,
+                None => 0.0,
+            },
+        },
         "none" => FracturePermeability::None,
         _ => {
             let f = hy

@@ -322,6 +322,10 @@ pub struct HydraulicsConfig {
     /// f of k_f = f k_p with `fracture: multiplier`.
     #[serde(default)]
     pub multiplier: Option<f64>,
+    /// Residual hydraulic aperture w_r of a shut crack with `fracture: cubic_law`:
+    /// k_f = (w² + w_r²)/12 (I − n⊗n). Absent: 0, as in the paper.
+    #[serde(default)]
+    pub residual_aperture: Option<RawQuantity>,
     #[serde(default = "theta_t")]
     pub theta_t: f64,
     #[serde(default = "d_cr")]
@@ -351,6 +355,7 @@ impl Default for HydraulicsConfig {
             permeability: kozeny(),
             fracture: cubic(),
             multiplier: None,
+            residual_aperture: None,
             theta_t: theta_t(),
             d_cr: d_cr(),
         }
@@ -374,6 +379,8 @@ pub struct SolverConfig {
     /// Jacobian's symmetric part, LU where it does not converge) or `lu`.
     #[serde(default = "ldlt_gmres")]
     pub linear: String,
+    /// Cap on staggered iterations per step; 6× this at the minimum step, where a crack
+    /// jump cannot be made smaller by a shorter step.
     #[serde(default = "max_staggered")]
     pub max_staggered: usize,
     #[serde(default = "d_tol")]
