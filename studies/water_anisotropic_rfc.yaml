@@ -24,6 +24,9 @@ base:
     top: { mechanical: confining, flow: drained }
     bottom: { mechanical: confining, flow: drained }
     fixed_points: [{ corner: bottom_left, direction: y }]
+  # A shut crack keeps a 1 µm hydraulic aperture (Eq. 57 gives none): without it the
+  # fracture could not drain through its mouth at the drained side (see README, breakthrough).
+  hydraulics: { residual_aperture: "1e-6 m" }
   fracture: { criterion: rankine, sigma_cr: "0.5 MPa", zeta: 1.0, length: "0.5 mm" }
   time: { end: "4000 s", dt0: "1 s", dt_min: "1e-3 s", dt_max: "50 s" }
   outputs:

@@ -1,7 +1,9 @@
 # Sect. 6.1.1 with the Rankine-type criterion (RFC, Eq. 49): water injected into saturated
 # bentonite under isotropic initial stress σ0 = 3, 5, 7 MPa (MODEL.md, case 2).
 # Paper resolution by default (h = 0.25 mm in the band around mid-height, l = 0.5 mm);
-# `--profile ci` is a 1 mm mesh with l = 2 mm to 1000 s.
+# `--profile ci` is a 1 mm mesh with l = 2 mm to 1000 s. Its σ0 = 3 MPa fracture is only
+# 20.5 mm long at 5000 s (measured), so the breakthrough checks are skipped there;
+# studies/drafts/breakthrough_rfc3.yaml runs the breakthrough on a 0.5 mm mesh (7 min).
 name: water_isotropic_rfc
 description: Sect. 6.1.1, RFC (σ_cr = 0.5 MPa, ζ = 1), isotropic initial stress 3, 5, 7 MPa.
 base:
@@ -25,6 +27,9 @@ base:
     top: { mechanical: confining, flow: drained }
     bottom: { mechanical: confining, flow: drained }
     fixed_points: [{ corner: bottom_left, direction: y }]
+  # A shut crack keeps a 1 µm hydraulic aperture (Eq. 57 gives none): without it the
+  # fracture could not drain through its mouth at the drained side (see README, breakthrough).
+  hydraulics: { residual_aperture: "1e-6 m" }
   fracture: { criterion: rankine, sigma_cr: "0.5 MPa", zeta: 1.0, length: "0.5 mm" }
   time: { end: "5000 s", dt0: "1 s", dt_min: "1e-3 s", dt_max: "50 s" }
   outputs:
@@ -73,3 +78,16 @@ checks:
     column: orientation
     value: horizontal
     where: { sigma_v_mpa: 3 }
+  - name: the σ0 = 3 MPa fracture reaches the drained right side before 5000 s (paper, Sect. 6.1.1)
+    kind: bounds
+    expr: boundary_reached_s
+    min: 0
+    max: 5000
+    where: { sigma_v_mpa: 3 }
+    profiles: { ci: { skip: "ci ends at 1000 s, and its coarse fracture reaches only 20.5 mm by 5000 s" } }
+  - name: after breakthrough the σ0 = 3 MPa fracture drains, its pressure below pw0 + σ0 at 4000 s (the paper's abrupt drop)
+    kind: bounds
+    expr: "p_inj_mpa_at_4000s - 1 - sigma_v_mpa"
+    max: 0
+    where: { sigma_v_mpa: 3 }
+    profiles: { ci: { skip: "ci ends at 1000 s, before any breakthrough" } }

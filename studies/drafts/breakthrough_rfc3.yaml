@@ -1,14 +1,15 @@
-# DRAFT (issue #5), not run by CI: a reproducer of the breakthrough stall. The RFC
-# σ0 = 3 MPa case of water_isotropic_rfc on a 0.5 mm mesh (l = 1 mm) run to 9000 s: its
-# fracture reaches 23.75 mm at t = 3917 s, 1.25 mm short of the drained right side, and
-# the case fails there at the minimum step (staggered cap of 50 with max|Δd| = 3e-2;
-# 574 s wall, sharing the 2 cores). The paper-resolution case stalls the same way at
-# t = 3354 s (24.1 mm), there with Newton wandering at relative flow residuals of
-# 0.6-1.0. The paper describes the fracture reaching the right side and the pressure
-# then dropping abruptly. Run:
+# DRAFT (issue #5), not run by CI (7 min): the breakthrough of the RFC σ0 = 3 MPa case of
+# water_isotropic_rfc on a 0.5 mm mesh (l = 1 mm) run to 9000 s. It used to fail where
+# its fracture came within about a millimetre of the drained right side (t = 3917 s,
+# 23.75 mm: staggered cap at the minimum step; Newton wandering at relative flow
+# residuals of 0.6-1.0 on the way there). With the 1 µm residual aperture and the
+# minimum-step rules of the staggered scheme (6× cap, history kept over the iterations)
+# it runs through: the fracture reaches the side at t = 3769 s and the injection
+# pressure falls from 4.39 to 2.27 MPa within 0.3 s, then to 1.27 MPa at 4000 s and
+# 1.34 MPa at 9000 s (266 steps, 38 rejected, 400 s wall). Run:
 #   cargo run --release -- run studies/drafts/breakthrough_rfc3.yaml --profile ci
 name: breakthrough_rfc3
-description: Reproducer of the breakthrough stall (RFC, σ0 = 3 MPa, 0.5 mm mesh, to 9000 s).
+description: Breakthrough of the RFC σ0 = 3 MPa case (0.5 mm mesh, to 9000 s).
 base:
   geometry: { width: "25 mm", height: "50 mm" }
   mesh:
@@ -30,6 +31,9 @@ base:
     top: { mechanical: confining, flow: drained }
     bottom: { mechanical: confining, flow: drained }
     fixed_points: [{ corner: bottom_left, direction: y }]
+  # A shut crack keeps a 1 µm hydraulic aperture (Eq. 57 gives none): without it the
+  # fracture could not drain through its mouth at the drained side (see README, breakthrough).
+  hydraulics: { residual_aperture: "1e-6 m" }
   fracture: { criterion: rankine, sigma_cr: "0.5 MPa", zeta: 1.0, length: "0.5 mm" }
   time: { end: "5000 s", dt0: "1 s", dt_min: "1e-3 s", dt_max: "50 s" }
   outputs:
