@@ -1,7 +1,8 @@
 # Sect. 6.1.1 with the Griffith-type criterion (GFC, Eq. 40): water injected into saturated
 # bentonite under isotropic initial stress σ0 = 3, 5, 7 MPa (MODEL.md, case 1).
 # Paper resolution by default (h = 0.25 mm in the band around mid-height, l = 0.5 mm);
-# `--profile ci` is a 1 mm mesh with l = 2 mm to 1000 s.
+# `--profile ci` is a 1 mm mesh with l = 2 mm to 1000 s, too short for the breakthrough,
+# whose check it skips.
 name: water_isotropic_gfc
 description: Sect. 6.1.1, GFC (Gc = 1 J/m²), isotropic initial stress 3, 5, 7 MPa.
 base:
@@ -76,3 +77,10 @@ checks:
     column: orientation
     value: horizontal
     where: { sigma_v_mpa: 3 }
+  - name: the σ0 = 3 MPa fracture reaches the drained right side before 5000 s (MODEL.md case 1)
+    kind: bounds
+    expr: boundary_reached_s
+    min: 0
+    max: 5000
+    where: { sigma_v_mpa: 3 }
+    profiles: { ci: { skip: "ci ends at 1000 s, before any breakthrough" } }
