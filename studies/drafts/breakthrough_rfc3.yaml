@@ -6,7 +6,7 @@
 # minimum-step rules of the staggered scheme (6× cap, history kept over the iterations)
 # it runs through: the fracture reaches the side at t = 3769 s and the injection
 # pressure falls from 4.39 to 2.27 MPa within 0.3 s, then to 1.27 MPa at 4000 s and
-# 1.34 MPa at 9000 s (266 steps, 38 rejected, 400 s wall). Run:
+# 1.34 MPa at 9000 s (266 steps, 38 rejected, 410 s wall). Run:
 #   cargo run --release -- run studies/drafts/breakthrough_rfc3.yaml --profile ci
 name: breakthrough_rfc3
 description: Breakthrough of the RFC σ0 = 3 MPa case (0.5 mm mesh, to 9000 s).
