@@ -485,6 +485,63 @@ fn write_nodal_state(sim: &Simulation, path: &Path) -> std::io::Result<()> {
     write_csv(path, &["t_s", "x_m", "y_m", "d", "pw_pa"], &rows)
 }
 
+/// Reads a `timeseries.csv` as written by a run: the monitor names and the samples, in SI
+/// units. An error names the file and what is wrong with it.
+pub fn read_timeseries(path: &Path) -> Result<(Vec<String>, Vec<Sample>), String> {
+    let at = |what: String| format!("{}: {what}", path.display());
+    let mut reader = csv::Reader::from_path(path).map_err(|e| at(e.to_string()))?;
+    let header: Vec<String> = reader
+        .headers()
+        .map_err(|e| at(e.to_string()))?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    const FIXED: [&str; 4] = ["t_s", "p_inj_mpa", "max_d", "fracture_length_mm"];
+    if header.len() < FIXED.len() || header[..FIXED.len()] != FIXED || (header.len() - FIXED.len()) % 3 != 0 {
+        return Err(at(format!("unexpected header {}", header.join(","))));
+    }
+    let mut names = Vec::new();
+    for triple in header[FIXED.len()..].chunks(3) {
+        let name = triple[0]
+            .strip_suffix("_pw_mpa")
+            .filter(|n| triple[1] == format!("{n}_uy_mm") && triple[2] == format!("{n}_d"))
+            .ok_or_else(|| at(format!("unexpected monitor columns {}", triple.join(","))))?;
+        names.push(name.to_string());
+    }
+    let mut samples = Vec::new();
+    for (i, record) in reader.records().enumerate() {
+        let record = record.map_err(|e| at(e.to_string()))?;
+        let v = record
+            .iter()
+            .map(|x| x.parse::<f64>())
+            .collect::<Result<Vec<f64>, _>>()
+            .map_err(|e| at(format!("row {}: {e}", i + 2)))?;
+        if v.len() != header.len() {
+            return Err(at(format!(
+                "row {}: {} values for {} columns",
+                i + 2,
+                v.len(),
+                header.len()
+            )));
+        }
+        samples.push(Sample {
+            t: v[0],
+            p_inj: v[1] * 1e6,
+            max_d: v[2],
+            fracture_length: v[3] * 1e-3,
+            monitors: v[FIXED.len()..]
+                .chunks(3)
+                .map(|m| MonitorValue {
+                    pw: m[0] * 1e6,
+                    uy: m[1] * 1e-3,
+                    d: m[2],
+                })
+                .collect(),
+        });
+    }
+    Ok((names, samples))
+}
+
 fn write_timeseries(monitor_names: &[String], samples: &[Sample], path: &Path) -> std::io::Result<()> {
     let mut header = vec![
         "t_s".to_string(),

@@ -51,12 +51,22 @@ profiles:
     time.end: "1000 s"
     "outputs.fields_at": ["500 s"]
 checks:
-  - name: "first peak above pw0 + σ0 and within 1 MPa of it (GFC: the energy criterion fails the injection zone once its effective stress turns tensile)"
+  # The paper's first peak is the failure of the injection zone. At σ0 = 5 and 7 MPa the
+  # failed zone's dilation does not outpace the injection, so the pressure keeps rising past
+  # the failure (a shoulder) to the propagation peak; `p_fail_mpa` (highest pressure up to the
+  # first d ≥ 0.9) measures the failure either way, `peak1_mpa` is the first prominent peak.
+  - name: "the injection zone fails above pw0 + σ0 and within 1 MPa of it (GFC: the energy criterion fails it once its effective stress turns tensile)"
     kind: bounds
-    expr: "peak1_mpa - 1 - sigma_v_mpa"
+    expr: "excess_fail_mpa"
     min: 0.0
     max: 1.0
-  - name: peaks step with σ0 (slope 1 ± 0.15)
+  - name: the failure pressure steps with σ0 (slope 1 ± 0.15)
+    kind: slope
+    x: sigma_v_mpa
+    y: p_fail_mpa
+    expected: 1.0
+    tolerance: 0.15
+  - name: the first pressure peak steps with σ0 (slope 1 ± 0.15)
     kind: slope
     x: sigma_v_mpa
     y: peak1_mpa
@@ -82,5 +92,11 @@ checks:
     expr: boundary_reached_s
     min: 0
     max: 5000
+    where: { sigma_v_mpa: 3 }
+    profiles: { ci: { skip: "ci ends at 1000 s, before any breakthrough" } }
+  - name: after breakthrough the σ0 = 3 MPa fracture drains, its pressure at the end below pw0 + σ0 (the paper's abrupt drop)
+    kind: bounds
+    expr: "p_inj_mpa_end - 1 - sigma_v_mpa"
+    max: 0.0
     where: { sigma_v_mpa: 3 }
     profiles: { ci: { skip: "ci ends at 1000 s, before any breakthrough" } }

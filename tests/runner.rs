@@ -205,6 +205,47 @@ fn one_and_two_jobs_give_the_same_summary() {
 }
 
 #[test]
+fn collect_rebuilds_the_time_series_metrics_and_keeps_the_rest() {
+    let dir = tmp("refresh");
+    let text = STUDY.replace("    - { label: broken, set: { solver.rtol: 1e-30 } }\n", "");
+    let study = run::load(&write_study(&dir, &text), None).unwrap();
+    let out = dir.join("out");
+    let rows = run::run(&study, &opts(&out, 1)).unwrap();
+    let result = |case: &str| out.join(case).join(run::RESULT_FILE);
+    let stored: Vec<summary::CaseRow> = rows
+        .iter()
+        .map(|r| serde_yaml::from_str(&std::fs::read_to_string(result(&r.case)).unwrap()).unwrap())
+        .collect();
+    // Rebuilt from timeseries.csv, the rows match those computed from the run's samples.
+    let report = compare(
+        &summary::frame(&stored).unwrap(),
+        &summary::frame(&rows).unwrap(),
+        1e-12,
+    );
+    assert!(report.within(), "{report}");
+
+    // A stored row from an older run: one time-series metric missing, one stale, and a count
+    // that only the run knows.
+    let mut old = stored[0].clone();
+    old.metrics.retain(|(k, _)| k != "bottom_uy_mm_at_0p1s");
+    for (k, c) in old.metrics.iter_mut() {
+        match k.as_str() {
+            "bottom_pw_mpa_at_2s" => *c = summary::Cell::Num(-1.0),
+            "steps" => *c = summary::Cell::Num(12345.0),
+            _ => {}
+        }
+    }
+    std::fs::write(result(&old.case), serde_yaml::to_string(&old).unwrap()).unwrap();
+    let again = run::collect_rows(&study, &out);
+    let get = |r: &summary::CaseRow, key: &str| r.metrics.iter().find(|(k, _)| k == key).map(|(_, c)| c.clone());
+    for key in ["bottom_uy_mm_at_0p1s", "bottom_pw_mpa_at_2s"] {
+        assert!(get(&again[0], key).is_some(), "{key}");
+        assert_eq!(get(&again[0], key), get(&rows[0], key), "{key}");
+    }
+    assert_eq!(get(&again[0], "steps"), Some(summary::Cell::Num(12345.0)));
+}
+
+#[test]
 fn checks_pass_on_the_run_and_fail_on_a_violating_summary() {
     let dir = tmp("checks");
     let text = STUDY.replace("    - { label: broken, set: { solver.rtol: 1e-30 } }\n", "");

@@ -314,12 +314,48 @@ fn read_row(path: &Path) -> Option<CaseRow> {
 }
 
 /// Rows of every case of the study with a result in `out`, in case-matrix order.
+/// Each row is rebuilt from the case's `timeseries.csv` with the current metric definitions
+/// ([`summary::refresh`]); a case without one (it failed at set-up) or whose time series cannot be read keeps its stored row (the latter with a warning on stderr).
 pub fn collect_rows(study: &LoadedStudy, out: &Path) -> Vec<CaseRow> {
     study
         .cases
         .iter()
-        .filter_map(|(c, _)| read_row(&out.join(&c.id).join(RESULT_FILE)))
+        .filter_map(|(c, config)| {
+            let dir = out.join(&c.id);
+            let stored = read_row(&dir.join(RESULT_FILE))?;
+            match refreshed(study, c, config, &stored, &dir) {
+                Ok(row) => Some(row),
+                Err(e) => {
+                    eprintln!("warning: {}: summary row kept as stored: {e}", c.id);
+                    Some(stored)
+                }
+            }
+        })
         .collect()
+}
+
+fn refreshed(
+    study: &LoadedStudy,
+    case: &ExpandedCase,
+    config: &CaseConfig,
+    stored: &CaseRow,
+    dir: &Path,
+) -> Result<CaseRow, String> {
+    let series = dir.join("timeseries.csv");
+    if !series.exists() {
+        return Ok(stored.clone());
+    }
+    let (names, samples) = case::read_timeseries(&series)?;
+    let (_, setup) = crate::study::build::build(config).map_err(|e| e.to_string())?;
+    Ok(summary::refresh(
+        case,
+        stored,
+        names,
+        samples,
+        setup.pw0,
+        setup.least_stress,
+        &study.metrics,
+    ))
 }
 
 /// Runs one case into `out/<id>/`; a failing or panicking case becomes a failed row.

@@ -3,7 +3,7 @@
 //! in `result.yaml` and gathered into `summary.csv` with polars.
 
 use super::{param_cell, MetricsConfig};
-use crate::case::{orientation, CaseOutcome, Status};
+use crate::case::{orientation, CaseOutcome, FractureShape, Sample, Status, CRACKED};
 use crate::report::peaks::first_two;
 use crate::study::sweep::ExpandedCase;
 use crate::units::Dimension;
@@ -89,11 +89,21 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
             "excess1_mpa".into(),
             opt(p1.as_ref().map(|k| (k.value - o.pw0 - o.least_stress) / 1e6)),
         ),
+    ];
+    let fail = failure(&o.samples);
+    m.extend([
+        ("p_fail_mpa".into(), opt(fail.map(|s| s.p_inj / 1e6))),
+        ("p_fail_time_s".into(), opt(fail.map(|s| s.t))),
+        (
+            "excess_fail_mpa".into(),
+            opt(fail.map(|s| (s.p_inj - o.pw0 - o.least_stress) / 1e6)),
+        ),
+        ("p_inj_mpa_end".into(), opt(o.samples.last().map(|s| s.p_inj / 1e6))),
         (
             "fracture_length_mm".into(),
             opt(o.samples.last().map(|s| s.fracture_length * 1e3)),
         ),
-    ];
+    ]);
     let times: Vec<f64> = metrics
         .times
         .iter()
@@ -155,6 +165,64 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
         message,
         metrics: m,
     }
+}
+
+/// The sample of highest injection pressure up to the first one whose largest phase field
+/// reaches [`CRACKED`]: the pressure at which the injection zone fails. The paper calls it the
+/// first peak (Sect. 6.1.1); when the dilation of the failed zone does not outpace the
+/// injection, the pressure keeps rising past it and the failure is a shoulder, not a peak.
+/// None when no sample reaches it.
+pub fn failure(samples: &[Sample]) -> Option<&Sample> {
+    let end = samples.iter().position(|s| s.max_d >= CRACKED)?;
+    samples[..=end].iter().max_by(|a, b| a.p_inj.total_cmp(&b.p_inj))
+}
+
+/// Rebuilds a stored row from the case's time series (`monitor_names`, `samples`) with the
+/// current metric definitions, so that a metric read from the time series (peaks, failure,
+/// values at the metric times) needs no rerun. The values read from the fields (fracture
+/// angle and band width, boundary reached), the status and the counts are the stored ones.
+pub fn refresh(
+    case: &ExpandedCase,
+    stored: &CaseRow,
+    monitor_names: Vec<String>,
+    samples: Vec<Sample>,
+    pw0: f64,
+    least_stress: f64,
+    metrics: &MetricsConfig,
+) -> CaseRow {
+    let num = |key: &str| {
+        stored
+            .metrics
+            .iter()
+            .find(|(k, _)| k == key)
+            .and_then(|(_, c)| match c {
+                Cell::Num(x) => Some(*x),
+                _ => None,
+            })
+    };
+    let fracture = num("fracture_angle_deg").map(|angle_deg| FractureShape {
+        length: f64::NAN,
+        angle_deg,
+        band_width: num("band_width_mm").map_or(f64::NAN, |w| w * 1e-3),
+        area: f64::NAN,
+    });
+    let outcome = CaseOutcome {
+        status: if stored.status == "ok" {
+            Status::Ok
+        } else {
+            Status::Failed(stored.message.clone())
+        },
+        samples,
+        monitor_names,
+        fracture,
+        boundary_reached: num("boundary_reached_s"),
+        pw0,
+        least_stress,
+        steps: num("steps").unwrap_or(0.0) as usize,
+        rejected_steps: num("rejected_steps").unwrap_or(0.0) as usize,
+        wall_s: num("wall_s").unwrap_or(f64::NAN),
+    };
+    row(case, &outcome, metrics)
 }
 
 /// The summary DataFrame: `case`, `label`, parameters, `status`, metrics, `message`.
@@ -266,6 +334,40 @@ pub fn brief(rows: &[CaseRow]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn sample(t: f64, p_mpa: f64, max_d: f64) -> Sample {
+        Sample {
+            t,
+            p_inj: p_mpa * 1e6,
+            max_d,
+            fracture_length: 0.0,
+            monitors: vec![],
+        }
+    }
+
+    #[test]
+    fn failure_is_the_highest_pressure_until_the_zone_cracks() {
+        // A first peak (4.8 at t = 2) before the crack at t = 4: the peak.
+        let peak = [
+            sample(0.0, 1.0, 0.0),
+            sample(1.0, 4.0, 0.1),
+            sample(2.0, 4.8, 0.5),
+            sample(3.0, 4.5, 0.8),
+            sample(4.0, 4.4, 0.95),
+            sample(5.0, 6.0, 0.99),
+        ];
+        assert_eq!(failure(&peak).map(|s| s.t), Some(2.0));
+        // A shoulder: the pressure keeps rising past the crack; the failure is the sample
+        // that cracks, not the later maximum.
+        let shoulder = [
+            sample(0.0, 1.0, 0.0),
+            sample(1.0, 6.0, 0.3),
+            sample(2.0, 6.6, 0.92),
+            sample(3.0, 6.9, 0.99),
+        ];
+        assert_eq!(failure(&shoulder).map(|s| s.t), Some(2.0));
+        assert!(failure(&shoulder[..2]).is_none());
+    }
 
     #[test]
     fn parameter_columns_carry_the_unit() {
