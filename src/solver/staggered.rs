@@ -420,12 +420,7 @@ impl Simulation {
             let t = Instant::now();
             self.pf
                 .driving_force(&self.hm, &self.x_trial, &self.d_trial, &mut self.force);
-            for ((h, f), hn) in self.h_trial.iter_mut().zip(&self.force).zip(&self.state.history) {
-                for q in 0..4 {
-                    let floor = if monotone { h[q] } else { hn[q] };
-                    h[q] = floor.max(f[q]);
-                }
-            }
+            update_history(&mut self.h_trial, &self.force, &self.state.history, monotone);
             self.times.driving_force_s += t.elapsed().as_secs_f64();
             let t = Instant::now();
             self.pf
@@ -473,9 +468,36 @@ impl Simulation {
     }
 }
 
+/// The history of one staggered iteration (the maximum over time of the driving force of
+/// Eq. 40 or 49): per quadrature point the larger of the driving force `force` and a floor,
+/// the history `accepted` at the last accepted step or, with `monotone`, the trial history
+/// itself, which then keeps the largest force of all the step's iterations.
+fn update_history(trial: &mut [[f64; 4]], force: &[[f64; 4]], accepted: &[[f64; 4]], monotone: bool) {
+    for ((h, f), hn) in trial.iter_mut().zip(force).zip(accepted) {
+        for q in 0..4 {
+            let floor = if monotone { h[q] } else { hn[q] };
+            h[q] = floor.max(f[q]);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::fixed_point_converged;
+    use super::{fixed_point_converged, update_history};
+
+    #[test]
+    fn history_is_monotone_over_iterations_only_when_asked() {
+        let accepted = [[1.0; 4]];
+        let (big, small) = ([[5.0, 0.5, 2.0, 1.0]], [[3.0, 0.0, 4.0, 0.5]]);
+        let mut h = accepted;
+        update_history(&mut h, &big, &accepted, false);
+        update_history(&mut h, &small, &accepted, false);
+        assert_eq!(h, [[3.0, 1.0, 4.0, 1.0]], "latest force over the accepted history");
+        let mut h = accepted;
+        update_history(&mut h, &big, &accepted, true);
+        update_history(&mut h, &small, &accepted, true);
+        assert_eq!(h, [[5.0, 1.0, 4.0, 1.0]], "largest force of all iterations");
+    }
 
     #[test]
     fn a_crawl_is_not_convergence() {
