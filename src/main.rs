@@ -113,6 +113,25 @@ enum Problem {
     Terzaghi,
 }
 
+/// `println!` that ends the program quietly when stdout is a closed pipe (as in
+/// `bentofrac compare a b | head`), with the exit status of a process killed by SIGPIPE.
+macro_rules! say {
+    ($($arg:tt)*) => {
+        emit(format_args!($($arg)*))
+    };
+}
+
+fn emit(line: std::fmt::Arguments) {
+    use std::io::Write;
+    if let Err(e) = writeln!(std::io::stdout().lock(), "{line}") {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(141);
+        }
+        eprintln!("bentofrac: cannot write to stdout: {e}");
+        std::process::exit(2);
+    }
+}
+
 fn parse_shard(s: &str) -> Result<(usize, usize), String> {
     let (i, n) = s
         .split_once('/')
@@ -200,7 +219,7 @@ fn run_study(path: &Path, profile: Option<&str>, opts: RunOptions) -> Result<boo
     bentofrac::output::vtu::write_atomic(&out.join(PROFILE_FILE), profile.unwrap_or("").as_bytes())
         .map_err(|e| e.to_string())?;
     let n = study.selected(&opts).len();
-    println!(
+    say!(
         "{}: {} of {} cases, {} jobs, results in {}",
         study.file,
         n,
@@ -215,7 +234,7 @@ fn run_study(path: &Path, profile: Option<&str>, opts: RunOptions) -> Result<boo
     };
     runner::run(&study, &opts).map_err(|e| e.to_string())?;
     if sharded {
-        println!(
+        say!(
             "shard done; merge the shards with `bentofrac collect {}`",
             out.display()
         );
@@ -235,13 +254,13 @@ fn summarise_and_check(study: &LoadedStudy, out: &Path) -> Result<bool, String> 
         .collect();
     let mut df = summary::frame(&rows).map_err(|e| e.to_string())?;
     write_csv_atomic(&mut df, &out.join("summary.csv")).map_err(|e| e.to_string())?;
-    println!("{}", summary::brief(&rows));
+    say!("{}", summary::brief(&rows));
     let failed: Vec<&summary::CaseRow> = rows.iter().filter(|r| r.status != "ok").collect();
     for r in &failed {
-        println!("case {} FAILED: {}", r.case, r.message);
+        say!("case {} FAILED: {}", r.case, r.message);
     }
     if !missing.is_empty() {
-        println!("no result yet for: {}", missing.join(", "));
+        say!("no result yet for: {}", missing.join(", "));
     }
     let ok_checks = run_checks(study, out, &df)?;
     plot(study, out)?;
@@ -250,10 +269,10 @@ fn summarise_and_check(study: &LoadedStudy, out: &Path) -> Result<bool, String> 
 
 fn run_checks(study: &LoadedStudy, out: &Path, df: &DataFrame) -> Result<bool, String> {
     for why in &study.skipped_checks {
-        println!("skipped in this profile: {why}");
+        say!("skipped in this profile: {why}");
     }
     if study.checks.is_empty() {
-        println!("no checks declared");
+        say!("no checks declared");
         return Ok(true);
     }
     let mut series = HashMap::new();
@@ -264,7 +283,7 @@ fn run_checks(study: &LoadedStudy, out: &Path, df: &DataFrame) -> Result<bool, S
         }
     }
     let results = runner::evaluate_checks(study, df, &series)?;
-    println!("{}", checks::print_table(&results));
+    say!("{}", checks::print_table(&results));
     let mut table = checks::results_frame(&results);
     write_csv_atomic(&mut table, &out.join("checks.csv")).map_err(|e| e.to_string())?;
     Ok(results.iter().all(|r| r.pass))
@@ -274,7 +293,7 @@ fn plot(study: &LoadedStudy, out: &Path) -> Result<(), String> {
     let cases: Vec<(String, bentofrac::study::schema::CaseConfig)> =
         study.cases.iter().map(|(c, cfg)| (c.id.clone(), cfg.clone())).collect();
     let written = runner::plots::study_plots(out, &cases)?;
-    println!(
+    say!(
         "figures: {}",
         if written.is_empty() {
             "none".into()
@@ -317,13 +336,13 @@ fn compare_summaries(a: &Path, b: &Path, rtol: f64, ignore: &[String]) -> Result
     let da = drop(read_csv(&pa).map_err(|e| format!("{}: {e}", pa.display()))?);
     let db = drop(read_csv(&pb).map_err(|e| format!("{}: {e}", pb.display()))?);
     let report = compare::compare(&da, &db, rtol);
-    println!("{report}");
+    say!("{report}");
     Ok(report.within())
 }
 
 fn list(path: &Path, profile: Option<&str>) -> Result<bool, String> {
     let study = runner::load(path, profile).map_err(|e| e.to_string())?;
-    println!(
+    say!(
         "{}: {} cases{}",
         study.file,
         study.cases.len(),
@@ -335,7 +354,7 @@ fn list(path: &Path, profile: Option<&str>) -> Result<bool, String> {
             .iter()
             .map(|(k, v)| format!("{k} = {}", runner::show_value(v)))
             .collect();
-        println!("  {:<32} {}", c.id, params.join(", "));
+        say!("  {:<32} {}", c.id, params.join(", "));
     }
     Ok(true)
 }
@@ -353,7 +372,7 @@ fn run_case(path: &Path, out: &Path) -> Result<bool, String> {
     eprintln!();
     match o.status {
         bentofrac::case::Status::Ok => {
-            println!(
+            say!(
                 "{}: {} steps ({} rejected) in {:.1} s; results in {}",
                 path.display(),
                 o.steps,
@@ -364,7 +383,7 @@ fn run_case(path: &Path, out: &Path) -> Result<bool, String> {
             Ok(true)
         }
         bentofrac::case::Status::Failed(m) => {
-            println!("{}: FAILED: {m}", path.display());
+            say!("{}: FAILED: {m}", path.display());
             Ok(false)
         }
     }
@@ -394,7 +413,7 @@ fn verify_terzaghi(out: PathBuf, elements: usize) -> std::io::Result<bool> {
     if let Some(e) = io_error {
         return Err(e);
     }
-    println!(
+    say!(
         "Terzaghi consolidation: H = {} m, {} elements, {} steps, c = {:.4e} m²/s, p0 = {:.6} × load",
         case.height,
         elements,
@@ -402,9 +421,13 @@ fn verify_terzaghi(out: PathBuf, elements: usize) -> std::io::Result<bool> {
         case.consolidation_coefficient(),
         case.undrained_pressure() / case.load
     );
-    println!(
+    say!(
         "{:>8} {:>8} {:>12} {:>12} {:>10}",
-        "T", "z/H", "p/load", "exact", "error"
+        "T",
+        "z/H",
+        "p/load",
+        "exact",
+        "error"
     );
     let mut rows = Vec::new();
     let mut worst = 0.0_f64;
@@ -421,7 +444,7 @@ fn verify_terzaghi(out: PathBuf, elements: usize) -> std::io::Result<bool> {
             ]);
             let zf = z / case.height;
             if [0.1, 0.25, 0.5, 1.0].iter().any(|f| (f - zf).abs() < 1e-9) {
-                println!(
+                say!(
                     "{:>8.3} {:>8.2} {:>12.6} {:>12.6} {:>10.2e}",
                     pr.time_factor,
                     zf,
@@ -439,7 +462,7 @@ fn verify_terzaghi(out: PathBuf, elements: usize) -> std::io::Result<bool> {
         &rows,
     )?;
     let pass = worst < 0.01;
-    println!(
+    say!(
         "max error {worst:.3e} of the load: {} (limit 1 %); results in {}",
         if pass { "pass" } else { "FAIL" },
         out.display()

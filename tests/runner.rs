@@ -47,11 +47,32 @@ checks:
   - { name: load steps, kind: slope, x: pressure_kpa, y: bottom_pw_mpa_at_0p1s, expected: 0.001, tolerance: 0.0001, where: { label: soft } }
 "#;
 
-fn tmp(name: &str) -> PathBuf {
+/// A fresh folder under the system temp dir, removed when the test passes and kept (its
+/// path printed) when it fails, for inspection.
+struct TempDir(PathBuf);
+
+impl std::ops::Deref for TempDir {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            eprintln!("kept {}", self.0.display());
+        } else {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+}
+
+fn tmp(name: &str) -> TempDir {
     let d = std::env::temp_dir().join(format!("bentofrac-runner-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
-    d
+    TempDir(d)
 }
 
 fn write_study(dir: &Path, text: &str) -> PathBuf {
