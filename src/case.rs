@@ -497,7 +497,7 @@ pub fn read_timeseries(path: &Path) -> Result<(Vec<String>, Vec<Sample>), String
         .map(str::to_string)
         .collect();
     const FIXED: [&str; 4] = ["t_s", "p_inj_mpa", "max_d", "fracture_length_mm"];
-    if header.len() < FIXED.len() || header[..FIXED.len()] != FIXED || (header.len() - FIXED.len()) % 3 != 0 {
+    if header.len() < FIXED.len() || header[..FIXED.len()] != FIXED || !(header.len() - FIXED.len()).is_multiple_of(3) {
         return Err(at(format!("unexpected header {}", header.join(","))));
     }
     let mut names = Vec::new();
