@@ -71,6 +71,12 @@ checks:
     column: orientation
     value: vertical
     cases: ["7-5"]
+  - name: "(7,5): once vertical the fracture opens against σ_h: the pressure at 2000 s is nearer pw0 + σ_h + σ_cr than pw0 + σ_v + σ_cr (the paper's decline after the peak)"
+    kind: bounds
+    expr: "p_inj_mpa_at_2000s - 1 - 0.5 - (sigma_v_mpa + sigma_h_mpa) / 2"
+    max: 0.0
+    cases: ["7-5"]
+    profiles: { ci: { expr: "p_inj_mpa_at_1000s - 1 - 0.5 - (sigma_v_mpa + sigma_h_mpa) / 2" } }
   - name: "at σ_v = 5 MPa the propagation pressure hardly depends on σ_h (within 0.3 MPa per MPa of σ_h)"
     kind: slope
     x: sigma_h_mpa
