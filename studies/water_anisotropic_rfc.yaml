@@ -28,6 +28,10 @@ base:
   # fracture could not drain through its mouth at the drained side (see README, breakthrough).
   hydraulics: { residual_aperture: "1e-6 m" }
   fracture: { criterion: rankine, sigma_cr: "0.5 MPa", zeta: 1.0, length: "0.5 mm" }
+  # At paper resolution the (7,5) vertical fracture brings the staggered iteration into
+  # exact two-cycles (max|Δd| ≈ 1e-4 repeating) from about 1870 s on; cutting the step
+  # ends each one only below 0.5 s, so 2000 s were left after 55 minutes.
+  solver: { break_cycles: true }
   time: { end: "4000 s", dt0: "1 s", dt_min: "1e-3 s", dt_max: "50 s" }
   outputs:
     fields_at: ["2000 s"]

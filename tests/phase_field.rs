@@ -32,6 +32,7 @@ fn settings(dt: f64) -> StaggeredSettings {
         d_tol: 1e-8,
         stall_factor: 0.0,
         anderson_depth: 0,
+        break_cycles: false,
         time: TimeStepping {
             dt0: dt,
             dt_min: dt / 64.0,

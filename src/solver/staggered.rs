@@ -59,6 +59,11 @@ pub struct StaggeredSettings {
     /// fixed-point iteration contracts very slowly, and a smaller step does not help. The
     /// next step carries on from the accepted state. 0 turns this off.
     pub stall_factor: f64,
+    /// A step whose staggered iterations reach the cap in a two-cycle (the last two
+    /// max|Δd| equal to within `CYCLE_MATCH`) below `stall_factor · d_tol` gets up to
+    /// another cap of iterations with the history kept monotone over them, as at the
+    /// minimum step; d can then only grow and the cycle ends. Off by default.
+    pub break_cycles: bool,
     /// Anderson acceleration of the phase-field update: how many previous iterates are
     /// mixed (0: plain staggered iteration).
     pub anderson_depth: usize,
@@ -77,6 +82,9 @@ pub struct State {
 /// A retried step whose Δd stays above this fraction of the previous attempt's is a jump
 /// at fixed load, not rate-limited growth (which shrinks with the step, by `cut`).
 pub const JUMP_RATIO: f64 = 0.75;
+
+/// Relative difference below which two successive max|Δd| count as a two-cycle.
+pub const CYCLE_MATCH: f64 = 1e-3;
 
 /// A step whose staggered iterations still crawl at the cap after this many cuts is
 /// accepted (see `StaggeredSettings::stall_factor`): cutting further only repeats the crawl.
@@ -194,6 +202,8 @@ impl From<String> for AttemptError {
 struct Attempt {
     iterations: usize,
     newton_iterations: usize,
+    /// A two-cycle was ended by the monotone history (`StaggeredSettings::break_cycles`).
+    cycle_broken: bool,
 }
 
 /// Whether a linearly converging fixed-point iteration whose last two increments (max
@@ -290,7 +300,7 @@ impl Simulation {
                     let max_dd = self.trial_change();
                     let jump = rejected_dd.is_some_and(|prev| max_dd > JUMP_RATIO * prev);
                     if max_dd <= ts.max_dd || at_min || jump {
-                        let note = (max_dd > ts.max_dd).then(|| {
+                        let mut note = (max_dd > ts.max_dd).then(|| {
                             let why = if jump {
                                 "a crack jump (a smaller step did not make it smaller)"
                             } else {
@@ -298,6 +308,16 @@ impl Simulation {
                             };
                             format!("accepted with max|Δd| = {max_dd:.3} > {}: {why}", ts.max_dd)
                         });
+                        if a.cycle_broken {
+                            let cycle = format!(
+                                "a two-cycle at the cap of {} ended by the monotone history",
+                                self.settings.max_iterations
+                            );
+                            note = Some(match note {
+                                Some(n) => format!("{n}; {cycle}"),
+                                None => cycle,
+                            });
+                        }
                         // Easy: few iterations, or a moderate count with little change of d
                         // (slow stable growth, where the count does not fall with the step).
                         let easy = a.iterations <= ts.easy_iterations
@@ -321,6 +341,7 @@ impl Simulation {
                         let a = Attempt {
                             iterations: e.iterations,
                             newton_iterations: e.newton_iterations,
+                            cycle_broken: false,
                         };
                         let when = if at_min {
                             "at the minimum step".to_string()
@@ -386,7 +407,7 @@ impl Simulation {
     /// One staggered solve over `dt` into the trial buffers, of at most `cap` iterations.
     /// With `monotone` the history keeps the largest driving force of all iterations
     /// (otherwise that of the latest one), so that d cannot fall back between iterations.
-    fn attempt(&mut self, dt: f64, mut cap: usize, monotone: bool) -> Result<Attempt, AttemptError> {
+    fn attempt(&mut self, dt: f64, mut cap: usize, mut monotone: bool) -> Result<Attempt, AttemptError> {
         let s = self.settings;
         let t1 = self.state.t + dt;
         self.x_trial.copy_from_slice(&self.state.x);
@@ -396,7 +417,10 @@ impl Simulation {
         let mut newton_iterations = 0;
         let mut last_dd = f64::INFINITY;
         let mut prev_dd = f64::INFINITY;
-        for it in 1..=cap {
+        let mut cycle_broken = false;
+        let mut it = 0;
+        while it < cap {
+            it += 1;
             let step = self.hm.step(&self.state.x, &self.d_trial, t1, dt);
             let t = Instant::now();
             let report = newton::solve(
@@ -415,6 +439,7 @@ impl Simulation {
                 return Ok(Attempt {
                     iterations: it - 1,
                     newton_iterations,
+                    cycle_broken,
                 });
             }
             let t = Instant::now();
@@ -452,9 +477,14 @@ impl Simulation {
             }
             std::mem::swap(&mut self.d_mixed, &mut self.d_trial);
             // A crawl past the ordinary cap ends here: more iterations do not change it.
-            if it >= s.max_iterations && it < cap && last_dd <= s.stall_factor * s.d_tol {
+            if it >= s.max_iterations && it < cap && !cycle_broken && last_dd <= s.stall_factor * s.d_tol {
                 cap = it;
                 break;
+            }
+            if s.break_cycles && !monotone && it == cap && is_cycle(last_dd, prev_dd, s.stall_factor * s.d_tol) {
+                monotone = true;
+                cycle_broken = true;
+                cap += s.max_iterations;
             }
         }
         Err(AttemptError {
@@ -466,6 +496,12 @@ impl Simulation {
             newton_iterations,
         })
     }
+}
+
+/// Whether the last two max|Δd| of a staggered iteration, `dd` and `dd_prev`, are a
+/// two-cycle (equal to within `CYCLE_MATCH`) no larger than `bound`.
+fn is_cycle(dd: f64, dd_prev: f64, bound: f64) -> bool {
+    dd > 0.0 && dd <= bound && (dd - dd_prev).abs() <= CYCLE_MATCH * dd
 }
 
 /// The history of one staggered iteration (the maximum over time of the driving force of
@@ -483,7 +519,16 @@ fn update_history(trial: &mut [[f64; 4]], force: &[[f64; 4]], accepted: &[[f64; 
 
 #[cfg(test)]
 mod tests {
-    use super::{fixed_point_converged, update_history};
+    use super::{fixed_point_converged, is_cycle, update_history};
+
+    #[test]
+    fn a_cycle_has_equal_small_increments() {
+        assert!(is_cycle(1.163e-4, 1.163e-4, 1e-3));
+        assert!(is_cycle(1e-4, 1.00005e-4, 1e-3));
+        assert!(!is_cycle(7.14e-5, 1.212e-4, 1e-3), "a crawl, not a cycle");
+        assert!(!is_cycle(8e-3, 8e-3, 1e-3), "too large to be a converged cycle");
+        assert!(!is_cycle(0.0, 0.0, 1e-3));
+    }
 
     #[test]
     fn history_is_monotone_over_iterations_only_when_asked() {

@@ -392,6 +392,12 @@ pub struct SolverConfig {
     /// experimental: it speeds up crack growth but does not yet converge robustly).
     #[serde(default = "anderson_depth")]
     pub anderson_depth: usize,
+    /// End a two-cycle of the staggered iteration at the cap (equal max|Δd| below
+    /// stall_factor · d_tol) by continuing with a monotone history (see
+    /// `StaggeredSettings::break_cycles`). Off by default; the committed isotropic runs
+    /// predate it.
+    #[serde(default)]
+    pub break_cycles: bool,
     /// `ppp` (Eq. 68) or `none`.
     #[serde(default = "ppp")]
     pub stabilisation: String,
@@ -433,6 +439,7 @@ impl Default for SolverConfig {
             d_tol: d_tol(),
             stall_factor: stall_factor(),
             anderson_depth: anderson_depth(),
+            break_cycles: false,
             stabilisation: ppp(),
         }
     }
