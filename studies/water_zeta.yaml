@@ -1,5 +1,8 @@
 # Sect. 6.1.2, the RFC's ζ (Eq. 49): ζ = 1 and 0.1 under (σ_v, σ_h) = (3,5) and (5,7) MPa
-# (MODEL.md, case 4). Same mesh as water_anisotropic_rfc. `--profile ci`: 1 mm mesh, 1000 s.
+# (MODEL.md, case 4). Both fractures run horizontally, so the fine band is MODEL.md's
+# 10.25 mm one of the isotropic studies (y = 19.875 to 30.125 mm), not the 30.25 mm band
+# that water_anisotropic_rfc needs for (7,5): a third of the elements, and on the ci mesh
+# the d ≥ 0.1 region stays within 4.1 mm of mid-height. `--profile ci`: 1 mm mesh, 1000 s.
 #
 # The phase field has a small viscosity, η = 1 s (`fracture.viscosity`; the paper's model
 # has none). Without it the (5,7), ζ = 0.1 case on the ci mesh approaches the onset of
@@ -15,9 +18,9 @@ base:
   mesh:
     x: [{ length: "25 mm", size: "0.25 mm" }]
     y:
-      - { length: "9.875 mm", size: "2 mm", grade_to: "0.25 mm" }
-      - { length: "30.25 mm", size: "0.25 mm" }
-      - { length: "9.875 mm", size: "0.25 mm", grade_to: "2 mm" }
+      - { length: "19.875 mm", size: "2 mm", grade_to: "0.25 mm" }
+      - { length: "10.25 mm", size: "0.25 mm" }
+      - { length: "19.875 mm", size: "0.25 mm", grade_to: "2 mm" }
   materials:
     clay: { young: "307 MPa", poisson: 0.4, porosity: 0.044, permeability: "3.4e-21 m^2" }
   default_material: clay
