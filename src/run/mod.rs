@@ -315,7 +315,8 @@ fn read_row(path: &Path) -> Option<CaseRow> {
 
 /// Rows of every case of the study with a result in `out`, in case-matrix order.
 /// Each row is rebuilt from the case's `timeseries.csv` with the current metric definitions
-/// ([`summary::refresh`]); a case without one (it failed at set-up) or whose time series cannot be read keeps its stored row (the latter with a warning on stderr).
+/// ([`summary::refresh`]). A case without one (it failed at set-up), or whose time series
+/// cannot be read, keeps its stored row; the latter with a warning on stderr.
 pub fn collect_rows(study: &LoadedStudy, out: &Path) -> Vec<CaseRow> {
     study
         .cases
