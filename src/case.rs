@@ -485,6 +485,10 @@ fn write_nodal_state(sim: &Simulation, path: &Path) -> std::io::Result<()> {
     write_csv(path, &["t_s", "x_m", "y_m", "d", "pw_pa"], &rows)
 }
 
+/// The leading columns of `timeseries.csv`; each monitor adds `<name>_pw_mpa`,
+/// `<name>_uy_mm` and `<name>_d`.
+const SERIES_COLUMNS: [&str; 4] = ["t_s", "p_inj_mpa", "max_d", "fracture_length_mm"];
+
 /// Reads a `timeseries.csv` as written by a run: the monitor names and the samples, in SI
 /// units. An error names the file and what is wrong with it.
 pub fn read_timeseries(path: &Path) -> Result<(Vec<String>, Vec<Sample>), String> {
@@ -496,12 +500,14 @@ pub fn read_timeseries(path: &Path) -> Result<(Vec<String>, Vec<Sample>), String
         .iter()
         .map(str::to_string)
         .collect();
-    const FIXED: [&str; 4] = ["t_s", "p_inj_mpa", "max_d", "fracture_length_mm"];
-    if header.len() < FIXED.len() || header[..FIXED.len()] != FIXED || !(header.len() - FIXED.len()).is_multiple_of(3) {
+    if header.len() < SERIES_COLUMNS.len()
+        || header[..SERIES_COLUMNS.len()] != SERIES_COLUMNS
+        || !(header.len() - SERIES_COLUMNS.len()).is_multiple_of(3)
+    {
         return Err(at(format!("unexpected header {}", header.join(","))));
     }
     let mut names = Vec::new();
-    for triple in header[FIXED.len()..].chunks(3) {
+    for triple in header[SERIES_COLUMNS.len()..].chunks(3) {
         let name = triple[0]
             .strip_suffix("_pw_mpa")
             .filter(|n| triple[1] == format!("{n}_uy_mm") && triple[2] == format!("{n}_d"))
@@ -529,7 +535,7 @@ pub fn read_timeseries(path: &Path) -> Result<(Vec<String>, Vec<Sample>), String
             p_inj: v[1] * 1e6,
             max_d: v[2],
             fracture_length: v[3] * 1e-3,
-            monitors: v[FIXED.len()..]
+            monitors: v[SERIES_COLUMNS.len()..]
                 .chunks(3)
                 .map(|m| MonitorValue {
                     pw: m[0] * 1e6,
@@ -543,12 +549,7 @@ pub fn read_timeseries(path: &Path) -> Result<(Vec<String>, Vec<Sample>), String
 }
 
 fn write_timeseries(monitor_names: &[String], samples: &[Sample], path: &Path) -> std::io::Result<()> {
-    let mut header = vec![
-        "t_s".to_string(),
-        "p_inj_mpa".into(),
-        "max_d".into(),
-        "fracture_length_mm".into(),
-    ];
+    let mut header: Vec<String> = SERIES_COLUMNS.iter().map(|c| c.to_string()).collect();
     for m in monitor_names {
         header.push(format!("{m}_pw_mpa"));
         header.push(format!("{m}_uy_mm"));
