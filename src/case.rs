@@ -233,7 +233,7 @@ pub fn run(config: &CaseConfig, dir: &Path, stops: &[f64], mut progress: impl Fn
         log,
         "time: HM Newton {:.2} s (factorisations {:.2} s: {} numeric; solves {:.2} s, {} GMRES iterations, \
          {} LU fallbacks), phase field {:.2} s (factorisations {:.2} s), driving force {:.2} s; \
-         {} staggered iterations in all",
+         {} staggered iterations in all ({} Newton solves accepted at the round-off floor)",
         tm.hm_newton_s,
         hs.symbolic_s + hs.numeric_s,
         hs.n_numeric,
@@ -243,7 +243,8 @@ pub fn run(config: &CaseConfig, dir: &Path, stops: &[f64], mut progress: impl Fn
         tm.pf_total_s,
         ps.symbolic_s + ps.numeric_s,
         tm.driving_force_s,
-        tm.staggered_iterations
+        tm.staggered_iterations,
+        tm.newton_at_floor
     );
     let _ = log.flush();
     let outcome = CaseOutcome {

@@ -78,13 +78,16 @@ checks:
     series: fracture_length_mm
     higher: 3-5_zeta=1.0
     lower: 3-5_zeta=0.1
+    monotone: true
   - name: "(5,7): the ζ = 1 fracture is never shorter than the ζ = 0.1 one"
     kind: ordering
     series: fracture_length_mm
     higher: 5-7_zeta=1.0
     lower: 5-7_zeta=0.1
+    monotone: true
   - name: "(5,7): damage grows more slowly with ζ = 0.1 (largest d never above the ζ = 1 case's)"
     kind: ordering
     series: max_d
     higher: 5-7_zeta=1.0
     lower: 5-7_zeta=0.1
+    monotone: true

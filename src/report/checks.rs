@@ -116,6 +116,14 @@ pub enum Check {
     /// at every time of `higher` in `[from, to]` (default: all) that lies within the time range of `lower`;
     /// `lower` is interpolated linearly onto those times. `higher`/`lower` are case ids or labels and
     /// must each match exactly one selected case. At least 2 common times are required.
+    ///
+    /// With `monotone: true` the series must be non-decreasing (as the largest d and the
+    /// fracture length are, the phase field being irreversible) and nothing is interpolated:
+    /// between two samples such a series is only known to lie between their values, so the
+    /// check compares `higher` with the last sample of `lower` at or before each of its
+    /// times, and `lower` with the first sample of `higher` at or after each of its times.
+    /// It fails where the samples prove `higher` below `lower`, not where a straight line
+    /// drawn across an onset in one case happens to pass the other.
     Ordering {
         name: String,
         series: String,
@@ -127,6 +135,8 @@ pub enum Check {
         to: Option<f64>,
         #[serde(default)]
         tolerance: f64,
+        #[serde(default)]
+        monotone: bool,
         #[serde(default)]
         cases: Option<Vec<String>>,
         #[serde(default, rename = "where")]
@@ -653,6 +663,7 @@ fn evaluate_one(
             from,
             to,
             tolerance,
+            monotone,
             ..
         } => {
             if tolerance.is_nan() || *tolerance < 0.0 {
@@ -714,12 +725,44 @@ fn evaluate_one(
                 curves.push(time_series(name, &s.case[i], df, col)?);
             }
             let (ch, cl) = (&curves[0], &curves[1]);
-            let mut n = 0;
+            if *monotone {
+                for (i, c) in [ih, il].into_iter().zip([ch, cl]) {
+                    if let Some(t) = first_decrease(c) {
+                        return fail(format!(
+                            "{col} of case {} decreases at t = {}: not monotone",
+                            s.case[i],
+                            fmt_num(t)
+                        ));
+                    }
+                }
+            }
+            // (t, higher, lower) at the compared times.
+            let mut pairs: Vec<(f64, f64, f64)> = Vec::new();
+            let in_window = |t: f64| t >= lo && t <= hi;
+            if *monotone {
+                for &(t, yh) in ch.iter().filter(|p| in_window(p.0)) {
+                    if let Some((yl, _)) = bracket(cl, t) {
+                        pairs.push((t, yh, yl));
+                    }
+                }
+                for &(t, yl) in cl.iter().filter(|p| in_window(p.0)) {
+                    if let Some((_, yh)) = bracket(ch, t) {
+                        pairs.push((t, yh, yl));
+                    }
+                }
+                pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+                pairs.dedup_by(|a, b| a.0 == b.0);
+            } else {
+                for &(t, yh) in ch.iter().filter(|p| in_window(p.0)) {
+                    if let Some(yl) = interp(cl, t) {
+                        pairs.push((t, yh, yl));
+                    }
+                }
+            }
+            let n = pairs.len();
             let mut worst: Option<(f64, f64)> = None; // (higher - lower, t)
             let mut first_violation = None;
-            for &(t, yh) in ch.iter().filter(|p| p.0 >= lo && p.0 <= hi) {
-                let Some(yl) = interp(cl, t) else { continue };
-                n += 1;
+            for &(t, yh, yl) in &pairs {
                 let d = yh - yl;
                 if worst.is_none_or(|w| d < w.0) {
                     worst = Some((d, t));
@@ -814,6 +857,26 @@ fn time_series(check: &str, case: &str, df: &DataFrame, col: &str) -> Result<Vec
         .collect();
     out.sort_by(|a, b| a.0.total_cmp(&b.0));
     Ok(out)
+}
+
+/// Values of a time-sorted curve at its last sample at or before `t` and its first at or
+/// after `t` (equal at a sample); `None` outside its time range.
+fn bracket(c: &[(f64, f64)], t: f64) -> Option<(f64, f64)> {
+    let k = c.partition_point(|p| p.0 < t);
+    if k < c.len() && c[k].0 == t {
+        return Some((c[k].1, c[k].1));
+    }
+    if k == 0 || k == c.len() {
+        return None;
+    }
+    Some((c[k - 1].1, c[k].1))
+}
+
+/// First time at which a time-sorted curve falls, by more than round-off (1e-12 of its
+/// largest magnitude), below its preceding sample.
+fn first_decrease(c: &[(f64, f64)]) -> Option<f64> {
+    let scale = c.iter().fold(0.0f64, |m, p| m.max(p.1.abs()));
+    c.windows(2).find(|w| w[1].1 < w[0].1 - 1e-12 * scale).map(|w| w[1].0)
 }
 
 /// Linear interpolation in a time-sorted curve; `None` outside its time range (no extrapolation).
@@ -1259,6 +1322,47 @@ checks:
         let bad = one("{ name: o, kind: ordering, series: pw_B_mpa, higher: k480, lower: k0 }");
         let e = evaluate(&[bad], &good_summary(), &series(0.0)).unwrap_err().to_string();
         assert!(e.contains("'pw_B_mpa'") && e.contains("t_s, pw_A_mpa"), "{e}");
+    }
+
+    /// The (5,7) ζ onsets: higher (ζ = 1) is still 0 at 188 and 198 s and 0.33 at 205 s;
+    /// lower (ζ = 0.1) is sampled at 163 s (0) and 213 s (0.016).
+    fn onsets(lower: &[(f64, f64)]) -> HashMap<String, DataFrame> {
+        let (th, yh) = ([150.0, 188.0, 198.0, 205.0, 300.0], [0.0, 0.0, 0.0, 0.33, 0.9]);
+        let (tl, yl): (Vec<f64>, Vec<f64>) = lower.iter().copied().unzip();
+        HashMap::from([
+            ("k480".to_string(), df!("t_s" => th, "max_d" => yh).unwrap()),
+            ("k0".to_string(), df!("t_s" => tl, "max_d" => yl).unwrap()),
+        ])
+    }
+
+    #[test]
+    fn a_monotone_ordering_fails_only_where_the_samples_prove_it() {
+        let linear = one("{ name: o, kind: ordering, series: max_d, higher: k480, lower: k0 }");
+        let monotone = one("{ name: o, kind: ordering, series: max_d, higher: k480, lower: k0, monotone: true }");
+        let zeta = onsets(&[(163.0, 0.0), (213.0, 0.016), (300.0, 0.5)]);
+        let r = run(&[linear], &good_summary(), &zeta);
+        assert!(
+            !r[0].pass && r[0].value.contains("violated from t = 188"),
+            "{}",
+            r[0].value
+        );
+        let r = run(std::slice::from_ref(&monotone), &good_summary(), &zeta);
+        assert!(r[0].pass, "{}", r[0].value);
+        // 0.2 sampled at 190 s proves the lower case ahead at 198 s (and at 190 s itself).
+        let ahead = onsets(&[(163.0, 0.0), (190.0, 0.2), (300.0, 0.5)]);
+        let r = run(std::slice::from_ref(&monotone), &good_summary(), &ahead);
+        assert!(
+            !r[0].pass && r[0].value.contains("violated from t = 190"),
+            "{}",
+            r[0].value
+        );
+        let falling = onsets(&[(163.0, 0.0), (213.0, 0.016), (300.0, 0.01)]);
+        let r = run(&[monotone], &good_summary(), &falling);
+        assert!(
+            !r[0].pass && r[0].value.contains("decreases at t = 300"),
+            "{}",
+            r[0].value
+        );
     }
 
     #[test]

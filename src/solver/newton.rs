@@ -80,6 +80,12 @@ pub const MAX_BACKTRACKS: usize = 4;
 /// steps doubled the iterations of the Sect. 6.1 cases, so the line search is kept for
 /// solves that are still far off after this many (a wandering or cycling iteration).
 pub const LINE_SEARCH_AFTER: usize = 5;
+/// A solve within this factor of `rtol` whose last fresh correction did not cut the largest
+/// relative residual by `CHORD_RATIO` has reached the round-off floor of the assembled
+/// residual and is accepted: further corrections only stir the floor. On the paper's
+/// anisotropic GFC (3,5) case the water-pressure residual stagnates at 1–4e-8 (rtol 1e-8)
+/// once the fracture is long, through 25 fresh corrections, and the step was cut to no end.
+pub const ROUND_OFF_FACTOR: f64 = 10.0;
 
 impl Default for NewtonSettings {
     fn default() -> Self {
@@ -104,6 +110,9 @@ pub struct NewtonReport {
     pub factorisations: usize,
     /// Halvings of corrections by the line search.
     pub backtracks: usize,
+    /// Accepted at the round-off floor (within `ROUND_OFF_FACTOR`·rtol, no longer
+    /// contracting) rather than below rtol.
+    pub at_floor: bool,
 }
 
 impl fmt::Display for NewtonReport {
@@ -169,6 +178,7 @@ pub fn solve(
         let rel: Vec<f64> = norms.iter().map(GroupNorm::relative).collect();
         let finite = norms.iter().all(|n| n.residual.is_finite() && n.scale.is_finite());
         let worst = rel.iter().copied().fold(0.0, f64::max);
+        let stagnant = matches!(last, Some((prev, false)) if worst > CHORD_RATIO * prev);
         match last.take() {
             Some((prev, true)) if !finite || worst > prev => {
                 // The chord step made things worse: undo it and refactorise where it started.
@@ -206,6 +216,10 @@ pub fn solve(
         if worst <= settings.rtol {
             return Ok(report);
         }
+        if stagnant && worst <= ROUND_OFF_FACTOR * settings.rtol {
+            report.at_floor = true;
+            return Ok(report);
+        }
         let chord = settings.reuse_factorisation
             && chord_ok
             && chord_steps < MAX_CHORD_STEPS
@@ -236,6 +250,63 @@ pub fn solve(
 mod tests {
     use super::*;
     use crate::linsolve::Method;
+
+    /// R(x) = x − 1 evaluated with an alternating error of size `floor` (round-off in a
+    /// residual summed from large, cancelling terms): Newton cannot get below it.
+    struct Floored {
+        pattern: SparsePattern,
+        floor: f64,
+        calls: std::cell::Cell<usize>,
+    }
+
+    impl NonlinearProblem for Floored {
+        fn pattern(&self) -> &SparsePattern {
+            &self.pattern
+        }
+        fn group_names(&self) -> &'static [&'static str] {
+            &["x"]
+        }
+        fn prepare(&self, _: &mut [f64]) {}
+        fn assemble(&self, x: &[f64], sys: &mut SparseSystem) -> Vec<GroupNorm> {
+            sys.clear();
+            let k = self.calls.get();
+            self.calls.set(k + 1);
+            let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+            let r = x[0] - 1.0 + sign * self.floor;
+            sys.values[self.pattern.diag_slot(0)] = 1.0;
+            sys.rhs[0] = -r;
+            vec![GroupNorm {
+                residual: r.abs(),
+                scale: 1.0,
+            }]
+        }
+    }
+
+    fn floored(floor: f64) -> Result<NewtonReport, NewtonError> {
+        let dofs = [0usize];
+        let problem = Floored {
+            pattern: SparsePattern::new(1, std::iter::once(&dofs[..])),
+            floor,
+            calls: Default::default(),
+        };
+        let mut sys = SparseSystem::new(&problem.pattern);
+        let mut solver = DirectSolver::new(Method::Lu);
+        let settings = NewtonSettings::default();
+        solve(&problem, &mut [0.0], &mut solver, &mut sys, &mut Vec::new(), &settings)
+    }
+
+    #[test]
+    fn a_stagnant_residual_near_rtol_is_accepted_at_the_floor_and_one_far_above_is_not() {
+        let rtol = NewtonSettings::default().rtol;
+        let r = floored(3.0 * rtol).expect("accepted at the floor");
+        assert!(r.at_floor && r.factorisations == 2, "{r:?}");
+        let r = floored(0.1 * rtol).expect("converges");
+        assert!(!r.at_floor, "{r:?}");
+        match floored(30.0 * rtol) {
+            Err(NewtonError::NotConverged(r)) => assert!(!r.at_floor),
+            other => panic!("a floor at 30 rtol must not be accepted: {other:?}"),
+        }
+    }
 
     /// One unknown, R(x) = x³ − 2x + c: from x0 = 0 with c = 2 plain Newton cycles
     /// 0 → 1 → 0 → … for ever; the line search breaks the cycle and finds the root

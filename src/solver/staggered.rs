@@ -151,6 +151,8 @@ pub struct Timings {
     pub hm_solver: SolveStats,
     pub pf_solver: SolveStats,
     pub staggered_iterations: usize,
+    /// Newton solves accepted at the residual's round-off floor (`newton::ROUND_OFF_FACTOR`).
+    pub newton_at_floor: usize,
     pub accepted_steps: usize,
     pub rejected_steps: usize,
 }
@@ -435,6 +437,7 @@ impl Simulation {
             let report = report.map_err(|e| format!("staggered iteration {it}: {e}"))?;
             newton_iterations += report.iterations;
             self.times.staggered_iterations += 1;
+            self.times.newton_at_floor += usize::from(report.at_floor);
             if fixed_point_converged(last_dd, prev_dd, s.d_tol) {
                 return Ok(Attempt {
                     iterations: it - 1,
