@@ -1,6 +1,10 @@
 # Sect. 6.1.2: water injection under anisotropic initial stress with the RFC (MODEL.md,
-# case 3). The fine band is 30 mm tall (y = 9.875 to 40.125 mm) so that the (7,5)
-# fracture, which turns vertical, stays in it. `--profile ci`: 1 mm mesh, l = 2 mm, 1000 s.
+# case 3). The (7,5) fracture turns vertical, so that case has a 30.25 mm fine band
+# (y = 9.875 to 40.125 mm). The four with σ_h > σ_v run horizontally and keep MODEL.md's
+# 10.25 mm band (y = 19.875 to 30.125 mm) of the isotropic studies: a third of the
+# elements. On the ci mesh the choice of band moved the horizontal cases' summaries by
+# less than 3e-4 relative (water_zeta, where both were run). `--profile ci`: 1 mm mesh,
+# l = 2 mm, 1000 s.
 name: water_anisotropic_rfc
 description: Sect. 6.1.2, RFC, (σ_v, σ_h) = (3,5), (4,5), (5,6), (5,7), (7,5) MPa.
 base:
@@ -8,9 +12,9 @@ base:
   mesh:
     x: [{ length: "25 mm", size: "0.25 mm" }]
     y:
-      - { length: "9.875 mm", size: "2 mm", grade_to: "0.25 mm" }
-      - { length: "30.25 mm", size: "0.25 mm" }
-      - { length: "9.875 mm", size: "0.25 mm", grade_to: "2 mm" }
+      - { length: "19.875 mm", size: "2 mm", grade_to: "0.25 mm" }
+      - { length: "10.25 mm", size: "0.25 mm" }
+      - { length: "19.875 mm", size: "0.25 mm", grade_to: "2 mm" }
   materials:
     clay: { young: "307 MPa", poisson: 0.4, porosity: 0.044, permeability: "3.4e-21 m^2" }
   default_material: clay
@@ -43,7 +47,13 @@ sweep:
     - { label: "4-5", set: { initial.sigma_v: "4 MPa", initial.sigma_h: "5 MPa" } }
     - { label: "5-6", set: { initial.sigma_v: "5 MPa", initial.sigma_h: "6 MPa" } }
     - { label: "5-7", set: { initial.sigma_v: "5 MPa", initial.sigma_h: "7 MPa" } }
-    - { label: "7-5", set: { initial.sigma_v: "7 MPa", initial.sigma_h: "5 MPa" } }
+    - label: "7-5"
+      set:
+        initial.sigma_v: "7 MPa"
+        initial.sigma_h: "5 MPa"
+        "mesh.y[0].length": "9.875 mm"
+        "mesh.y[1].length": "30.25 mm"
+        "mesh.y[2].length": "9.875 mm"
 profiles:
   ci:
     "mesh.x[0].size": "1 mm"

@@ -37,7 +37,7 @@ pub const DEFAULT_PROMINENCE: f64 = 0.05e6;
 
 /// Summary column of a swept parameter.
 pub fn param_name(path: &str, unit: Option<&str>) -> String {
-    let last = path.rsplit('.').next().unwrap_or(path).replace(['[', ']'], "_");
+    let last = crate::study::sweep::column_key(path);
     match unit {
         None => last,
         Some(u) => {
@@ -377,6 +377,7 @@ mod tests {
             "stiffness_gpa_per_m"
         );
         assert_eq!(param_name("fracture.zeta", None), "zeta");
+        assert_eq!(param_name("mesh.y[1].length", Some("mm")), "y1_length_mm");
         assert_eq!(time_label(2000.0), "2000s");
         assert_eq!(time_label(0.5), "0p5s");
     }

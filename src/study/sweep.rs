@@ -139,6 +139,12 @@ pub enum SweepErrorKind {
     DuplicateId { id: String, first: String, second: String },
     /// The sweep expands to more than [`MAX_CASES`] cases (`count` is `None` on overflow).
     TooManyCases { count: Option<usize> },
+    /// Two swept keys would share one summary column (see [`column_key`]).
+    SameColumn {
+        first: String,
+        second: String,
+        column: String,
+    },
 }
 
 impl SweepError {
@@ -219,6 +225,11 @@ impl fmt::Display for SweepError {
             SweepErrorKind::DuplicateId { id, first, second } => write!(
                 f,
                 "{file}: sweep: {first} and {second} both get id `{id}`; give them distinct labels or values"
+            ),
+            SweepErrorKind::SameColumn { first, second, column } => write!(
+                f,
+                "{file}: sweep: keys `{first}` and `{second}` would both be the summary column `{column}`; \
+                 sweep only one of them"
             ),
             SweepErrorKind::TooManyCases { count } => {
                 let n = count.map_or_else(|| "an overflowing number of".to_owned(), |n| n.to_string());
@@ -606,6 +617,21 @@ fn sanitize_name(s: &str) -> String {
 }
 
 /// Name of the last path segment for ids: `fracture.zeta` → `zeta`, `layers[2]` → `layers-2`.
+/// Summary-column name of a swept key, before its unit: the last key, after the indexed
+/// segments of the path rendered as name and index (`initial.sigma_v` → `sigma_v`,
+/// `mesh.y[1].length` → `y1_length`).
+pub fn column_key(path: &str) -> String {
+    let segments: Vec<&str> = path.split('.').collect();
+    let (last, parents) = segments.split_last().expect("split yields at least one piece");
+    let mut pieces: Vec<String> = parents
+        .iter()
+        .filter(|s| s.contains('['))
+        .map(|s| s.chars().filter(|c| !matches!(c, '[' | ']')).collect())
+        .collect();
+    pieces.push(last.replace(['[', ']'], "_"));
+    pieces.join("_")
+}
+
 fn last_segment(path: &str) -> String {
     let last = path.rsplit('.').next().unwrap_or(path);
     let name = sanitize_name(last);
@@ -866,6 +892,23 @@ pub fn expand(study: &Study, file: &str, profile: Option<&str>) -> Result<Vec<Ex
                     parameters,
                     config,
                 });
+            }
+        }
+    }
+    let mut columns: BTreeMap<String, &str> = BTreeMap::new();
+    for (path, _) in out.iter().flat_map(|c| &c.parameters) {
+        let column = column_key(path);
+        match columns.get(&column) {
+            Some(&first) if first != path => {
+                let kind = SweepErrorKind::SameColumn {
+                    first: first.to_owned(),
+                    second: path.clone(),
+                    column,
+                };
+                return Err(SweepError::new(file, kind));
+            }
+            _ => {
+                columns.insert(column, path);
             }
         }
     }
@@ -1340,6 +1383,25 @@ sweep:
         assert!(a.iter().all(|c| c.id.len() <= MAX_ID_LEN));
         assert_ne!(a[0].id, a[1].id);
         assert_eq!(ids(&a), ids(&ok(&sweep)));
+    }
+
+    #[test]
+    fn swept_keys_sharing_a_column_are_rejected_and_indexed_ones_are_told_apart() {
+        let base = "base:\n  left: { flow: 1 }\n  right: { flow: 2 }\n  y: [{ length: 1 }, { length: 2 }]\n";
+        let sweep =
+            "sweep:\n  cases:\n    - { label: a, set: { left.flow: 3 } }\n    - { label: b, set: { right.flow: 4 } }\n";
+        let st = parse_study(FILE, &format!("name: c\n{base}{sweep}")).unwrap();
+        let e = expand(&st, FILE, None).unwrap_err().to_string();
+        assert!(
+            e.contains("`left.flow`") && e.contains("`right.flow`") && e.contains("`flow`"),
+            "{e}"
+        );
+        let sweep = "sweep:\n  cases:\n    - { label: a, set: { \"y[0].length\": 3, \"y[1].length\": 4 } }\n";
+        let st = parse_study(FILE, &format!("name: c\n{base}{sweep}")).unwrap();
+        assert_eq!(expand(&st, FILE, None).unwrap().len(), 1);
+        assert_eq!(column_key("y[0].length"), "y0_length");
+        assert_eq!(column_key("mesh.y[1].length"), "y1_length");
+        assert_eq!(column_key("initial.sigma_v"), "sigma_v");
     }
 
     #[test]
