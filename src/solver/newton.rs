@@ -271,7 +271,7 @@ mod tests {
             sys.clear();
             let k = self.calls.get();
             self.calls.set(k + 1);
-            let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+            let sign = if k.is_multiple_of(2) { 1.0 } else { -1.0 };
             let r = x[0] - 1.0 + sign * self.floor;
             sys.values[self.pattern.diag_slot(0)] = 1.0;
             sys.rhs[0] = -r;
