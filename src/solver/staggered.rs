@@ -479,15 +479,17 @@ impl Simulation {
                 *v = v.clamp(0.0, 1.0);
             }
             std::mem::swap(&mut self.d_mixed, &mut self.d_trial);
-            // A crawl past the ordinary cap ends here: more iterations do not change it.
-            if it >= s.max_iterations && it < cap && !cycle_broken && last_dd <= s.stall_factor * s.d_tol {
-                cap = it;
-                break;
-            }
-            if s.break_cycles && !monotone && it == cap && is_cycle(last_dd, prev_dd, s.stall_factor * s.d_tol) {
-                monotone = true;
-                cycle_broken = true;
-                cap += s.max_iterations;
+            match past_iteration(&s, it, cap, (last_dd, prev_dd), monotone, cycle_broken) {
+                Continue::Yes => {}
+                Continue::Stop => {
+                    cap = it;
+                    break;
+                }
+                Continue::BreakCycle => {
+                    monotone = true;
+                    cycle_broken = true;
+                    cap += s.max_iterations;
+                }
             }
         }
         Err(AttemptError {
@@ -498,6 +500,37 @@ impl Simulation {
             iterations: cap,
             newton_iterations,
         })
+    }
+}
+
+/// What a staggered attempt does after iteration `it` of at most `cap`.
+#[derive(Debug, PartialEq, Eq)]
+enum Continue {
+    /// Iterate on (the loop itself ends at the cap).
+    Yes,
+    /// A crawl past the ordinary cap (an attempt at the minimum step may be given more):
+    /// more iterations do not change it, so the attempt ends here.
+    Stop,
+    /// At the cap in an exact two-cycle with `break_cycles`: another ordinary cap of
+    /// iterations with a monotone history.
+    BreakCycle,
+}
+
+fn past_iteration(
+    s: &StaggeredSettings,
+    it: usize,
+    cap: usize,
+    (dd, dd_prev): (f64, f64),
+    monotone: bool,
+    cycle_broken: bool,
+) -> Continue {
+    let small = s.stall_factor * s.d_tol;
+    if it >= s.max_iterations && it < cap && !cycle_broken && dd <= small {
+        Continue::Stop
+    } else if s.break_cycles && !monotone && it == cap && is_cycle(dd, dd_prev, small) {
+        Continue::BreakCycle
+    } else {
+        Continue::Yes
     }
 }
 
@@ -522,7 +555,66 @@ fn update_history(trial: &mut [[f64; 4]], force: &[[f64; 4]], accepted: &[[f64; 
 
 #[cfg(test)]
 mod tests {
-    use super::{fixed_point_converged, is_cycle, update_history};
+    use super::{
+        fixed_point_converged, is_cycle, past_iteration, update_history, Continue, StaggeredSettings, TimeStepping,
+    };
+
+    #[test]
+    fn a_two_cycle_at_the_cap_gets_one_more_cap_with_a_monotone_history_when_asked() {
+        let off = StaggeredSettings {
+            newton: Default::default(),
+            max_iterations: 50,
+            d_tol: 1e-4,
+            stall_factor: 10.0,
+            break_cycles: false,
+            anderson_depth: 0,
+            time: TimeStepping {
+                dt0: 1.0,
+                dt_min: 1e-3,
+                dt_max: 50.0,
+                growth: 1.5,
+                cut: 0.5,
+                easy_iterations: 4,
+                max_dd: 0.5,
+            },
+        };
+        let on = StaggeredSettings {
+            break_cycles: true,
+            ..off
+        };
+        let cap = on.max_iterations;
+        let cycle = (1.163e-4, 1.163e-4);
+        assert_eq!(past_iteration(&on, cap, cap, cycle, false, false), Continue::BreakCycle);
+        assert_eq!(
+            past_iteration(&off, cap, cap, cycle, false, false),
+            Continue::Yes,
+            "off by default"
+        );
+        assert_eq!(
+            past_iteration(&on, cap - 1, cap, cycle, false, false),
+            Continue::Yes,
+            "not yet at the cap"
+        );
+        assert_eq!(
+            past_iteration(&on, 2 * cap, 2 * cap, cycle, true, true),
+            Continue::Yes,
+            "once only: the extended attempt ends at its cap"
+        );
+        assert_eq!(
+            past_iteration(&on, cap, cap, (1.2e-4, 7e-5), false, false),
+            Continue::Yes,
+            "a crawl"
+        );
+        // Past the ordinary cap (minimum-step attempts) a crawl stops, but not an extension.
+        assert_eq!(
+            past_iteration(&on, cap + 3, 2 * cap, (5e-4, 6e-4), false, false),
+            Continue::Stop
+        );
+        assert_eq!(
+            past_iteration(&on, cap + 3, 2 * cap, (5e-4, 6e-4), true, true),
+            Continue::Yes
+        );
+    }
 
     #[test]
     fn a_cycle_has_equal_small_increments() {
