@@ -66,15 +66,26 @@ profiles:
     time.end: "1000 s"
     "outputs.fields_at": ["500 s"]
 checks:
-  - name: "peak within 0.3 MPa of pw0 + σ_v + σ_cr: the horizontal slot opens against σ_v"
+  - name: "σ_h > σ_v: peak within 0.3 MPa of pw0 + σ_v + σ_cr, the horizontal slot opening against σ_v"
     kind: bounds
     expr: "peak1_mpa - 1 - sigma_v_mpa - 0.5"
     min: -0.3
     max: 0.3
+    cases: ["3-5", "4-5", "5-6", "5-7"]
     # On the 1 mm ci mesh the 0.25 mm slot lies inside one row of elements, whose stress
     # at the slot end is smoothed over 1 mm, so the threshold is reached at a higher
-    # pressure (0.34-0.38 MPa above it when σ_h > σ_v).
+    # pressure (0.34-0.38 MPa above it).
     profiles: { ci: { max: 0.5 } }
+  # The paper's (7,5) curve peaks "as high as 8.5 MPa" = pw0 + σ_v + σ_cr. Here the
+  # vertical crack starts at the slot's long face, where σ_v − σ_h puts the clay in
+  # tension, before the slot opens horizontally (damage from p ≈ 7.8 MPa); on the ci
+  # mesh the peak is 8.30 MPa and at paper resolution 8.10. Kept as the paper states it.
+  - name: "(7,5): peak within 0.3 MPa of the paper's 8.5 MPa (pw0 + σ_v + σ_cr)"
+    kind: bounds
+    expr: "peak1_mpa - 1 - sigma_v_mpa - 0.5"
+    min: -0.3
+    max: 0.3
+    cases: ["7-5"]
   - name: horizontal fracture when σ_h > σ_v (perpendicular to the least principal stress)
     kind: equals
     column: orientation
