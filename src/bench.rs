@@ -157,6 +157,7 @@ pub fn paper_water_simulation(sigma_v: f64, sigma_h: f64, hydraulics: Hydraulics
         stall_factor: 10.0,
         anderson_depth: 0,
         break_cycles: false,
+        monotone_history: false,
         time: TimeStepping {
             dt0: 1.0,
             dt_min: 1e-3,

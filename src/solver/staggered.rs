@@ -64,6 +64,11 @@ pub struct StaggeredSettings {
     /// another cap of iterations with the history kept monotone over them, as at the
     /// minimum step; d can then only grow and the cycle ends. Off by default.
     pub break_cycles: bool,
+    /// Every staggered iteration's history keeps the largest driving force of all the
+    /// step's iterations, as at the minimum step (otherwise the latest one's over the
+    /// accepted history): d then only grows within a step and cannot cycle. The price is
+    /// that an overshoot of the force in an early iteration stays in the history.
+    pub monotone_history: bool,
     /// Anderson acceleration of the phase-field update: how many previous iterates are
     /// mixed (0: plain staggered iteration).
     pub anderson_depth: usize,
@@ -297,7 +302,7 @@ impl Simulation {
             } else {
                 self.settings.max_iterations
             };
-            let reason = match self.attempt(dt, cap, at_min) {
+            let reason = match self.attempt(dt, cap, at_min || self.settings.monotone_history) {
                 Ok(a) => {
                     let max_dd = self.trial_change();
                     let jump = rejected_dd.is_some_and(|prev| max_dd > JUMP_RATIO * prev);
@@ -567,6 +572,7 @@ mod tests {
             d_tol: 1e-4,
             stall_factor: 10.0,
             break_cycles: false,
+            monotone_history: false,
             anderson_depth: 0,
             time: TimeStepping {
                 dt0: 1.0,

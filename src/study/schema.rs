@@ -398,6 +398,10 @@ pub struct SolverConfig {
     /// predate it.
     #[serde(default)]
     pub break_cycles: bool,
+    /// Keep the history monotone over every staggered iteration of a step, not only at
+    /// the minimum step (see `StaggeredSettings::monotone_history`). Off by default.
+    #[serde(default)]
+    pub monotone_history: bool,
     /// `ppp` (Eq. 68) or `none`.
     #[serde(default = "ppp")]
     pub stabilisation: String,
@@ -440,6 +444,7 @@ impl Default for SolverConfig {
             stall_factor: stall_factor(),
             anderson_depth: anderson_depth(),
             break_cycles: false,
+            monotone_history: false,
             stabilisation: ppp(),
         }
     }
