@@ -10,7 +10,7 @@ use crate::model::boundary::{Boundaries, FixedPoint, FlowBc, MechanicalBc, SideB
 use crate::model::hm::{Flow, HmProblem, HmSetup, Hydraulics, PoroMaterial};
 use crate::model::phase_field::{Criterion, PhaseFieldProblem, PhaseFieldSetup, RankineStress, ReactionMass};
 use crate::solver::newton::{LinearSolver, NewtonSettings, NonlinearProblem};
-use crate::solver::staggered::{Simulation, StaggeredSettings, TimeStepping};
+use crate::solver::staggered::{Simulation, StaggeredSettings};
 use crate::verify::terzaghi::Terzaghi;
 use std::time::Instant;
 
@@ -152,21 +152,7 @@ pub fn paper_water_simulation(sigma_v: f64, sigma_h: f64, hydraulics: Hydraulics
             linear,
             ..NewtonSettings::default()
         },
-        max_iterations: 50,
-        d_tol: 1e-4,
-        stall_factor: 10.0,
-        anderson_depth: 0,
-        break_cycles: false,
-        monotone_history: false,
-        time: TimeStepping {
-            dt0: 1.0,
-            dt_min: 1e-3,
-            dt_max: 50.0,
-            growth: 1.5,
-            cut: 0.5,
-            easy_iterations: 4,
-            max_dd: 0.5,
-        },
+        ..StaggeredSettings::default()
     };
     Simulation::new(HmProblem::new(setup), pf, settings, p0)
 }

@@ -33,6 +33,7 @@ fn settings(dt: f64) -> StaggeredSettings {
         stall_factor: 0.0,
         anderson_depth: 0,
         break_cycles: false,
+        monotone_history: false,
         time: TimeStepping {
             dt0: dt,
             dt_min: dt / 64.0,

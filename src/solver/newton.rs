@@ -251,15 +251,14 @@ mod tests {
     use super::*;
     use crate::linsolve::Method;
 
-    /// R(x) = x − 1 evaluated with an alternating error of size `floor` (round-off in a
-    /// residual summed from large, cancelling terms): Newton cannot get below it.
-    struct Floored {
+    /// One unknown with residual and derivative `f(x, k)` at the k-th assembly.
+    struct Scalar<F> {
         pattern: SparsePattern,
-        floor: f64,
+        f: F,
         calls: std::cell::Cell<usize>,
     }
 
-    impl NonlinearProblem for Floored {
+    impl<F: Fn(f64, usize) -> (f64, f64)> NonlinearProblem for Scalar<F> {
         fn pattern(&self) -> &SparsePattern {
             &self.pattern
         }
@@ -271,9 +270,8 @@ mod tests {
             sys.clear();
             let k = self.calls.get();
             self.calls.set(k + 1);
-            let sign = if k.is_multiple_of(2) { 1.0 } else { -1.0 };
-            let r = x[0] - 1.0 + sign * self.floor;
-            sys.values[self.pattern.diag_slot(0)] = 1.0;
+            let (r, dr) = (self.f)(x[0], k);
+            sys.values[self.pattern.diag_slot(0)] = dr;
             sys.rhs[0] = -r;
             vec![GroupNorm {
                 residual: r.abs(),
@@ -282,17 +280,29 @@ mod tests {
         }
     }
 
-    fn floored(floor: f64) -> Result<NewtonReport, NewtonError> {
+    fn scalar(f: impl Fn(f64, usize) -> (f64, f64), x0: f64) -> (Result<NewtonReport, NewtonError>, f64) {
         let dofs = [0usize];
-        let problem = Floored {
+        let problem = Scalar {
             pattern: SparsePattern::new(1, std::iter::once(&dofs[..])),
-            floor,
+            f,
             calls: Default::default(),
         };
+        let mut x = vec![x0];
         let mut sys = SparseSystem::new(&problem.pattern);
         let mut solver = DirectSolver::new(Method::Lu);
         let settings = NewtonSettings::default();
-        solve(&problem, &mut [0.0], &mut solver, &mut sys, &mut Vec::new(), &settings)
+        let r = solve(&problem, &mut x, &mut solver, &mut sys, &mut Vec::new(), &settings);
+        (r, x[0])
+    }
+
+    /// R(x) = x − 1 evaluated with an alternating error of size `floor` (round-off in a
+    /// residual summed from large, cancelling terms): Newton cannot get below it.
+    fn floored(floor: f64) -> Result<NewtonReport, NewtonError> {
+        let f = |x: f64, k: usize| {
+            let sign = if k.is_multiple_of(2) { 1.0 } else { -1.0 };
+            (x - 1.0 + sign * floor, 1.0)
+        };
+        scalar(f, 0.0).0
     }
 
     #[test]
@@ -311,49 +321,8 @@ mod tests {
     /// One unknown, R(x) = x³ − 2x + c: from x0 = 0 with c = 2 plain Newton cycles
     /// 0 → 1 → 0 → … for ever; the line search breaks the cycle and finds the root
     /// −1.7693. With c = 0 from x0 = 1.5 it converges at once, in full steps.
-    struct Cubic {
-        pattern: SparsePattern,
-        c: f64,
-    }
-
-    impl NonlinearProblem for Cubic {
-        fn pattern(&self) -> &SparsePattern {
-            &self.pattern
-        }
-        fn group_names(&self) -> &'static [&'static str] {
-            &["x"]
-        }
-        fn prepare(&self, _: &mut [f64]) {}
-        fn assemble(&self, x: &[f64], sys: &mut SparseSystem) -> Vec<GroupNorm> {
-            sys.clear();
-            let r = x[0].powi(3) - 2.0 * x[0] + self.c;
-            sys.values[self.pattern.diag_slot(0)] = 3.0 * x[0] * x[0] - 2.0;
-            sys.rhs[0] = -r;
-            vec![GroupNorm {
-                residual: r.abs(),
-                scale: 1.0,
-            }]
-        }
-    }
-
     fn cubic(c: f64, x0: f64) -> (Result<NewtonReport, NewtonError>, f64) {
-        let dofs = [0usize];
-        let problem = Cubic {
-            pattern: SparsePattern::new(1, std::iter::once(&dofs[..])),
-            c,
-        };
-        let mut x = vec![x0];
-        let mut sys = SparseSystem::new(&problem.pattern);
-        let mut solver = DirectSolver::new(Method::Lu);
-        let r = solve(
-            &problem,
-            &mut x,
-            &mut solver,
-            &mut sys,
-            &mut Vec::new(),
-            &NewtonSettings::default(),
-        );
-        (r, x[0])
+        scalar(|x, _| (x.powi(3) - 2.0 * x + c, 3.0 * x * x - 2.0), x0)
     }
 
     #[test]

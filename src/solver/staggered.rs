@@ -75,6 +75,31 @@ pub struct StaggeredSettings {
     pub time: TimeStepping,
 }
 
+/// A study file's `solver` defaults (`schema::SolverConfig`) and time-step rules, with
+/// steps of 1e-3 to 50 s from a first one of 1 s as in the bundled water studies.
+impl Default for StaggeredSettings {
+    fn default() -> Self {
+        Self {
+            newton: NewtonSettings::default(),
+            max_iterations: 50,
+            d_tol: 1e-4,
+            stall_factor: 10.0,
+            break_cycles: false,
+            monotone_history: false,
+            anderson_depth: 0,
+            time: TimeStepping {
+                dt0: 1.0,
+                dt_min: 1e-3,
+                dt_max: 50.0,
+                growth: 1.5,
+                cut: 0.5,
+                easy_iterations: 4,
+                max_dd: 0.5,
+            },
+        }
+    }
+}
+
 /// Everything that evolves: time, HM unknowns, nodal phase field, history per Gauss point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct State {
@@ -560,30 +585,11 @@ fn update_history(trial: &mut [[f64; 4]], force: &[[f64; 4]], accepted: &[[f64; 
 
 #[cfg(test)]
 mod tests {
-    use super::{
-        fixed_point_converged, is_cycle, past_iteration, update_history, Continue, StaggeredSettings, TimeStepping,
-    };
+    use super::{fixed_point_converged, is_cycle, past_iteration, update_history, Continue, StaggeredSettings};
 
     #[test]
     fn a_two_cycle_at_the_cap_gets_one_more_cap_with_a_monotone_history_when_asked() {
-        let off = StaggeredSettings {
-            newton: Default::default(),
-            max_iterations: 50,
-            d_tol: 1e-4,
-            stall_factor: 10.0,
-            break_cycles: false,
-            monotone_history: false,
-            anderson_depth: 0,
-            time: TimeStepping {
-                dt0: 1.0,
-                dt_min: 1e-3,
-                dt_max: 50.0,
-                growth: 1.5,
-                cut: 0.5,
-                easy_iterations: 4,
-                max_dd: 0.5,
-            },
-        };
+        let off = StaggeredSettings::default();
         let on = StaggeredSettings {
             break_cycles: true,
             ..off
