@@ -80,9 +80,9 @@ checks:
     # pressure (0.34-0.38 MPa above it).
     profiles: { ci: { max: 0.5 } }
   # The paper's (7,5) curve peaks "as high as 8.5 MPa" = pw0 + σ_v + σ_cr. Here the
-  # vertical crack starts at the slot's long face, where σ_v − σ_h puts the clay in
-  # tension, before the slot opens horizontally (damage from p ≈ 7.8 MPa); on the ci
-  # mesh the peak is 8.30 MPa and at paper resolution 8.10. Kept as the paper states it.
+  # vertical crack starts at the slot's long face before the slot opens horizontally
+  # (damage from p = 7.65-7.88 MPa); the peak is 8.30 MPa on the ci mesh and 8.09 at
+  # paper resolution (README, "Known limitations"). Kept as the paper states it.
   - name: "(7,5): peak within 0.3 MPa of the paper's 8.5 MPa (pw0 + σ_v + σ_cr)"
     kind: bounds
     expr: "peak1_mpa - 1 - sigma_v_mpa - 0.5"
