@@ -616,7 +616,6 @@ fn sanitize_name(s: &str) -> String {
         .to_owned()
 }
 
-/// Name of the last path segment for ids: `fracture.zeta` → `zeta`, `layers[2]` → `layers-2`.
 /// Summary-column name of a swept key, before its unit: the last key, after the indexed
 /// segments of the path rendered as name and index (`initial.sigma_v` → `sigma_v`,
 /// `mesh.y[1].length` → `y1_length`).
@@ -632,6 +631,7 @@ pub fn column_key(path: &str) -> String {
     pieces.join("_")
 }
 
+/// Name of the last path segment for ids: `fracture.zeta` → `zeta`, `layers[2]` → `layers-2`.
 fn last_segment(path: &str) -> String {
     let last = path.rsplit('.').next().unwrap_or(path);
     let name = sanitize_name(last);
