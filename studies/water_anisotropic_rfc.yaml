@@ -80,8 +80,8 @@ checks:
     # pressure (0.34-0.38 MPa above it).
     profiles: { ci: { max: 0.5 } }
   # The paper's (7,5) curve peaks "as high as 8.5 MPa" = pw0 + σ_v + σ_cr. Here the
-  # vertical crack starts at the slot's long face before the slot opens horizontally
-  # (damage from p = 7.65-7.88 MPa); the peak is 8.30 MPa on the ci mesh and 8.09 at
+  # injection zone's σ'_xx reaches σ_cr (p ≈ 7.8 MPa) before its σ'_yy would (≈ 8.4), so
+  # the zone fails vertically first; the peak is 8.30 MPa on the ci mesh and 8.09 at
   # paper resolution (README, "Known limitations"). Kept as the paper states it.
   - name: "(7,5): peak within 0.3 MPa of the paper's 8.5 MPa (pw0 + σ_v + σ_cr)"
     kind: bounds
