@@ -34,10 +34,10 @@ base:
   fracture: { criterion: rankine, sigma_cr: "0.5 MPa", zeta: 1.0, length: "0.5 mm" }
   # At paper resolution the (7,5) vertical fracture brings the staggered iteration into
   # two-cycles (max|Δd| ≈ 1e-4 to 1e-3 repeating) from about 1870 s on. Cutting the step
-  # ended each one only below 0.5 s (2000 s were left after 55 minutes); ending them at
-  # the cap with a monotone history (`break_cycles`) held the step at 0.9 s with 53
-  # iterations each. So the history is monotone over every step's iterations, and d
-  # cannot cycle.
+  # ended each one only below 0.5 s (2000 s were left after 55 minutes); switching to a
+  # monotone history only at the cap (an option since removed) held the step at 0.9 s
+  # with 53 iterations each. So the history is monotone over every step's iterations,
+  # and d cannot cycle.
   solver: { monotone_history: true }
   time: { end: "4000 s", dt0: "1 s", dt_min: "1e-3 s", dt_max: "50 s" }
   outputs:

@@ -32,7 +32,6 @@ fn settings(dt: f64) -> StaggeredSettings {
         d_tol: 1e-8,
         stall_factor: 0.0,
         anderson_depth: 0,
-        break_cycles: false,
         monotone_history: false,
         time: TimeStepping {
             dt0: dt,

@@ -1339,29 +1339,28 @@ checks:
     fn a_monotone_ordering_fails_only_where_the_samples_prove_it() {
         let linear = one("{ name: o, kind: ordering, series: max_d, higher: k480, lower: k0 }");
         let monotone = one("{ name: o, kind: ordering, series: max_d, higher: k480, lower: k0, monotone: true }");
-        let zeta = onsets(&[(163.0, 0.0), (213.0, 0.016), (300.0, 0.5)]);
-        let r = run(&[linear], &good_summary(), &zeta);
-        assert!(
-            !r[0].pass && r[0].value.contains("violated from t = 188"),
-            "{}",
-            r[0].value
-        );
-        let r = run(std::slice::from_ref(&monotone), &good_summary(), &zeta);
-        assert!(r[0].pass, "{}", r[0].value);
+        let outcome = |check: &Check, lower: &[(f64, f64)]| {
+            let r = run(std::slice::from_ref(check), &good_summary(), &onsets(lower));
+            (r[0].pass, r[0].value.clone())
+        };
+        let fails_with = |check: &Check, lower: &[(f64, f64)], message: &str| {
+            let (pass, value) = outcome(check, lower);
+            assert!(!pass && value.contains(message), "{value}");
+        };
+        let zeta = [(163.0, 0.0), (213.0, 0.016), (300.0, 0.5)];
+        fails_with(&linear, &zeta, "violated from t = 188");
+        let (pass, value) = outcome(&monotone, &zeta);
+        assert!(pass, "{value}");
         // 0.2 sampled at 190 s proves the lower case ahead at 198 s (and at 190 s itself).
-        let ahead = onsets(&[(163.0, 0.0), (190.0, 0.2), (300.0, 0.5)]);
-        let r = run(std::slice::from_ref(&monotone), &good_summary(), &ahead);
-        assert!(
-            !r[0].pass && r[0].value.contains("violated from t = 190"),
-            "{}",
-            r[0].value
+        fails_with(
+            &monotone,
+            &[(163.0, 0.0), (190.0, 0.2), (300.0, 0.5)],
+            "violated from t = 190",
         );
-        let falling = onsets(&[(163.0, 0.0), (213.0, 0.016), (300.0, 0.01)]);
-        let r = run(&[monotone], &good_summary(), &falling);
-        assert!(
-            !r[0].pass && r[0].value.contains("decreases at t = 300"),
-            "{}",
-            r[0].value
+        fails_with(
+            &monotone,
+            &[(163.0, 0.0), (213.0, 0.016), (300.0, 0.01)],
+            "decreases at t = 300",
         );
     }
 

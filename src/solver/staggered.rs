@@ -59,11 +59,6 @@ pub struct StaggeredSettings {
     /// fixed-point iteration contracts very slowly, and a smaller step does not help. The
     /// next step carries on from the accepted state. 0 turns this off.
     pub stall_factor: f64,
-    /// A step whose staggered iterations reach the cap in a two-cycle (the last two
-    /// max|Δd| equal to within `CYCLE_MATCH`) below `stall_factor · d_tol` gets up to
-    /// another cap of iterations with the history kept monotone over them, as at the
-    /// minimum step; d can then only grow and the cycle ends. Off by default.
-    pub break_cycles: bool,
     /// Every staggered iteration's history keeps the largest driving force of all the
     /// step's iterations, as at the minimum step (otherwise the latest one's over the
     /// accepted history): d then only grows within a step and cannot cycle. The price is
@@ -75,8 +70,9 @@ pub struct StaggeredSettings {
     pub time: TimeStepping,
 }
 
-/// A study file's `solver` defaults (`schema::SolverConfig`) and time-step rules, with
-/// steps of 1e-3 to 50 s from a first one of 1 s as in the bundled water studies.
+/// The defaults of a study file's `solver` section and time-step rules (`schema` reads
+/// them from here). The steps, a first one of 1 s and 1e-3 to 50 s, are a study's
+/// defaults too; `schema` keeps those as quantities with units.
 impl Default for StaggeredSettings {
     fn default() -> Self {
         Self {
@@ -84,7 +80,6 @@ impl Default for StaggeredSettings {
             max_iterations: 50,
             d_tol: 1e-4,
             stall_factor: 10.0,
-            break_cycles: false,
             monotone_history: false,
             anderson_depth: 0,
             time: TimeStepping {
@@ -112,9 +107,6 @@ pub struct State {
 /// A retried step whose Δd stays above this fraction of the previous attempt's is a jump
 /// at fixed load, not rate-limited growth (which shrinks with the step, by `cut`).
 pub const JUMP_RATIO: f64 = 0.75;
-
-/// Relative difference below which two successive max|Δd| count as a two-cycle.
-pub const CYCLE_MATCH: f64 = 1e-3;
 
 /// A step whose staggered iterations still crawl at the cap after this many cuts is
 /// accepted (see `StaggeredSettings::stall_factor`): cutting further only repeats the crawl.
@@ -234,8 +226,6 @@ impl From<String> for AttemptError {
 struct Attempt {
     iterations: usize,
     newton_iterations: usize,
-    /// A two-cycle was ended by the monotone history (`StaggeredSettings::break_cycles`).
-    cycle_broken: bool,
 }
 
 /// Whether a linearly converging fixed-point iteration whose last two increments (max
@@ -332,7 +322,7 @@ impl Simulation {
                     let max_dd = self.trial_change();
                     let jump = rejected_dd.is_some_and(|prev| max_dd > JUMP_RATIO * prev);
                     if max_dd <= ts.max_dd || at_min || jump {
-                        let mut note = (max_dd > ts.max_dd).then(|| {
+                        let note = (max_dd > ts.max_dd).then(|| {
                             let why = if jump {
                                 "a crack jump (a smaller step did not make it smaller)"
                             } else {
@@ -340,16 +330,6 @@ impl Simulation {
                             };
                             format!("accepted with max|Δd| = {max_dd:.3} > {}: {why}", ts.max_dd)
                         });
-                        if a.cycle_broken {
-                            let cycle = format!(
-                                "a two-cycle at the cap of {} ended by the monotone history",
-                                self.settings.max_iterations
-                            );
-                            note = Some(match note {
-                                Some(n) => format!("{n}; {cycle}"),
-                                None => cycle,
-                            });
-                        }
                         // Easy: few iterations, or a moderate count with little change of d
                         // (slow stable growth, where the count does not fall with the step).
                         let easy = a.iterations <= ts.easy_iterations
@@ -373,7 +353,6 @@ impl Simulation {
                         let a = Attempt {
                             iterations: e.iterations,
                             newton_iterations: e.newton_iterations,
-                            cycle_broken: false,
                         };
                         let when = if at_min {
                             "at the minimum step".to_string()
@@ -439,7 +418,7 @@ impl Simulation {
     /// One staggered solve over `dt` into the trial buffers, of at most `cap` iterations.
     /// With `monotone` the history keeps the largest driving force of all iterations
     /// (otherwise that of the latest one), so that d cannot fall back between iterations.
-    fn attempt(&mut self, dt: f64, mut cap: usize, mut monotone: bool) -> Result<Attempt, AttemptError> {
+    fn attempt(&mut self, dt: f64, mut cap: usize, monotone: bool) -> Result<Attempt, AttemptError> {
         let s = self.settings;
         let t1 = self.state.t + dt;
         self.x_trial.copy_from_slice(&self.state.x);
@@ -449,7 +428,6 @@ impl Simulation {
         let mut newton_iterations = 0;
         let mut last_dd = f64::INFINITY;
         let mut prev_dd = f64::INFINITY;
-        let mut cycle_broken = false;
         let mut it = 0;
         while it < cap {
             it += 1;
@@ -472,7 +450,6 @@ impl Simulation {
                 return Ok(Attempt {
                     iterations: it - 1,
                     newton_iterations,
-                    cycle_broken,
                 });
             }
             let t = Instant::now();
@@ -509,17 +486,9 @@ impl Simulation {
                 *v = v.clamp(0.0, 1.0);
             }
             std::mem::swap(&mut self.d_mixed, &mut self.d_trial);
-            match past_iteration(&s, it, cap, (last_dd, prev_dd), monotone, cycle_broken) {
-                Continue::Yes => {}
-                Continue::Stop => {
-                    cap = it;
-                    break;
-                }
-                Continue::BreakCycle => {
-                    monotone = true;
-                    cycle_broken = true;
-                    cap += s.max_iterations;
-                }
+            if crawl_ends(&s, it, cap, last_dd) {
+                cap = it;
+                break;
             }
         }
         Err(AttemptError {
@@ -533,41 +502,11 @@ impl Simulation {
     }
 }
 
-/// What a staggered attempt does after iteration `it` of at most `cap`.
-#[derive(Debug, PartialEq, Eq)]
-enum Continue {
-    /// Iterate on (the loop itself ends at the cap).
-    Yes,
-    /// A crawl past the ordinary cap (an attempt at the minimum step may be given more):
-    /// more iterations do not change it, so the attempt ends here.
-    Stop,
-    /// At the cap in an exact two-cycle with `break_cycles`: another ordinary cap of
-    /// iterations with a monotone history.
-    BreakCycle,
-}
-
-fn past_iteration(
-    s: &StaggeredSettings,
-    it: usize,
-    cap: usize,
-    (dd, dd_prev): (f64, f64),
-    monotone: bool,
-    cycle_broken: bool,
-) -> Continue {
-    let small = s.stall_factor * s.d_tol;
-    if it >= s.max_iterations && it < cap && !cycle_broken && dd <= small {
-        Continue::Stop
-    } else if s.break_cycles && !monotone && it == cap && is_cycle(dd, dd_prev, small) {
-        Continue::BreakCycle
-    } else {
-        Continue::Yes
-    }
-}
-
-/// Whether the last two max|Δd| of a staggered iteration, `dd` and `dd_prev`, are a
-/// two-cycle (equal to within `CYCLE_MATCH`) no larger than `bound`.
-fn is_cycle(dd: f64, dd_prev: f64, bound: f64) -> bool {
-    dd > 0.0 && dd <= bound && (dd - dd_prev).abs() <= CYCLE_MATCH * dd
+/// Whether an attempt given more than the ordinary cap (at the minimum step) ends after
+/// iteration `it` of `cap`: past the ordinary cap a crawl (last max|Δd| = `dd` at most
+/// `stall_factor · d_tol`) does not change with more iterations.
+fn crawl_ends(s: &StaggeredSettings, it: usize, cap: usize, dd: f64) -> bool {
+    it >= s.max_iterations && it < cap && dd <= s.stall_factor * s.d_tol
 }
 
 /// The history of one staggered iteration (the maximum over time of the driving force of
@@ -585,56 +524,16 @@ fn update_history(trial: &mut [[f64; 4]], force: &[[f64; 4]], accepted: &[[f64; 
 
 #[cfg(test)]
 mod tests {
-    use super::{fixed_point_converged, is_cycle, past_iteration, update_history, Continue, StaggeredSettings};
+    use super::{crawl_ends, fixed_point_converged, update_history, StaggeredSettings};
 
     #[test]
-    fn a_two_cycle_at_the_cap_gets_one_more_cap_with_a_monotone_history_when_asked() {
-        let off = StaggeredSettings::default();
-        let on = StaggeredSettings {
-            break_cycles: true,
-            ..off
-        };
-        let cap = on.max_iterations;
-        let cycle = (1.163e-4, 1.163e-4);
-        assert_eq!(past_iteration(&on, cap, cap, cycle, false, false), Continue::BreakCycle);
-        assert_eq!(
-            past_iteration(&off, cap, cap, cycle, false, false),
-            Continue::Yes,
-            "off by default"
-        );
-        assert_eq!(
-            past_iteration(&on, cap - 1, cap, cycle, false, false),
-            Continue::Yes,
-            "not yet at the cap"
-        );
-        assert_eq!(
-            past_iteration(&on, 2 * cap, 2 * cap, cycle, true, true),
-            Continue::Yes,
-            "once only: the extended attempt ends at its cap"
-        );
-        assert_eq!(
-            past_iteration(&on, cap, cap, (1.2e-4, 7e-5), false, false),
-            Continue::Yes,
-            "a crawl"
-        );
-        // Past the ordinary cap (minimum-step attempts) a crawl stops, but not an extension.
-        assert_eq!(
-            past_iteration(&on, cap + 3, 2 * cap, (5e-4, 6e-4), false, false),
-            Continue::Stop
-        );
-        assert_eq!(
-            past_iteration(&on, cap + 3, 2 * cap, (5e-4, 6e-4), true, true),
-            Continue::Yes
-        );
-    }
-
-    #[test]
-    fn a_cycle_has_equal_small_increments() {
-        assert!(is_cycle(1.163e-4, 1.163e-4, 1e-3));
-        assert!(is_cycle(1e-4, 1.00005e-4, 1e-3));
-        assert!(!is_cycle(7.14e-5, 1.212e-4, 1e-3), "a crawl, not a cycle");
-        assert!(!is_cycle(8e-3, 8e-3, 1e-3), "too large to be a converged cycle");
-        assert!(!is_cycle(0.0, 0.0, 1e-3));
+    fn past_the_ordinary_cap_a_crawl_ends_the_attempt() {
+        let s = StaggeredSettings::default();
+        let cap = s.max_iterations;
+        assert!(crawl_ends(&s, cap + 3, 6 * cap, 5e-4));
+        assert!(!crawl_ends(&s, cap + 3, 6 * cap, 2e-3), "not a crawl");
+        assert!(!crawl_ends(&s, cap - 1, 6 * cap, 5e-4), "within the ordinary cap");
+        assert!(!crawl_ends(&s, cap, cap, 5e-4), "the ordinary cap ends the loop itself");
     }
 
     #[test]

@@ -553,7 +553,6 @@ pub fn build(c: &CaseConfig) -> Result<(Simulation, CaseSetup), CaseError> {
         max_iterations: s.max_staggered,
         d_tol: number_in("solver.d_tol", s.d_tol, 0.0, 1.0, "in (0, 1)")?,
         anderson_depth: s.anderson_depth,
-        break_cycles: s.break_cycles,
         monotone_history: s.monotone_history,
         stall_factor: if s.stall_factor >= 0.0 && s.stall_factor.is_finite() {
             s.stall_factor

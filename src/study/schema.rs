@@ -293,17 +293,21 @@ fn dt_min() -> RawQuantity {
 fn dt_max() -> RawQuantity {
     RawQuantity::Text("50 s".into())
 }
+/// The solver's own defaults, so that a study file's defaults are stated once.
+fn solver_defaults() -> crate::solver::staggered::StaggeredSettings {
+    Default::default()
+}
 fn growth() -> f64 {
-    1.5
+    solver_defaults().time.growth
 }
 fn cut() -> f64 {
-    0.5
+    solver_defaults().time.cut
 }
 fn easy() -> usize {
-    4
+    solver_defaults().time.easy_iterations
 }
 fn max_dd() -> f64 {
-    0.5
+    solver_defaults().time.max_dd
 }
 
 /// How permeability and storage follow deformation and damage (Sect. 4.2).
@@ -392,12 +396,6 @@ pub struct SolverConfig {
     /// experimental: it speeds up crack growth but does not yet converge robustly).
     #[serde(default = "anderson_depth")]
     pub anderson_depth: usize,
-    /// End a two-cycle of the staggered iteration at the cap (equal max|Δd| below
-    /// stall_factor · d_tol) by continuing with a monotone history (see
-    /// `StaggeredSettings::break_cycles`). Off by default; the committed isotropic runs
-    /// predate it.
-    #[serde(default)]
-    pub break_cycles: bool,
     /// Keep the history monotone over every staggered iteration of a step, not only at
     /// the minimum step (see `StaggeredSettings::monotone_history`). Off by default.
     #[serde(default)]
@@ -408,25 +406,25 @@ pub struct SolverConfig {
 }
 
 fn rtol() -> f64 {
-    1e-8
+    solver_defaults().newton.rtol
 }
 fn max_newton() -> usize {
-    25
+    solver_defaults().newton.max_iterations
 }
 fn ldlt_gmres() -> String {
     "ldlt_gmres".into()
 }
 fn max_staggered() -> usize {
-    50
+    solver_defaults().max_iterations
 }
 fn d_tol() -> f64 {
-    1e-4
+    solver_defaults().d_tol
 }
 fn anderson_depth() -> usize {
-    0
+    solver_defaults().anderson_depth
 }
 fn stall_factor() -> f64 {
-    10.0
+    solver_defaults().stall_factor
 }
 fn ppp() -> String {
     "ppp".into()
@@ -443,7 +441,6 @@ impl Default for SolverConfig {
             d_tol: d_tol(),
             stall_factor: stall_factor(),
             anderson_depth: anderson_depth(),
-            break_cycles: false,
             monotone_history: false,
             stabilisation: ppp(),
         }
