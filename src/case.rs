@@ -211,7 +211,18 @@ pub fn run(config: &CaseConfig, dir: &Path, stops: &[f64], mut progress: impl Fn
     if !setup.profiles.is_empty() {
         sample_profiles(&sim, &setup, &mut profile_rows);
         let header = [
-            "profile", "t_s", "s_mm", "x_mm", "y_mm", "pw_mpa", "d", "ux_mm", "uy_mm",
+            "profile",
+            "t_s",
+            "s_mm",
+            "x_mm",
+            "y_mm",
+            "pw_mpa",
+            "d",
+            "ux_mm",
+            "uy_mm",
+            "sxx_eff_mpa",
+            "syy_eff_mpa",
+            "sxy_eff_mpa",
         ];
         if let Err(e) = write_csv(&dir.join("profiles.csv"), &header, &profile_rows) {
             status = Status::Failed(format!("cannot write profiles.csv: {e}"));
@@ -317,11 +328,13 @@ fn log_step(log: &mut impl Write, step: &StepLog) {
     );
 }
 
-/// Appends one row per cut-line point: distance along the line, position, and the
-/// bilinearly interpolated pw, d and displacement.
+/// Appends one row per cut-line point: distance along the line, position, the
+/// bilinearly interpolated pw, d and displacement, and the effective stress σ' of the
+/// element holding the point (its mean, tension positive).
 fn sample_profiles(sim: &Simulation, setup: &CaseSetup, rows: &mut Vec<Vec<String>>) {
     let mesh = &sim.hm.setup.mesh;
     let (u, p) = sim.hm.split_state(&sim.state.x);
+    let stress = sim.hm.element_stress(&sim.state.x, &sim.state.d);
     let (xs, ys) = mesh.lines();
     let nx = xs.len() - 1;
     let cell = |lines: &[f64], v: f64| lines.partition_point(|&l| l <= v).clamp(1, lines.len() - 1) - 1;
@@ -329,6 +342,7 @@ fn sample_profiles(sim: &Simulation, setup: &CaseSetup, rows: &mut Vec<Vec<Strin
         for pt in pts {
             let (i, j) = (cell(xs, pt[0]), cell(ys, pt[1]));
             let nodes = mesh.elems()[j * nx + i];
+            let sigma = stress[j * nx + i];
             let (a, b) = (
                 (pt[0] - xs[i]) / (xs[i + 1] - xs[i]),
                 (pt[1] - ys[j]) / (ys[j + 1] - ys[j]),
@@ -346,6 +360,9 @@ fn sample_profiles(sim: &Simulation, setup: &CaseSetup, rows: &mut Vec<Vec<Strin
                 format!("{}", at(&|n| sim.state.d[n])),
                 format!("{}", at(&|n| u[n][0]) * 1e3),
                 format!("{}", at(&|n| u[n][1]) * 1e3),
+                format!("{}", sigma.xx / 1e6),
+                format!("{}", sigma.yy / 1e6),
+                format!("{}", sigma.xy / 1e6),
             ]);
         }
     }

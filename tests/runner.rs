@@ -433,3 +433,57 @@ fn steps_land_on_metric_times() {
         }
     }
 }
+
+/// `profiles.csv` carries the element's effective stress. In the consolidating column
+/// (side walls on rollers) each element's mean total stress σ'_yy − pw equals the top
+/// load exactly, and σ'_xx = ν/(1 − ν) σ'_yy = σ'_yy / 3 (ν = 0.25). Sampled at element
+/// centres, where the interpolated pw is the element mean.
+#[test]
+fn profiles_carry_the_effective_stress() {
+    let dir = tmp("profile-stress");
+    let text = STUDY
+        .replace("    - { label: broken, set: { solver.rtol: 1e-30 } }\n", "")
+        .replace("    - { label: stiff, set: { materials.soil.young: \"20 MPa\" } }\n", "")
+        .replace("    boundaries.top.mechanical.pressure: [\"100 kPa\", \"200 kPa\"]", "    boundaries.top.mechanical.pressure: [\"100 kPa\"]")
+        .replace(
+            "    monitors: { bottom: [\"0 m\", \"0 m\"] }",
+            "    monitors: { bottom: [\"0 m\", \"0 m\"] }\n    profiles: { axis: { from: [\"0.025 m\", \"0.125 m\"], to: [\"0.025 m\", \"0.875 m\"], points: 4 } }",
+        );
+    let study = run::load(&write_study(&dir, &text), None).unwrap();
+    let out = dir.join("out");
+    let rows = run::run(&study, &opts(&out, 1)).unwrap();
+    assert!(rows.len() == 1 && rows[0].status == "ok", "{rows:?}");
+    let csv = std::fs::read_to_string(out.join(&rows[0].case).join("profiles.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no {name} in {header:?}"))
+    };
+    let (pw, sxx, syy, sxy) = (
+        col("pw_mpa"),
+        col("sxx_eff_mpa"),
+        col("syy_eff_mpa"),
+        col("sxy_eff_mpa"),
+    );
+    let (mut n, mut top_syy) = (0, 0.0);
+    for line in lines {
+        let v: Vec<f64> = line.split(',').skip(1).map(|s| s.parse().unwrap()).collect();
+        let at = |c: usize| v[c - 1];
+        assert!(
+            (at(syy) - at(pw) + 0.1).abs() < 1e-9,
+            "total σ_yy {} in {line}",
+            at(syy) - at(pw)
+        );
+        assert!(at(syy) < 0.0, "no effective stress yet in {line}");
+        top_syy = at(syy);
+        assert!((at(sxx) - at(syy) / 3.0).abs() < 1e-9, "{line}");
+        assert!(at(sxy).abs() < 1e-9, "{line}");
+        n += 1;
+    }
+    assert_eq!(n, 4);
+    // The element under the drained top has taken over more than half of the load.
+    assert!(top_syy < -0.05, "σ'_yy below the top {top_syy}");
+}
