@@ -90,6 +90,16 @@ fn opts(out: &Path, jobs: usize) -> RunOptions {
     }
 }
 
+/// `STUDY` without its `broken` case, with `outputs` lines appended after the monitor.
+fn converging_with_outputs(lines: &str) -> String {
+    STUDY
+        .replace("    - { label: broken, set: { solver.rtol: 1e-30 } }\n", "")
+        .replace(
+            "    monitors: { bottom: [\"0 m\", \"0 m\"] }",
+            &format!("    monitors: {{ bottom: [\"0 m\", \"0 m\"] }}\n{lines}"),
+        )
+}
+
 fn load_err(text: &str) -> String {
     let dir = tmp("err");
     match run::load(&write_study(&dir, text), None) {
@@ -368,12 +378,9 @@ fn checks_take_per_profile_overrides() {
 #[test]
 fn study_figures_cover_fields_at_times_and_profiles() {
     let dir = tmp("figures");
-    let text = STUDY
-        .replace("    - { label: broken, set: { solver.rtol: 1e-30 } }\n", "")
-        .replace(
-            "    monitors: { bottom: [\"0 m\", \"0 m\"] }",
-            "    monitors: { bottom: [\"0 m\", \"0 m\"] }\n    fields_at: [\"0.5 s\"]\n    profiles: { axis: { from: [\"0 m\", \"0 m\"], to: [\"0 m\", \"1 m\"], points: 11 } }",
-        );
+    let text = converging_with_outputs(
+        "    fields_at: [\"0.5 s\"]\n    profiles: { axis: { from: [\"0 m\", \"0 m\"], to: [\"0 m\", \"1 m\"], points: 11 } }",
+    );
     let study = run::load(&write_study(&dir, &text), None).unwrap();
     let out = dir.join("out");
     run::run(&study, &opts(&out, 2)).unwrap();
@@ -441,14 +448,17 @@ fn steps_land_on_metric_times() {
 #[test]
 fn profiles_carry_the_effective_stress() {
     let dir = tmp("profile-stress");
-    let text = STUDY
-        .replace("    - { label: broken, set: { solver.rtol: 1e-30 } }\n", "")
-        .replace("    - { label: stiff, set: { materials.soil.young: \"20 MPa\" } }\n", "")
-        .replace("    boundaries.top.mechanical.pressure: [\"100 kPa\", \"200 kPa\"]", "    boundaries.top.mechanical.pressure: [\"100 kPa\"]")
-        .replace(
-            "    monitors: { bottom: [\"0 m\", \"0 m\"] }",
-            "    monitors: { bottom: [\"0 m\", \"0 m\"] }\n    profiles: { axis: { from: [\"0.025 m\", \"0.125 m\"], to: [\"0.025 m\", \"0.875 m\"], points: 4 } }",
-        );
+    let text = converging_with_outputs(
+        "    profiles: { axis: { from: [\"0.025 m\", \"0.125 m\"], to: [\"0.025 m\", \"0.875 m\"], points: 4 } }",
+    )
+    .replace(
+        "    - { label: stiff, set: { materials.soil.young: \"20 MPa\" } }\n",
+        "",
+    )
+    .replace(
+        "    boundaries.top.mechanical.pressure: [\"100 kPa\", \"200 kPa\"]",
+        "    boundaries.top.mechanical.pressure: [\"100 kPa\"]",
+    );
     let study = run::load(&write_study(&dir, &text), None).unwrap();
     let out = dir.join("out");
     let rows = run::run(&study, &opts(&out, 1)).unwrap();
