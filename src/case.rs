@@ -341,8 +341,7 @@ fn sample_profiles(sim: &Simulation, setup: &CaseSetup, rows: &mut Vec<Vec<Strin
     for (name, pts) in &setup.profiles {
         for pt in pts {
             let (i, j) = (cell(xs, pt[0]), cell(ys, pt[1]));
-            let nodes = mesh.elems()[j * nx + i];
-            let sigma = stress[j * nx + i];
+            let (nodes, sigma) = (mesh.elems()[j * nx + i], stress[j * nx + i]);
             let (a, b) = (
                 (pt[0] - xs[i]) / (xs[i + 1] - xs[i]),
                 (pt[1] - ys[j]) / (ys[j + 1] - ys[j]),

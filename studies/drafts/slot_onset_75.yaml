@@ -5,7 +5,7 @@
 # reaches σ_cr = 0.5 MPa first decides the orientation of the first crack. Cases: the
 # paper's set-up, then one departure each: half the element size, steps of at most 1 s,
 # no Eq. 68 stabilisation, a tenth of the permeability, ten times the injection rate.
-# Try: cargo run --release -- run studies/drafts/slot_onset_75.yaml (about 2 minutes),
+# Try: cargo run --release -- run studies/drafts/slot_onset_75.yaml (about 3 minutes),
 # then read <case>/profiles.csv.
 name: slot_onset_75
 base:
@@ -30,6 +30,7 @@ base:
     bottom: { mechanical: confining, flow: drained }
     fixed_points: [{ corner: bottom_left, direction: y }]
   fracture: { criterion: rankine, sigma_cr: "100 MPa", zeta: 1.0, length: "0.5 mm" }
+  # Stated so that the no_stabilisation case can override it.
   solver: { stabilisation: ppp }
   time: { end: "500 s", dt0: "1 s", dt_min: "1e-3 s", dt_max: "10 s" }
   outputs:

@@ -5,7 +5,7 @@
 # slot open horizontally first and then turn vertical, as the paper describes? This is
 # a departure from the paper's set-up, not a reading of it. Paper resolution only (the
 # 1 mm ci mesh cannot resolve the slot's stress: there the fracture stays horizontal).
-# Try: cargo run --release -- run studies/drafts/water_75_rate_x10.yaml (about 1.5 h).
+# Try: cargo run --release -- run studies/drafts/water_75_rate_x10.yaml (about 45 minutes).
 name: water_75_rate_x10
 description: (7,5) RFC with ten times the injection rate.
 base:
