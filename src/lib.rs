@@ -27,6 +27,7 @@ pub mod plot;
 pub mod report;
 pub mod run;
 pub mod solver;
+pub mod spec;
 pub mod study;
 pub mod units;
 pub mod verify;

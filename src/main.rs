@@ -249,7 +249,7 @@ fn summarise_and_check(study: &LoadedStudy, out: &Path) -> Result<bool, String> 
     let missing: Vec<&str> = study
         .cases
         .iter()
-        .map(|(c, _)| c.id.as_str())
+        .map(|c| c.expanded.id.as_str())
         .filter(|id| !rows.iter().any(|r| r.case == *id))
         .collect();
     let mut df = summary::frame(&rows).map_err(|e| e.to_string())?;
@@ -276,13 +276,16 @@ fn run_checks(study: &LoadedStudy, out: &Path, df: &DataFrame) -> Result<bool, S
         return Ok(true);
     }
     let mut series = HashMap::new();
-    for (c, _) in &study.cases {
-        let p = out.join(&c.id).join("timeseries.csv");
+    for c in &study.cases {
+        let p = out.join(&c.expanded.id).join("timeseries.csv");
         if p.exists() {
-            series.insert(c.id.clone(), read_csv(&p).map_err(|e| format!("{}: {e}", p.display()))?);
+            series.insert(
+                c.expanded.id.clone(),
+                read_csv(&p).map_err(|e| format!("{}: {e}", p.display()))?,
+            );
         }
     }
-    let results = runner::evaluate_checks(study, df, &series)?;
+    let results = runner::evaluate_checks(study, df, &series).map_err(|e| e.to_string())?;
     say!("{}", checks::print_table(&results));
     let mut table = checks::results_frame(&results);
     write_csv_atomic(&mut table, &out.join("checks.csv")).map_err(|e| e.to_string())?;
@@ -290,9 +293,7 @@ fn run_checks(study: &LoadedStudy, out: &Path, df: &DataFrame) -> Result<bool, S
 }
 
 fn plot(study: &LoadedStudy, out: &Path) -> Result<(), String> {
-    let cases: Vec<(String, bentofrac::study::schema::CaseConfig)> =
-        study.cases.iter().map(|(c, cfg)| (c.id.clone(), cfg.clone())).collect();
-    let written = runner::plots::study_plots(out, &cases)?;
+    let written = runner::plots::study_plots(out, &study.cases)?;
     say!(
         "figures: {}",
         if written.is_empty() {
@@ -348,7 +349,7 @@ fn list(path: &Path, profile: Option<&str>) -> Result<bool, String> {
         study.cases.len(),
         profile.map(|p| format!(" (profile {p})")).unwrap_or_default()
     );
-    for (c, _) in &study.cases {
+    for c in study.cases.iter().map(|c| &c.expanded) {
         let params: Vec<String> = c
             .parameters
             .iter()
@@ -363,10 +364,10 @@ fn run_case(path: &Path, out: &Path) -> Result<bool, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let config: bentofrac::study::schema::CaseConfig =
         serde_yaml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-    bentofrac::study::build::build(&config).map_err(|e| format!("{}: {e}", path.display()))?;
+    let spec = bentofrac::study::validate::validate(&config).map_err(|e| format!("{}: {e}", path.display()))?;
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     faer::set_global_parallelism(faer::Par::Seq);
-    let o = bentofrac::case::run(&config, out, &[], |p| {
+    let o = bentofrac::case::run(&spec, out, &[], |p| {
         eprint!("\rt = {:.4e} / {:.4e} s, dt {:.2e} s   ", p.t, p.end, p.dt);
     });
     eprintln!();

@@ -316,10 +316,10 @@ fn checks_pass_on_the_run_and_fail_on_a_violating_summary() {
     assert_eq!(results.len(), 2, "{}", checks::print_table(&results));
     assert!(results[0].pass, "{}", checks::print_table(&results));
     assert!(!results[1].pass && results[1].value.contains("no result for case 'stiff_pressure=100kPa'"));
+    // A case the matrix lacks is rejected when the study loads, before anything runs.
     let typo = text + &extra.replace("lower: stiff_", "lower: stif_");
-    let study = run::load(&write_study(&dir, &typo), None).unwrap();
-    let err = run::evaluate_checks(&study, &summary::frame(&partial).unwrap(), &HashMap::new()).unwrap_err();
-    assert!(err.contains("stif_pressure=100kPa"), "{err}");
+    let err = load_err(&typo);
+    assert!(err.contains("checks") && err.contains("stif_pressure=100kPa"), "{err}");
 }
 
 /// The annotated study in the README is a valid study: it loads, expands and every case
@@ -384,8 +384,7 @@ fn study_figures_cover_fields_at_times_and_profiles() {
     let study = run::load(&write_study(&dir, &text), None).unwrap();
     let out = dir.join("out");
     run::run(&study, &opts(&out, 2)).unwrap();
-    let cases: Vec<_> = study.cases.iter().map(|(c, cfg)| (c.id.clone(), cfg.clone())).collect();
-    let written = run::plots::study_plots(&out, &cases).unwrap();
+    let written = run::plots::study_plots(&out, &study.cases).unwrap();
     for stem in [
         "monitor_bottom_pw",
         "pw_0p5s",
@@ -404,7 +403,11 @@ fn study_figures_cover_fields_at_times_and_profiles() {
     }
     // No damage anywhere, so no phase-field maps.
     assert!(!out.join("plots").join("phase_field_end.png").exists());
-    assert!(out.join(&cases[0].0).join("snapshots").join("state_0p5s.csv").exists());
+    assert!(out
+        .join(&study.cases[0].expanded.id)
+        .join("snapshots")
+        .join("state_0p5s.csv")
+        .exists());
 }
 
 /// The steps land on every `metrics.times` time, so that a value "at t" is the state at

@@ -5,6 +5,7 @@
 pub mod assembly;
 pub mod dofmap;
 pub mod geometry;
+pub mod nonlinear;
 pub mod shape;
 
 pub use assembly::{SparsePattern, SparseSystem};

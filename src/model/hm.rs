@@ -15,13 +15,13 @@
 //! Sneddon's solution a crack pressure p_c can load the phase-field crack directly: it
 //! adds p_c ∫ η·∇d, the variation of the work p_c V with V = −∫ u·∇d.
 
+use crate::fem::nonlinear::{GroupNorm, NonlinearProblem};
 use crate::fem::{DofMap, ElementGeometry, Field, MeshGeometry, SparsePattern, SparseSystem};
 use crate::material::elasticity::{Elastic, Sym2};
 use crate::material::hydraulics::{crack_normal, cubic_law, kozeny_carman, porosity, transition};
 use crate::material::split::{degradation, split_stress, DegradedStress, EnergySplit};
 use crate::mesh::{Mesh, Rect, Side};
 use crate::model::boundary::{normal_component, spring_edge, Boundaries, FlowBc, MechanicalBc, Stiffness};
-use crate::solver::newton::{GroupNorm, NonlinearProblem};
 use nalgebra::Vector3;
 
 /// Pressure stabilisation of the equal-order Q4P4 element.

@@ -3,10 +3,9 @@
 //! pressure of every case side by side (mirrored about the symmetry axis) at each
 //! `outputs.fields_at` time and at the end, and the cut-line profiles.
 
+use super::StudyCase;
 use crate::mesh::Mesh;
 use crate::plot::{field_maps_labelled, profile, time_series, Curve, FieldMap, PlotError};
-use crate::study::build::build;
-use crate::study::schema::CaseConfig;
 use std::path::Path;
 
 /// Reads a CSV written by this program into (header, records).
@@ -30,25 +29,15 @@ fn read_columns(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
     Ok((header, cols))
 }
 
-/// Reference pressure of a case: pw0 + least σ0, plus σ_cr for the Rankine criterion, MPa.
-fn reference(config: &CaseConfig) -> Option<f64> {
-    let (sim, setup) = build(config).ok()?;
-    let cr = match sim.pf.setup.criterion {
-        crate::model::phase_field::Criterion::Rankine { sigma_cr, .. } if sigma_cr.is_finite() => sigma_cr,
-        _ => 0.0,
-    };
-    Some((setup.pw0 + setup.least_stress + cr) / 1e6)
-}
-
-/// Writes `plots/` under `out` for the given cases (id, config); cases without results
-/// are skipped.
-pub fn study_plots(out: &Path, cases: &[(String, CaseConfig)]) -> Result<Vec<String>, String> {
+/// Writes `plots/` under `out` for the given cases; cases without results are skipped.
+pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, String> {
     let dir = out.join("plots");
     let err = |e: PlotError| e.to_string();
     let mut written = Vec::new();
     let mut pressure = Vec::new();
     let mut monitors: Vec<(String, Vec<Curve>)> = Vec::new();
-    for (id, config) in cases {
+    for case in cases {
+        let id = &case.expanded.id;
         let ts = out.join(id).join("timeseries.csv");
         if !ts.exists() {
             continue;
@@ -61,7 +50,7 @@ pub fn study_plots(out: &Path, cases: &[(String, CaseConfig)]) -> Result<Vec<Str
                 label: id.clone(),
                 t: t.clone(),
                 y: p,
-                reference: reference(config),
+                reference: Some(case.spec.reference_pressure() / 1e6),
             });
         }
         for (i, h) in header.iter().enumerate() {
@@ -110,7 +99,7 @@ pub fn study_plots(out: &Path, cases: &[(String, CaseConfig)]) -> Result<Vec<Str
     }
     // Nodal fields at every requested time and at the end, all cases side by side.
     let mut labels: Vec<(f64, String)> = Vec::new();
-    for (id, _) in cases {
+    for id in cases.iter().map(|c| &c.expanded.id) {
         let Ok(entries) = std::fs::read_dir(out.join(id).join("snapshots")) else {
             continue;
         };
@@ -159,7 +148,7 @@ pub fn study_plots(out: &Path, cases: &[(String, CaseConfig)]) -> Result<Vec<Str
     }
     // Cut-line profiles: one figure per profile and quantity, a curve per case and time.
     let mut profiles: Vec<(String, Vec<Curve>, Vec<Curve>)> = Vec::new();
-    for (id, _) in cases {
+    for id in cases.iter().map(|c| &c.expanded.id) {
         let path = out.join(id).join("profiles.csv");
         if !path.exists() {
             continue;
@@ -207,20 +196,20 @@ struct NodalState {
 }
 
 /// The nodal states in `<case>/<file>` of every case that has one.
-fn nodal_states(out: &Path, cases: &[(String, CaseConfig)], file: &str) -> Result<Vec<NodalState>, String> {
+fn nodal_states(out: &Path, cases: &[StudyCase], file: &str) -> Result<Vec<NodalState>, String> {
     let mut states = Vec::new();
-    for (id, config) in cases {
+    for case in cases {
+        let id = &case.expanded.id;
         let path = out.join(id).join(file);
         if !path.exists() {
             continue;
         }
-        let Ok((sim, _)) = build(config) else { continue };
+        let mesh = case.spec.build_mesh().map_err(|e| format!("case {id}: {e}"))?;
         let (header, cols) = read_columns(&path)?;
         let col = |name: &str| header.iter().position(|h| h == name);
         let (Some(it), Some(id_col), Some(ip)) = (col("t_s"), col("d"), col("pw_pa")) else {
             return Err(format!("{}: needs columns t_s, d and pw_pa", path.display()));
         };
-        let mesh = sim.hm.setup.mesh.clone();
         if cols[id_col].len() != mesh.n_nodes() {
             return Err(format!(
                 "{}: {} nodes, the case's mesh has {}",
@@ -232,7 +221,7 @@ fn nodal_states(out: &Path, cases: &[(String, CaseConfig)], file: &str) -> Resul
         let t = cols[it].first().copied().unwrap_or(f64::NAN);
         states.push(NodalState {
             title: format!("{id}, t = {t:.0} s"),
-            mirror: config.outputs.mirror.unwrap_or(true),
+            mirror: case.spec.outputs.mirror,
             mesh,
             d: cols[id_col].clone(),
             pw_mpa: cols[ip].iter().map(|p| p / 1e6).collect(),

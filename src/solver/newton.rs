@@ -6,40 +6,10 @@
 //! every contribution to those rows, so "small" means small compared with the forces or
 //! fluxes actually present.
 
-use crate::fem::{SparsePattern, SparseSystem};
+pub use crate::fem::nonlinear::{GroupNorm, NonlinearProblem};
+use crate::fem::SparseSystem;
 use crate::linsolve::{DirectSolver, SolveError};
 use std::fmt;
-
-/// Residual and reference magnitude of one field group (2-norms over its free rows).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct GroupNorm {
-    pub residual: f64,
-    pub scale: f64,
-}
-
-impl GroupNorm {
-    pub fn relative(&self) -> f64 {
-        if self.scale > 0.0 {
-            self.residual / self.scale
-        } else if self.residual == 0.0 {
-            0.0
-        } else {
-            f64::INFINITY
-        }
-    }
-}
-
-/// Something Newton's method can solve.
-pub trait NonlinearProblem {
-    fn pattern(&self) -> &SparsePattern;
-    /// Names of the field groups whose norms `assemble` returns.
-    fn group_names(&self) -> &'static [&'static str];
-    /// Imposes Dirichlet values on a trial state.
-    fn prepare(&self, x: &mut [f64]);
-    /// Fills `sys` with the tangent and −R (constrained rows already replaced by zero
-    /// corrections) and returns the residual norms per group.
-    fn assemble(&self, x: &[f64], sys: &mut SparseSystem) -> Vec<GroupNorm>;
-}
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NewtonSettings {
@@ -249,6 +219,7 @@ pub fn solve(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fem::SparsePattern;
     use crate::linsolve::Method;
 
     /// One unknown with residual and derivative `f(x, k)` at the k-th assembly.

@@ -2,6 +2,6 @@
 //! matrix, profiles (named overrides such as the coarse `ci`), metrics and checks.
 //! This layer knows the case file format, not finite elements.
 
-pub mod build;
 pub mod schema;
 pub mod sweep;
+pub mod validate;

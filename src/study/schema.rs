@@ -7,8 +7,10 @@
 //! writes them.
 
 use crate::units::RawQuantity;
-use serde::{Deserialize, Serialize};
+use serde::de::{self, IntoDeserializer, MapAccess, Visitor};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::collections::BTreeMap;
+use std::marker::PhantomData;
 
 /// One case.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
@@ -21,8 +23,7 @@ pub struct CaseConfig {
     pub default_material: String,
     #[serde(default)]
     pub fluid: FluidConfig,
-    /// `water` (single phase, Sect. 6.1) or `none` (pure mechanics).
-    pub flow: String,
+    pub flow: FlowModel,
     #[serde(default)]
     pub zones: BTreeMap<String, ZoneConfig>,
     pub initial: InitialConfig,
@@ -112,8 +113,7 @@ impl Default for FluidConfig {
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ZoneConfig {
-    /// `injection`, `material`, `damage` or `fixed_pressure`.
-    pub kind: String,
+    pub kind: ZoneKind,
     /// [x0, x1].
     pub x: [RawQuantity; 2],
     /// [y0, y1].
@@ -166,22 +166,36 @@ pub struct SideConfig {
 }
 
 fn no_flow() -> FlowConfig {
-    FlowConfig::Word("no_flow".into())
+    WordOr::Word(FlowWord::NoFlow)
 }
 
 /// `symmetry`, `free`, `confining` (pressure σ0·n + pw0 that holds the initial state), or
 /// the long form `{ kind: pressure|spring|confining|displacement, ... }`.
-#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
-#[serde(untagged)]
-pub enum MechanicalConfig {
-    Word(String),
-    Full(MechanicalFull),
+pub type MechanicalConfig = WordOr<MechanicalWord, MechanicalFull>;
+
+/// The short forms of a side's mechanical condition.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MechanicalWord {
+    Symmetry,
+    Free,
+    Confining,
+}
+
+/// The kinds of the long form of a side's mechanical condition.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MechanicalKind {
+    Pressure,
+    Spring,
+    Confining,
+    Displacement,
 }
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct MechanicalFull {
-    pub kind: String,
+    pub kind: MechanicalKind,
     #[serde(default)]
     pub pressure: Option<RawQuantity>,
     /// Normal spring stiffness (Pa/m or `infinite`).
@@ -192,34 +206,43 @@ pub struct MechanicalFull {
     pub rate: Option<RawQuantity>,
 }
 
-#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
-#[serde(untagged)]
-pub enum FlowConfig {
-    Word(String),
-    Full(FlowFull),
+pub type FlowConfig = WordOr<FlowWord, FlowFull>;
+
+/// The short forms of a side's flow condition.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FlowWord {
+    NoFlow,
+    /// p = pw0.
+    Drained,
+}
+
+/// The kinds of the long form of a side's flow condition.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FlowKind {
+    Pressure,
 }
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct FlowFull {
-    pub kind: String,
+    pub kind: FlowKind,
     pub pressure: RawQuantity,
 }
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct FixedPointConfig {
-    /// `bottom_left`, `bottom_right`, `top_left`, `top_right`.
-    pub corner: String,
-    /// `x` or `y`.
-    pub direction: String,
+    pub corner: CornerName,
+    /// The displacement component held at zero.
+    pub direction: Axis,
 }
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct FractureConfig {
-    /// `griffith` (GFC, Eq. 40) or `rankine` (RFC, Eq. 49).
-    pub criterion: String,
+    pub criterion: CriterionKind,
     /// Regularisation length l.
     pub length: RawQuantity,
     /// Critical energy release rate (GFC).
@@ -232,17 +255,16 @@ pub struct FractureConfig {
     #[serde(default = "one")]
     pub zeta: f64,
     /// Principal stresses the RFC looks at: `undegraded` (σ̃ = C:ε̃) or `degraded`.
-    #[serde(default = "undegraded")]
-    pub rankine_stress: String,
+    #[serde(default)]
+    pub rankine_stress: RankineStressWord,
     /// Residual stiffness k of Eq. 26.
     #[serde(default = "default_k")]
     pub degradation_k: f64,
-    /// `spectral` (Eqs. 27–29) or `isotropic`.
-    #[serde(default = "spectral")]
-    pub split: String,
-    /// Reaction-term mass of the phase-field equation: `lumped` or `consistent`.
-    #[serde(default = "lumped")]
-    pub mass: String,
+    #[serde(default)]
+    pub split: SplitWord,
+    /// Reaction-term mass of the phase-field equation.
+    #[serde(default)]
+    pub mass: MassWord,
     /// Phase-field viscosity η (a time, default 0: the paper's rate-independent model).
     #[serde(default)]
     pub viscosity: Option<RawQuantity>,
@@ -251,17 +273,8 @@ pub struct FractureConfig {
 fn one() -> f64 {
     1.0
 }
-fn undegraded() -> String {
-    "undegraded".into()
-}
 fn default_k() -> f64 {
     1e-6
-}
-fn spectral() -> String {
-    "spectral".into()
-}
-fn lumped() -> String {
-    "lumped".into()
 }
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
@@ -317,12 +330,10 @@ pub struct HydraulicsConfig {
     /// φ = φ0 + ε_v (true) or φ = φ0.
     #[serde(default = "yes")]
     pub porosity_update: bool,
-    /// `kozeny_carman` (Eq. 56) or `constant`.
-    #[serde(default = "kozeny")]
-    pub permeability: String,
-    /// `cubic_law` (Eq. 57), `multiplier` or `none`.
-    #[serde(default = "cubic")]
-    pub fracture: String,
+    #[serde(default)]
+    pub permeability: PermeabilityLaw,
+    #[serde(default)]
+    pub fracture: FractureFlow,
     /// f of k_f = f k_p with `fracture: multiplier`.
     #[serde(default)]
     pub multiplier: Option<f64>,
@@ -339,12 +350,6 @@ pub struct HydraulicsConfig {
 fn yes() -> bool {
     true
 }
-fn kozeny() -> String {
-    "kozeny_carman".into()
-}
-fn cubic() -> String {
-    "cubic_law".into()
-}
 fn theta_t() -> f64 {
     50.0
 }
@@ -356,8 +361,8 @@ impl Default for HydraulicsConfig {
     fn default() -> Self {
         Self {
             porosity_update: true,
-            permeability: kozeny(),
-            fracture: cubic(),
+            permeability: PermeabilityLaw::default(),
+            fracture: FractureFlow::default(),
             multiplier: None,
             residual_aperture: None,
             theta_t: theta_t(),
@@ -379,10 +384,9 @@ pub struct SolverConfig {
     /// to the same tolerance and the coarse Sect. 6.1 cases then needed 2–3× the steps.
     #[serde(default)]
     pub reuse_factorisation: bool,
-    /// HM linear solver: `ldlt_gmres` (default; GMRES preconditioned by a kept LDLᵀ of the
-    /// Jacobian's symmetric part, LU where it does not converge) or `lu`.
-    #[serde(default = "ldlt_gmres")]
-    pub linear: String,
+    /// HM linear solver.
+    #[serde(default)]
+    pub linear: LinearWord,
     /// Cap on staggered iterations per step; 6× this at the minimum step, where a crack
     /// jump cannot be made smaller by a shorter step.
     #[serde(default = "max_staggered")]
@@ -400,9 +404,8 @@ pub struct SolverConfig {
     /// the minimum step (see `StaggeredSettings::monotone_history`). Off by default.
     #[serde(default)]
     pub monotone_history: bool,
-    /// `ppp` (Eq. 68) or `none`.
-    #[serde(default = "ppp")]
-    pub stabilisation: String,
+    #[serde(default)]
+    pub stabilisation: StabilisationWord,
 }
 
 fn rtol() -> f64 {
@@ -410,9 +413,6 @@ fn rtol() -> f64 {
 }
 fn max_newton() -> usize {
     solver_defaults().newton.max_iterations
-}
-fn ldlt_gmres() -> String {
-    "ldlt_gmres".into()
 }
 fn max_staggered() -> usize {
     solver_defaults().max_iterations
@@ -426,9 +426,6 @@ fn anderson_depth() -> usize {
 fn stall_factor() -> f64 {
     solver_defaults().stall_factor
 }
-fn ppp() -> String {
-    "ppp".into()
-}
 
 impl Default for SolverConfig {
     fn default() -> Self {
@@ -436,13 +433,13 @@ impl Default for SolverConfig {
             rtol: rtol(),
             max_newton: max_newton(),
             reuse_factorisation: false,
-            linear: ldlt_gmres(),
+            linear: LinearWord::default(),
             max_staggered: max_staggered(),
             d_tol: d_tol(),
             stall_factor: stall_factor(),
             anderson_depth: anderson_depth(),
             monotone_history: false,
-            stabilisation: ppp(),
+            stabilisation: StabilisationWord::default(),
         }
     }
 }
@@ -476,4 +473,160 @@ pub struct ProfileConfig {
 
 fn profile_points() -> usize {
     101
+}
+
+/// A choice written either as one word (`drained`) or as a mapping whose `kind` names it
+/// and whose other keys give its values (`{ kind: pressure, pressure: "1 MPa" }`). An
+/// unknown word is serde's unknown-variant error, so it carries the words allowed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum WordOr<W, F> {
+    Word(W),
+    Full(F),
+}
+
+impl<'de, W: Deserialize<'de>, F: Deserialize<'de>> Deserialize<'de> for WordOr<W, F> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct WordOrVisitor<W, F>(PhantomData<(W, F)>);
+        impl<'de, W: Deserialize<'de>, F: Deserialize<'de>> Visitor<'de> for WordOrVisitor<W, F> {
+            type Value = WordOr<W, F>;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a word or a mapping with `kind`")
+            }
+            fn visit_str<E: de::Error>(self, s: &str) -> Result<Self::Value, E> {
+                W::deserialize(s.into_deserializer()).map(WordOr::Word)
+            }
+            fn visit_map<A: MapAccess<'de>>(self, m: A) -> Result<Self::Value, A::Error> {
+                F::deserialize(de::value::MapAccessDeserializer::new(m)).map(WordOr::Full)
+            }
+        }
+        d.deserialize_any(WordOrVisitor(PhantomData))
+    }
+}
+
+impl<W: Serialize, F: Serialize> Serialize for WordOr<W, F> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            WordOr::Word(w) => w.serialize(s),
+            WordOr::Full(f) => f.serialize(s),
+        }
+    }
+}
+
+/// Which fluids are solved for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FlowModel {
+    /// Single-phase water (Sect. 6.1).
+    Water,
+    /// Pure mechanics.
+    None,
+}
+
+/// What a zone does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ZoneKind {
+    /// A water mass source (`rate`).
+    Injection,
+    /// Elements of another material (`material`).
+    Material,
+    /// Initial damage d = 1 on its nodes.
+    Damage,
+    /// Nodes held at a pore pressure (`pressure`).
+    FixedPressure,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CornerName {
+    BottomLeft,
+    BottomRight,
+    TopLeft,
+    TopRight,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Axis {
+    X,
+    Y,
+}
+
+/// The crack driving force.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CriterionKind {
+    /// GFC, Eq. 40 (needs `gc`).
+    Griffith,
+    /// RFC, Eq. 49 (needs `sigma_cr`).
+    Rankine,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RankineStressWord {
+    /// σ̃ = C : ε̃.
+    #[default]
+    Undegraded,
+    Degraded,
+}
+
+/// Which energy is degraded.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SplitWord {
+    /// Eqs. 27–29.
+    #[default]
+    Spectral,
+    Isotropic,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MassWord {
+    #[default]
+    Lumped,
+    Consistent,
+}
+
+/// Matrix permeability law.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PermeabilityLaw {
+    /// Eq. 56.
+    #[default]
+    KozenyCarman,
+    Constant,
+}
+
+/// Fracture permeability law.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FractureFlow {
+    /// Eq. 57.
+    #[default]
+    CubicLaw,
+    /// k_f = f k_p (`multiplier`).
+    Multiplier,
+    None,
+}
+
+/// HM linear solver.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LinearWord {
+    /// GMRES preconditioned by a kept LDLᵀ of the Jacobian's symmetric part, LU where it
+    /// does not converge.
+    #[default]
+    LdltGmres,
+    Lu,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StabilisationWord {
+    /// Eq. 68.
+    #[default]
+    Ppp,
+    None,
 }

@@ -1,0 +1,122 @@
+//! A case's `log.txt`: the resolved parameters with units, every step and every rejected
+//! step with its reason, and where the time went. A failed write is kept and reported,
+//! so that a case whose log could not be written does not pass as complete.
+
+use crate::solver::staggered::{Simulation, StepLog};
+use crate::spec::CaseSpec;
+use std::fmt;
+use std::fs::File;
+use std::io::{self, BufWriter, Write};
+use std::path::Path;
+
+/// `log.txt`, flushed after every line so that a long case can be followed with `tail -f`.
+pub struct CaseLog {
+    out: BufWriter<File>,
+    error: Option<io::Error>,
+}
+
+impl CaseLog {
+    pub fn create(path: &Path) -> io::Result<Self> {
+        Ok(Self {
+            out: BufWriter::new(File::create(path)?),
+            error: None,
+        })
+    }
+
+    /// Writes one line; the first failure is kept for [`CaseLog::take_error`].
+    pub fn line(&mut self, text: fmt::Arguments) {
+        if self.error.is_none() {
+            if let Err(e) = writeln!(self.out, "{text}").and_then(|()| self.out.flush()) {
+                self.error = Some(e);
+            }
+        }
+    }
+
+    /// The first write that failed, if any.
+    pub fn take_error(&mut self) -> Option<io::Error> {
+        self.error.take()
+    }
+
+    pub fn step(&mut self, step: &StepLog) {
+        for r in &step.rejections {
+            self.line(format_args!(
+                "rejected t = {:.6e} s, dt = {:.3e} s: {}",
+                r.t, r.dt, r.reason
+            ));
+        }
+        self.line(format_args!(
+            "step t = {:.6e} s, dt = {:.3e} s, {} staggered, {} Newton, max|dd| = {:.3e}{}",
+            step.t,
+            step.dt,
+            step.staggered_iterations,
+            step.newton_iterations,
+            step.max_dd,
+            step.note.as_deref().map(|n| format!(" ({n})")).unwrap_or_default()
+        ));
+    }
+
+    /// The resolved parameters of a case, with units, for the top of its log.
+    pub fn describe(&mut self, sim: &Simulation, spec: &CaseSpec) {
+        let hm = &sim.hm.setup;
+        self.line(format_args!(
+            "mesh: {} elements, {} nodes; HM dofs {}; flow {:?}; stabilisation {:?}",
+            hm.mesh.n_elems(),
+            hm.mesh.n_nodes(),
+            sim.hm.dofs.n_dofs(),
+            hm.flow,
+            hm.stabilisation
+        ));
+        for (i, m) in hm.materials.iter().enumerate() {
+            self.line(format_args!(
+                "material {i}: E = {:.4e} Pa, nu = {:.4}, porosity = {}, k = {:.4e} m^2, mu_w = {:.3e} Pa s, K_w = {:.4e} Pa",
+                m.elastic.young(),
+                m.elastic.poisson(),
+                m.porosity,
+                m.permeability,
+                m.viscosity,
+                m.fluid_bulk
+            ));
+        }
+        self.line(format_args!(
+            "initial: pw0 = {:.4e} Pa, sigma0 (tension +) = ({:.4e}, {:.4e}, {:.4e}) Pa\nfracture: {:?}, l = {:.4e} m, split {:?}, k = {:e}",
+            spec.pw0(),
+            hm.sigma0.xx,
+            hm.sigma0.yy,
+            hm.sigma0.xy,
+            sim.pf.setup.criterion,
+            sim.pf.setup.length,
+            hm.split,
+            hm.degradation_k
+        ));
+        self.line(format_args!(
+            "boundaries: {:?}\nsettings: {:?}\nend time {:.4e} s",
+            hm.boundaries, sim.settings, spec.end
+        ));
+    }
+
+    /// The closing lines: how the case ended and where the time went.
+    pub fn timings(&mut self, sim: &Simulation, steps: usize, rejected: usize, wall_s: f64) {
+        self.line(format_args!(
+            "end: t = {:.6e} s, {steps} steps, {rejected} rejected, {wall_s:.2} s wall",
+            sim.state.t
+        ));
+        let tm = sim.timings();
+        let (hs, ps) = (tm.hm_solver, tm.pf_solver);
+        self.line(format_args!(
+            "time: HM Newton {:.2} s (factorisations {:.2} s: {} numeric; solves {:.2} s, {} GMRES iterations, \
+             {} LU fallbacks), phase field {:.2} s (factorisations {:.2} s), driving force {:.2} s; \
+             {} staggered iterations in all ({} Newton solves accepted at the round-off floor)",
+            tm.hm_newton_s,
+            hs.symbolic_s + hs.numeric_s,
+            hs.n_numeric,
+            hs.solve_s,
+            hs.krylov_iterations,
+            hs.n_fallback,
+            tm.pf_total_s,
+            ps.symbolic_s + ps.numeric_s,
+            tm.driving_force_s,
+            tm.staggered_iterations,
+            tm.newton_at_floor
+        ));
+    }
+}

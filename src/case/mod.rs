@@ -1,0 +1,229 @@
+//! Runs one case: builds its simulation from a validated [`CaseSpec`], steps it to the
+//! end time, and writes its time series, fields, profiles and log. This is where the
+//! study layer meets the solver: `run(spec, dir, stops, progress) → CaseOutcome`.
+//!
+//! Every write is checked: a result that could not be written makes the case fail with
+//! a message naming the file, so the summary never shows a case as complete when part of
+//! it is missing.
+
+pub mod build;
+pub mod log;
+pub mod metrics;
+pub mod series;
+pub mod snapshot;
+
+pub use build::{build, Built, Probes};
+pub use metrics::{orientation, FractureShape, CRACKED};
+pub use series::{read_timeseries, time_label, MonitorValue, Sample, SERIES_COLUMNS};
+
+use crate::output::fields::FieldWriter;
+use crate::spec::CaseSpec;
+use log::CaseLog;
+use metrics::{fracture_shape, sample, touches_outer_side};
+use series::write_timeseries;
+use snapshot::{sample_profiles, write_nodal_state, PROFILE_COLUMNS};
+use std::path::Path;
+use std::time::Instant;
+
+/// Progress of a running case, for progress bars.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Progress {
+    pub t: f64,
+    pub end: f64,
+    pub dt: f64,
+    pub staggered_iterations: usize,
+    pub rejected: usize,
+}
+
+/// How a case ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Status {
+    Ok,
+    /// Could not be set up, stopped before its end time, or could not write a result (its
+    /// last good state is written where possible).
+    Failed(String),
+}
+
+/// Wall-clock seconds between rewrites of a running case's `timeseries.csv`.
+const SERIES_WRITE_INTERVAL_S: f64 = 10.0;
+
+/// What a case produced.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CaseOutcome {
+    pub status: Status,
+    pub samples: Vec<Sample>,
+    pub monitor_names: Vec<String>,
+    pub fracture: Option<FractureShape>,
+    /// First time d ≥ 0.9 touched the right, top or bottom side, s.
+    pub boundary_reached: Option<f64>,
+    pub pw0: f64,
+    pub least_stress: f64,
+    pub steps: usize,
+    pub rejected_steps: usize,
+    pub wall_s: f64,
+}
+
+impl CaseOutcome {
+    /// A case that stopped before producing anything.
+    pub fn failed_setup(message: String, wall_s: f64) -> Self {
+        Self {
+            status: Status::Failed(message),
+            samples: vec![],
+            monitor_names: vec![],
+            fracture: None,
+            boundary_reached: None,
+            pw0: f64::NAN,
+            least_stress: f64::NAN,
+            steps: 0,
+            rejected_steps: 0,
+            wall_s,
+        }
+    }
+}
+
+/// The first failure of a run; later ones are not allowed to hide it.
+fn fail(status: &mut Status, message: String) {
+    if *status == Status::Ok {
+        *status = Status::Failed(message);
+    }
+}
+
+/// Runs a case into `dir` (which must exist), reporting progress after every step. The
+/// steps land on every `outputs.fields_at` time and on every time in `stops` (the times
+/// the study's metrics are read at), so that a value "at t" is the state at t.
+pub fn run(spec: &CaseSpec, dir: &Path, stops: &[f64], mut progress: impl FnMut(Progress)) -> CaseOutcome {
+    let start = Instant::now();
+    let Built { mut sim, probes } = match build(spec) {
+        Ok(b) => b,
+        Err(e) => return CaseOutcome::failed_setup(format!("invalid case: {e}"), start.elapsed().as_secs_f64()),
+    };
+    let mut log = match CaseLog::create(&dir.join("log.txt")) {
+        Ok(l) => l,
+        Err(e) => return CaseOutcome::failed_setup(format!("cannot write log.txt: {e}"), 0.0),
+    };
+    log.describe(&sim, spec);
+    let mut fields = match FieldWriter::new(dir) {
+        Ok(f) => f,
+        Err(e) => return CaseOutcome::failed_setup(format!("cannot create fields/: {e}"), 0.0),
+    };
+    let series_path = dir.join("timeseries.csv");
+    let mut samples = vec![sample(&sim, &probes)];
+    let monitor_names: Vec<String> = probes.monitors.iter().map(|m| m.0.clone()).collect();
+    let mut last_series_write = Instant::now();
+    let mut profile_rows = Vec::new();
+    let mut boundary_reached = None;
+    let mut next_field = 0;
+    let mut status = Status::Ok;
+    let (mut steps, mut rejected) = (0, 0);
+    if let Err(e) = fields.write(&sim.hm, &sim.state.x, &sim.state.d, 0.0) {
+        fail(&mut status, format!("cannot write fields: {e}"));
+    }
+    let mut landings: Vec<f64> = spec
+        .outputs
+        .fields_at
+        .iter()
+        .chain(stops)
+        .copied()
+        .filter(|&t| t < spec.end)
+        .collect();
+    landings.sort_by(f64::total_cmp);
+    while status == Status::Ok && sim.state.t < spec.end * (1.0 - 1e-12) {
+        let stop = landings
+            .iter()
+            .copied()
+            .find(|&tl| tl > sim.state.t * (1.0 + 1e-12))
+            .unwrap_or(spec.end);
+        match sim.advance(stop) {
+            Ok(step) => {
+                steps += 1;
+                rejected += step.rejections.len();
+                log.step(&step);
+                if let Some(e) = log.take_error() {
+                    fail(&mut status, format!("cannot write log.txt: {e}"));
+                }
+                if boundary_reached.is_none() && touches_outer_side(&sim, &probes) {
+                    boundary_reached = Some(sim.state.t);
+                }
+                samples.push(sample(&sim, &probes));
+                // A long case keeps a current time series on disk (rewritten atomically), so
+                // that stopping it early loses nothing already computed.
+                if last_series_write.elapsed().as_secs_f64() > SERIES_WRITE_INTERVAL_S {
+                    if let Err(e) = write_timeseries(&monitor_names, &samples, &series_path) {
+                        fail(&mut status, format!("cannot write timeseries.csv: {e}"));
+                    }
+                    last_series_write = Instant::now();
+                }
+                let fields_at = &spec.outputs.fields_at;
+                if fields_at
+                    .get(next_field)
+                    .is_some_and(|&tf| sim.state.t >= tf * (1.0 - 1e-12))
+                {
+                    let label = time_label(fields_at[next_field]);
+                    next_field += 1;
+                    sample_profiles(&sim, &spec.outputs.profiles, &mut profile_rows);
+                    if let Err(e) = fields.write(&sim.hm, &sim.state.x, &sim.state.d, sim.state.t) {
+                        fail(&mut status, format!("cannot write fields: {e}"));
+                    }
+                    let snapshot = dir.join("snapshots").join(format!("state_{label}.csv"));
+                    if let Err(e) =
+                        std::fs::create_dir_all(dir.join("snapshots")).and_then(|()| write_nodal_state(&sim, &snapshot))
+                    {
+                        fail(&mut status, format!("cannot write {}: {e}", snapshot.display()));
+                    }
+                }
+                progress(Progress {
+                    t: sim.state.t,
+                    end: spec.end,
+                    dt: step.dt,
+                    staggered_iterations: step.staggered_iterations,
+                    rejected,
+                });
+            }
+            Err(f) => {
+                rejected += f.rejections.len();
+                for r in &f.rejections {
+                    log.line(format_args!(
+                        "rejected t = {:.6e} s, dt = {:.3e} s: {}",
+                        r.t, r.dt, r.reason
+                    ));
+                }
+                log.line(format_args!("FAILED: {f}"));
+                fail(&mut status, f.to_string());
+            }
+        }
+    }
+    // The last good state, whether the case finished or not.
+    if let Err(e) = fields.write(&sim.hm, &sim.state.x, &sim.state.d, sim.state.t) {
+        fail(&mut status, format!("cannot write fields: {e}"));
+    }
+    if !spec.outputs.profiles.is_empty() {
+        sample_profiles(&sim, &spec.outputs.profiles, &mut profile_rows);
+        if let Err(e) = crate::output::write_csv(&dir.join("profiles.csv"), &PROFILE_COLUMNS, &profile_rows) {
+            fail(&mut status, format!("cannot write profiles.csv: {e}"));
+        }
+    }
+    if let Err(e) = write_nodal_state(&sim, &dir.join("final_state.csv")) {
+        fail(&mut status, format!("cannot write final_state.csv: {e}"));
+    }
+    let fracture = fracture_shape(&sim, &probes);
+    let wall_s = start.elapsed().as_secs_f64();
+    log.timings(&sim, steps, rejected, wall_s);
+    if let Some(e) = log.take_error() {
+        fail(&mut status, format!("cannot write log.txt: {e}"));
+    }
+    if let Err(e) = write_timeseries(&monitor_names, &samples, &series_path) {
+        fail(&mut status, format!("cannot write timeseries.csv: {e}"));
+    }
+    CaseOutcome {
+        status,
+        monitor_names,
+        samples,
+        fracture,
+        boundary_reached,
+        pw0: spec.pw0(),
+        least_stress: spec.initial.least_stress(),
+        steps,
+        rejected_steps: rejected,
+        wall_s,
+    }
+}

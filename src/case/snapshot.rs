@@ -1,0 +1,84 @@
+//! Snapshots of a case's state for post-processing: the cut lines of `profiles.csv` and
+//! the nodal x, y, d, pw tables of `final_state.csv` and `snapshots/`.
+
+use crate::output::write_csv;
+use crate::solver::staggered::Simulation;
+use std::path::Path;
+
+/// The columns of `profiles.csv`.
+pub const PROFILE_COLUMNS: [&str; 12] = [
+    "profile",
+    "t_s",
+    "s_mm",
+    "x_mm",
+    "y_mm",
+    "pw_mpa",
+    "d",
+    "ux_mm",
+    "uy_mm",
+    "sxx_eff_mpa",
+    "syy_eff_mpa",
+    "sxy_eff_mpa",
+];
+
+/// Appends one row per cut-line point: distance along the line, position, the
+/// bilinearly interpolated pw, d and displacement, and the effective stress σ' of the
+/// element holding the point (its mean, tension positive).
+pub fn sample_profiles(sim: &Simulation, profiles: &[(String, Vec<[f64; 2]>)], rows: &mut Vec<Vec<String>>) {
+    let mesh = &sim.hm.setup.mesh;
+    let (u, p) = sim.hm.split_state(&sim.state.x);
+    let stress = sim.hm.element_stress(&sim.state.x, &sim.state.d);
+    let (xs, ys) = mesh.lines();
+    let nx = xs.len() - 1;
+    let cell = |lines: &[f64], v: f64| lines.partition_point(|&l| l <= v).clamp(1, lines.len() - 1) - 1;
+    for (name, pts) in profiles {
+        for pt in pts {
+            let (i, j) = (cell(xs, pt[0]), cell(ys, pt[1]));
+            let (nodes, sigma) = (mesh.elems()[j * nx + i], stress[j * nx + i]);
+            let (a, b) = (
+                (pt[0] - xs[i]) / (xs[i + 1] - xs[i]),
+                (pt[1] - ys[j]) / (ys[j + 1] - ys[j]),
+            );
+            let w = [(1.0 - a) * (1.0 - b), a * (1.0 - b), a * b, (1.0 - a) * b];
+            let at = |f: &dyn Fn(usize) -> f64| -> f64 { (0..4).map(|k| w[k] * f(nodes[k])).sum() };
+            let s = (pt[0] - pts[0][0]).hypot(pt[1] - pts[0][1]);
+            rows.push(vec![
+                name.clone(),
+                format!("{}", sim.state.t),
+                format!("{}", s * 1e3),
+                format!("{}", pt[0] * 1e3),
+                format!("{}", pt[1] * 1e3),
+                format!("{}", at(&|n| p[n]) / 1e6),
+                format!("{}", at(&|n| sim.state.d[n])),
+                format!("{}", at(&|n| u[n][0]) * 1e3),
+                format!("{}", at(&|n| u[n][1]) * 1e3),
+                format!("{}", sigma.xx / 1e6),
+                format!("{}", sigma.yy / 1e6),
+                format!("{}", sigma.xy / 1e6),
+            ]);
+        }
+    }
+}
+
+/// Nodal x, y, d and pw of the current state (`final_state.csv`, `snapshots/state_<t>.csv`).
+pub fn write_nodal_state(sim: &Simulation, path: &Path) -> std::io::Result<()> {
+    let (_, p) = sim.hm.split_state(&sim.state.x);
+    let rows: Vec<Vec<String>> = sim
+        .hm
+        .setup
+        .mesh
+        .nodes()
+        .iter()
+        .enumerate()
+        .map(|(n, xy)| {
+            vec![
+                format!("{}", sim.state.t),
+                format!("{}", xy[0]),
+                format!("{}", xy[1]),
+                format!("{}", sim.state.d[n]),
+                format!("{}", p[n]),
+            ]
+        })
+        .collect();
+    write_csv(path, &["t_s", "x_m", "y_m", "d", "pw_pa"], &rows)
+}

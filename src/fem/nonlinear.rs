@@ -1,0 +1,37 @@
+//! The interface between a discretised problem and the nonlinear solver: residual and
+//! tangent assembled into a sparse system, with residual norms per field group. It sits
+//! here, below both, so that the element assemblers of `model` implement it and the
+//! solvers of `solver` drive it without either importing the other.
+
+use super::{SparsePattern, SparseSystem};
+
+/// Residual and reference magnitude of one field group (2-norms over its free rows).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GroupNorm {
+    pub residual: f64,
+    pub scale: f64,
+}
+
+impl GroupNorm {
+    pub fn relative(&self) -> f64 {
+        if self.scale > 0.0 {
+            self.residual / self.scale
+        } else if self.residual == 0.0 {
+            0.0
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
+/// Something Newton's method can solve.
+pub trait NonlinearProblem {
+    fn pattern(&self) -> &SparsePattern;
+    /// Names of the field groups whose norms `assemble` returns.
+    fn group_names(&self) -> &'static [&'static str];
+    /// Imposes Dirichlet values on a trial state.
+    fn prepare(&self, x: &mut [f64]);
+    /// Fills `sys` with the tangent and −R (constrained rows already replaced by zero
+    /// corrections) and returns the residual norms per group.
+    fn assemble(&self, x: &[f64], sys: &mut SparseSystem) -> Vec<GroupNorm>;
+}

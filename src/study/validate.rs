@@ -1,0 +1,703 @@
+//! From a case file to a [`CaseSpec`]: units converted to SI and every value checked
+//! (positive where it must be, in range, consistent with the choices around it, zones
+//! inside the domain and on mesh lines, mesh lengths adding up). Every error found is
+//! collected, each naming the key path and the value written. Unknown keys and words
+//! have already been rejected by serde when the file was read (see `schema`).
+
+use super::schema::{self, *};
+use crate::material::split::EnergySplit;
+use crate::mesh::{AxisSegment, Corner, Mesh, MeshSpec, Rect, Side};
+use crate::model::boundary::{Boundaries, FixedPoint, FlowBc, MechanicalBc, SideBc, Stiffness};
+use crate::model::hm::{Flow, FracturePermeability, Hydraulics, Stabilisation};
+use crate::model::phase_field::{Criterion, RankineStress, ReactionMass};
+use crate::solver::newton::{LinearSolver, NewtonSettings};
+use crate::solver::staggered::{StaggeredSettings, TimeStepping};
+use crate::spec::{self, CaseSpec, Fluid, Fracture, Initial, Outputs, Zone};
+use crate::units::{Dimension, RawQuantity, Value};
+use std::fmt;
+
+/// A value in a case file that cannot be used.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CaseError {
+    /// Dotted key path, e.g. `materials.clay.young`.
+    pub key: String,
+    /// The value as written (empty where the key is missing or the value is a whole section).
+    pub value: String,
+    pub message: String,
+}
+
+impl fmt::Display for CaseError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.value.is_empty() {
+            write!(f, "{}: {}", self.key, self.message)
+        } else {
+            write!(f, "{} = {}: {}", self.key, self.value, self.message)
+        }
+    }
+}
+
+impl std::error::Error for CaseError {}
+
+/// Every error found in one case, in the order of the case file's sections.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CaseErrors(pub Vec<CaseError>);
+
+impl fmt::Display for CaseErrors {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (i, e) in self.0.iter().enumerate() {
+            if i > 0 {
+                f.write_str("\n")?;
+            }
+            write!(f, "{e}")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for CaseErrors {}
+
+fn shown(q: &RawQuantity) -> String {
+    match q {
+        RawQuantity::Number(v) => format!("{v}"),
+        RawQuantity::Text(s) => format!("{s:?}"),
+    }
+}
+
+/// Collects errors; each check returns a usable value or, after recording what is wrong,
+/// NaN (a spec with errors is never returned, so the placeholder goes nowhere).
+#[derive(Default)]
+struct Checker {
+    errors: Vec<CaseError>,
+}
+
+impl Checker {
+    fn fail(&mut self, key: &str, value: impl fmt::Display, message: impl Into<String>) {
+        self.errors.push(CaseError {
+            key: key.to_string(),
+            value: value.to_string(),
+            message: message.into(),
+        });
+    }
+
+    /// A finite SI value of the given dimension.
+    fn si(&mut self, key: &str, q: &RawQuantity, dim: Dimension) -> f64 {
+        q.finite_si(dim).unwrap_or_else(|e| {
+            self.fail(key, shown(q), e.reason);
+            f64::NAN
+        })
+    }
+
+    fn positive(&mut self, key: &str, q: &RawQuantity, dim: Dimension) -> f64 {
+        let v = self.si(key, q, dim);
+        if v.is_nan() || v > 0.0 {
+            return v;
+        }
+        self.fail(key, shown(q), format!("must be positive (in {})", dim.si_unit()));
+        f64::NAN
+    }
+
+    fn non_negative(&mut self, key: &str, q: &RawQuantity, dim: Dimension) -> f64 {
+        let v = self.si(key, q, dim);
+        if v.is_nan() || v >= 0.0 {
+            return v;
+        }
+        self.fail(
+            key,
+            shown(q),
+            "must not be negative (stresses and pressures are compressive magnitudes)",
+        );
+        f64::NAN
+    }
+
+    /// A plain number in the open interval (lo, hi).
+    fn number_in(&mut self, key: &str, v: f64, lo: f64, hi: f64, what: &str) -> f64 {
+        if v.is_finite() && v > lo && v < hi {
+            return v;
+        }
+        self.fail(key, v, format!("must be {what}"));
+        f64::NAN
+    }
+
+    /// An optional key that the surrounding choice does not use.
+    fn unused(&mut self, key: &str, present: bool, why: impl fmt::Display) {
+        if present {
+            self.fail(key, "", format!("does not apply to {why}"));
+        }
+    }
+
+    /// A key that the surrounding choice needs.
+    fn needed<'a, T>(&mut self, key: &str, v: Option<&'a T>, message: &str) -> Option<&'a T> {
+        if v.is_none() {
+            self.fail(key, "", message);
+        }
+        v
+    }
+}
+
+/// Validates one case file.
+pub fn validate(c: &CaseConfig) -> Result<CaseSpec, CaseErrors> {
+    let mut ck = Checker::default();
+    let width = ck.positive("geometry.width", &c.geometry.width, Dimension::Length);
+    let height = ck.positive("geometry.height", &c.geometry.height, Dimension::Length);
+    let before_mesh = ck.errors.len();
+
+    let mut rects = Vec::new();
+    for (name, z) in &c.zones {
+        rects.push(zone_rect(&mut ck, &format!("zones.{name}"), z, width, height));
+    }
+    let mesh_spec = MeshSpec {
+        x: axis(&mut ck, "x", &c.mesh.x, width),
+        y: axis(&mut ck, "y", &c.mesh.y, height),
+        zones: rects.clone(),
+    };
+    // Only a mesh whose values are all usable is built; it then checks that every zone
+    // lies on mesh lines.
+    let mesh = if ck.errors.len() == before_mesh {
+        match Mesh::build(&mesh_spec) {
+            Ok(m) => Some(m),
+            Err(e) => {
+                ck.fail("mesh", "", e.to_string());
+                None
+            }
+        }
+    } else {
+        None
+    };
+
+    let fluid = Fluid {
+        bulk_modulus: ck.positive("fluid.bulk_modulus", &c.fluid.bulk_modulus, Dimension::Pressure),
+        density: ck.positive("fluid.density", &c.fluid.density, Dimension::Density),
+        viscosity: ck.positive("fluid.viscosity", &c.fluid.viscosity, Dimension::Viscosity),
+    };
+    let materials: Vec<spec::Material> = c.materials.iter().map(|(name, m)| material(&mut ck, name, m)).collect();
+    let names: Vec<&str> = c.materials.keys().map(String::as_str).collect();
+    let default_material = material_index(&mut ck, "default_material", &c.default_material, &names);
+    let flow = match c.flow {
+        FlowModel::Water => Flow::Water,
+        FlowModel::None => Flow::None,
+    };
+
+    let initial = Initial {
+        pw: ck.si("initial.pw", &c.initial.pw, Dimension::Pressure),
+        sigma_v: ck.non_negative("initial.sigma_v", &c.initial.sigma_v, Dimension::Pressure),
+        sigma_h: ck.non_negative("initial.sigma_h", &c.initial.sigma_h, Dimension::Pressure),
+        shear: ck.si("initial.shear", &c.initial.shear, Dimension::Pressure),
+    };
+    if flow == Flow::None && initial.pw != 0.0 && !initial.pw.is_nan() {
+        ck.fail("initial.pw", shown(&c.initial.pw), "must be 0 with `flow: none`");
+    }
+
+    let mut zones = Vec::new();
+    for ((name, z), rect) in c.zones.iter().zip(&rects) {
+        let kind = zone_kind(&mut ck, &format!("zones.{name}"), z, flow, &names);
+        if let Some(m) = &mesh {
+            if let Err(e) = m.elems_in(rect) {
+                ck.fail(&format!("zones.{name}"), "", e.to_string());
+            }
+        }
+        zones.push(Zone {
+            name: name.clone(),
+            rect: *rect,
+            kind,
+        });
+    }
+
+    let b = &c.boundaries;
+    let mut side = |side: Side, s: &SideConfig| side_bc(&mut ck, side, s, &initial, flow);
+    let (left, right, bottom, top) = (
+        side(Side::Left, &b.left),
+        side(Side::Right, &b.right),
+        side(Side::Bottom, &b.bottom),
+        side(Side::Top, &b.top),
+    );
+    let points = b
+        .fixed_points
+        .iter()
+        .map(|p| FixedPoint {
+            corner: match p.corner {
+                CornerName::BottomLeft => Corner::BottomLeft,
+                CornerName::BottomRight => Corner::BottomRight,
+                CornerName::TopLeft => Corner::TopLeft,
+                CornerName::TopRight => Corner::TopRight,
+            },
+            component: match p.direction {
+                schema::Axis::X => 0,
+                schema::Axis::Y => 1,
+            },
+            value: 0.0,
+        })
+        .collect();
+    let boundaries = Boundaries {
+        left,
+        right,
+        bottom,
+        top,
+        points,
+    };
+
+    let fracture = c.fracture.as_ref().map(|f| fracture(&mut ck, f));
+    let (solver, end) = solver_settings(&mut ck, &c.time, &c.solver);
+    let stabilisation = match c.solver.stabilisation {
+        StabilisationWord::Ppp => Stabilisation::Ppp,
+        StabilisationWord::None => Stabilisation::None,
+    };
+    let outputs = outputs(&mut ck, &c.outputs, end, width, height);
+    let hydraulics = hydraulics(&mut ck, &c.hydraulics);
+
+    if ck.errors.is_empty() {
+        Ok(CaseSpec {
+            mesh: mesh_spec,
+            fluid,
+            materials,
+            default_material,
+            flow,
+            zones,
+            initial,
+            boundaries,
+            fracture,
+            hydraulics,
+            stabilisation,
+            solver,
+            end,
+            outputs,
+        })
+    } else {
+        Err(CaseErrors(ck.errors))
+    }
+}
+
+fn zone_rect(ck: &mut Checker, key: &str, z: &ZoneConfig, width: f64, height: f64) -> Rect {
+    let x0 = ck.si(&format!("{key}.x[0]"), &z.x[0], Dimension::Length);
+    let x1 = ck.si(&format!("{key}.x[1]"), &z.x[1], Dimension::Length);
+    let y0 = ck.si(&format!("{key}.y[0]"), &z.y[0], Dimension::Length);
+    let y1 = ck.si(&format!("{key}.y[1]"), &z.y[1], Dimension::Length);
+    if [x0, x1, y0, y1, width, height].iter().all(|v| v.is_finite()) {
+        let tol = 1e-9 * width.max(height);
+        if !(x0 >= -tol && x0 < x1 && x1 <= width + tol) {
+            ck.fail(
+                &format!("{key}.x"),
+                format!("[{x0}, {x1}] m"),
+                format!("must satisfy 0 ≤ x0 < x1 ≤ width = {width} m"),
+            );
+        }
+        if !(y0 >= -tol && y0 < y1 && y1 <= height + tol) {
+            ck.fail(
+                &format!("{key}.y"),
+                format!("[{y0}, {y1}] m"),
+                format!("must satisfy 0 ≤ y0 < y1 ≤ height = {height} m"),
+            );
+        }
+    }
+    Rect::new(x0, x1, y0, y1)
+}
+
+fn axis(ck: &mut Checker, name: &str, segs: &[SegmentConfig], total: f64) -> Vec<AxisSegment> {
+    if segs.is_empty() {
+        ck.fail(&format!("mesh.{name}"), "[]", "needs at least one segment");
+    }
+    let mut out = Vec::new();
+    for (i, s) in segs.iter().enumerate() {
+        let k = format!("mesh.{name}[{i}]");
+        let length = ck.positive(&format!("{k}.length"), &s.length, Dimension::Length);
+        let size = ck.positive(&format!("{k}.size"), &s.size, Dimension::Length);
+        let grade_to = s
+            .grade_to
+            .as_ref()
+            .map(|g| ck.positive(&format!("{k}.grade_to"), g, Dimension::Length));
+        out.push(AxisSegment { length, size, grade_to });
+    }
+    let sum: f64 = out.iter().map(|s| s.length).sum();
+    if sum.is_finite() && total.is_finite() && !segs.is_empty() && (sum - total).abs() > 1e-9 * total {
+        let side = if name == "x" { "width" } else { "height" };
+        ck.fail(
+            &format!("mesh.{name}"),
+            format!("{sum} m in all"),
+            format!("segment lengths must add up to geometry.{side} = {total} m"),
+        );
+    }
+    out
+}
+
+fn material(ck: &mut Checker, name: &str, m: &MaterialConfig) -> spec::Material {
+    let k = format!("materials.{name}");
+    let biot_intact = if (0.0..=1.0).contains(&m.biot_intact) {
+        m.biot_intact
+    } else {
+        ck.fail(&format!("{k}.biot_intact"), m.biot_intact, "must be in [0, 1]");
+        f64::NAN
+    };
+    spec::Material {
+        name: name.to_string(),
+        young: ck.positive(&format!("{k}.young"), &m.young, Dimension::Pressure),
+        poisson: ck.number_in(&format!("{k}.poisson"), m.poisson, -1.0, 0.5, "in (-1, 0.5)"),
+        porosity: ck.number_in(&format!("{k}.porosity"), m.porosity, 0.0, 1.0, "in (0, 1)"),
+        permeability: ck.positive(&format!("{k}.permeability"), &m.permeability, Dimension::Permeability),
+        biot_intact,
+    }
+}
+
+/// The index of a material named at `key`, or an error suggesting the nearest name.
+fn material_index(ck: &mut Checker, key: &str, name: &str, names: &[&str]) -> usize {
+    if let Some(i) = names.iter().position(|n| *n == name) {
+        return i;
+    }
+    let hint = super::sweep::nearest(names.iter().copied(), name)
+        .map(|s| format!(" (did you mean `{s}`?)"))
+        .unwrap_or_default();
+    ck.fail(
+        key,
+        format!("{name:?}"),
+        format!("expected one of {}{hint}", names.join(", ")),
+    );
+    0
+}
+
+fn zone_kind(ck: &mut Checker, key: &str, z: &ZoneConfig, flow: Flow, names: &[&str]) -> spec::ZoneKind {
+    let what = match z.kind {
+        ZoneKind::Injection => "an `injection` zone",
+        ZoneKind::Material => "a `material` zone",
+        ZoneKind::Damage => "a `damage` zone",
+        ZoneKind::FixedPressure => "a `fixed_pressure` zone",
+    };
+    let field = |f: &str| format!("{key}.{f}");
+    if z.kind != ZoneKind::Injection {
+        ck.unused(&field("rate"), z.rate.is_some(), what);
+    }
+    if z.kind != ZoneKind::Material {
+        ck.unused(&field("material"), z.material.is_some(), what);
+    }
+    if z.kind != ZoneKind::FixedPressure {
+        ck.unused(&field("pressure"), z.pressure.is_some(), what);
+    }
+    if flow == Flow::None && matches!(z.kind, ZoneKind::Injection | ZoneKind::FixedPressure) {
+        ck.fail(key, "", format!("{what} needs `flow: water`"));
+    }
+    match z.kind {
+        ZoneKind::Injection => {
+            let rate = ck
+                .needed(&field("rate"), z.rate.as_ref(), "an injection zone needs a rate")
+                .map_or(f64::NAN, |r| ck.positive(&field("rate"), r, Dimension::MassSourceRate));
+            spec::ZoneKind::Injection { rate }
+        }
+        ZoneKind::Material => {
+            let m = ck.needed(
+                &field("material"),
+                z.material.as_ref(),
+                "a material zone needs a material",
+            );
+            spec::ZoneKind::Material(m.map_or(0, |m| material_index(ck, &field("material"), m, names)))
+        }
+        ZoneKind::Damage => spec::ZoneKind::Damage,
+        ZoneKind::FixedPressure => {
+            let p = ck
+                .needed(
+                    &field("pressure"),
+                    z.pressure.as_ref(),
+                    "a fixed-pressure zone needs a pressure",
+                )
+                .map_or(f64::NAN, |p| ck.si(&field("pressure"), p, Dimension::Pressure));
+            spec::ZoneKind::FixedPressure(p)
+        }
+    }
+}
+
+fn side_bc(ck: &mut Checker, side: Side, s: &SideConfig, initial: &Initial, flow: Flow) -> SideBc {
+    let key = format!("boundaries.{}", side.name());
+    let normal_stress = match side {
+        Side::Left | Side::Right => initial.sigma_h,
+        Side::Bottom | Side::Top => initial.sigma_v,
+    };
+    let confining = normal_stress + initial.pw;
+    let mk = format!("{key}.mechanical");
+    let mechanical = match &s.mechanical {
+        WordOr::Word(MechanicalWord::Symmetry) => MechanicalBc::Symmetry,
+        WordOr::Word(MechanicalWord::Free) => MechanicalBc::Free,
+        WordOr::Word(MechanicalWord::Confining) => MechanicalBc::Pressure(confining),
+        WordOr::Full(f) => mechanical_full(ck, &mk, f, confining),
+    };
+    let fk = format!("{key}.flow");
+    let flow_bc = match &s.flow {
+        WordOr::Word(FlowWord::NoFlow) => FlowBc::NoFlow,
+        WordOr::Word(FlowWord::Drained) => FlowBc::Pressure(initial.pw),
+        WordOr::Full(f) => match f.kind {
+            FlowKind::Pressure => FlowBc::Pressure(ck.si(&format!("{fk}.pressure"), &f.pressure, Dimension::Pressure)),
+        },
+    };
+    if flow == Flow::None && flow_bc != FlowBc::NoFlow {
+        ck.fail(&fk, "", "must be `no_flow` with `flow: none`");
+    }
+    SideBc::new(mechanical, flow_bc)
+}
+
+fn mechanical_full(ck: &mut Checker, mk: &str, f: &MechanicalFull, confining: f64) -> MechanicalBc {
+    let field = |name: &str| format!("{mk}.{name}");
+    let kind = match f.kind {
+        MechanicalKind::Pressure => "kind `pressure`",
+        MechanicalKind::Spring => "kind `spring`",
+        MechanicalKind::Confining => "kind `confining`",
+        MechanicalKind::Displacement => "kind `displacement`",
+    };
+    if f.kind != MechanicalKind::Displacement {
+        ck.unused(&field("rate"), f.rate.is_some(), kind);
+    }
+    if matches!(f.kind, MechanicalKind::Pressure | MechanicalKind::Displacement) {
+        ck.unused(&field("stiffness"), f.stiffness.is_some(), kind);
+    }
+    if f.kind == MechanicalKind::Displacement {
+        ck.unused(&field("pressure"), f.pressure.is_some(), kind);
+    }
+    let pressure = |ck: &mut Checker| {
+        ck.needed(&field("pressure"), f.pressure.as_ref(), "needed")
+            .map_or(f64::NAN, |p| {
+                ck.non_negative(&field("pressure"), p, Dimension::Pressure)
+            })
+    };
+    let stiffness = |ck: &mut Checker| -> Stiffness {
+        let Some(q) = ck.needed(&field("stiffness"), f.stiffness.as_ref(), "needed") else {
+            return Stiffness::Finite(f64::NAN);
+        };
+        match q.to_si(Dimension::StiffnessPerLength) {
+            Ok(Value::Infinite) => Stiffness::Infinite,
+            Ok(Value::Finite(k)) if k >= 0.0 => Stiffness::Finite(k),
+            Ok(Value::Finite(_)) => {
+                ck.fail(&field("stiffness"), shown(q), "must not be negative");
+                Stiffness::Finite(f64::NAN)
+            }
+            Err(e) => {
+                ck.fail(&field("stiffness"), shown(q), e.reason);
+                Stiffness::Finite(f64::NAN)
+            }
+        }
+    };
+    match f.kind {
+        MechanicalKind::Pressure => MechanicalBc::Pressure(pressure(ck)),
+        MechanicalKind::Spring => MechanicalBc::Spring {
+            pressure: pressure(ck),
+            stiffness: stiffness(ck),
+        },
+        MechanicalKind::Confining => {
+            if f.pressure.is_some() {
+                ck.fail(
+                    &field("pressure"),
+                    "",
+                    "a confining side takes σ0 + pw0; use kind `spring` to set a pressure",
+                );
+            }
+            MechanicalBc::Spring {
+                pressure: confining,
+                stiffness: stiffness(ck),
+            }
+        }
+        MechanicalKind::Displacement => {
+            let rate = ck
+                .needed(&field("rate"), f.rate.as_ref(), "needed")
+                .map_or(f64::NAN, |r| ck.si(&field("rate"), r, Dimension::Length));
+            MechanicalBc::Displacement { value: 0.0, rate }
+        }
+    }
+}
+
+fn fracture(ck: &mut Checker, f: &FractureConfig) -> Fracture {
+    let criterion = match f.criterion {
+        CriterionKind::Griffith => {
+            ck.unused("fracture.sigma_cr", f.sigma_cr.is_some(), "the griffith criterion");
+            let gc = ck
+                .needed("fracture.gc", f.gc.as_ref(), "the griffith criterion needs gc")
+                .map_or(f64::NAN, |g| ck.positive("fracture.gc", g, Dimension::FractureEnergy));
+            Criterion::Griffith { gc }
+        }
+        CriterionKind::Rankine => {
+            ck.unused("fracture.gc", f.gc.is_some(), "the rankine criterion");
+            let sigma_cr = ck
+                .needed(
+                    "fracture.sigma_cr",
+                    f.sigma_cr.as_ref(),
+                    "the rankine criterion needs sigma_cr",
+                )
+                .map_or(f64::NAN, |s| ck.positive("fracture.sigma_cr", s, Dimension::Pressure));
+            Criterion::Rankine {
+                sigma_cr,
+                zeta: ck.number_in("fracture.zeta", f.zeta, 0.0, f64::INFINITY, "positive"),
+                stress: match f.rankine_stress {
+                    RankineStressWord::Undegraded => RankineStress::Undegraded,
+                    RankineStressWord::Degraded => RankineStress::Degraded,
+                },
+            }
+        }
+    };
+    Fracture {
+        length: ck.positive("fracture.length", &f.length, Dimension::Length),
+        criterion,
+        split: match f.split {
+            SplitWord::Spectral => EnergySplit::Spectral,
+            SplitWord::Isotropic => EnergySplit::Isotropic,
+        },
+        mass: match f.mass {
+            MassWord::Lumped => ReactionMass::Lumped,
+            MassWord::Consistent => ReactionMass::Consistent,
+        },
+        degradation_k: ck.number_in("fracture.degradation_k", f.degradation_k, 0.0, 1.0, "in (0, 1)"),
+        viscosity: f
+            .viscosity
+            .as_ref()
+            .map_or(0.0, |q| ck.non_negative("fracture.viscosity", q, Dimension::Time)),
+    }
+}
+
+/// The solver settings and the end time.
+fn solver_settings(ck: &mut Checker, t: &TimeConfig, s: &SolverConfig) -> (StaggeredSettings, f64) {
+    let end = ck.positive("time.end", &t.end, Dimension::Time);
+    let dt0 = ck.positive("time.dt0", &t.dt0, Dimension::Time);
+    let dt_min = ck.positive("time.dt_min", &t.dt_min, Dimension::Time);
+    let dt_max = ck.positive("time.dt_max", &t.dt_max, Dimension::Time);
+    if [dt0, dt_min, dt_max].iter().all(|v| v.is_finite()) && !(dt_min <= dt0 && dt0 <= dt_max) {
+        ck.fail(
+            "time",
+            format!("dt_min = {dt_min} s, dt0 = {dt0} s, dt_max = {dt_max} s"),
+            "need dt_min ≤ dt0 ≤ dt_max",
+        );
+    }
+    if s.max_newton == 0 || s.max_staggered == 0 {
+        ck.fail("solver", "", "max_newton and max_staggered must be at least 1");
+    }
+    let stall_factor = if s.stall_factor >= 0.0 && s.stall_factor.is_finite() {
+        s.stall_factor
+    } else {
+        ck.fail("solver.stall_factor", s.stall_factor, "must be 0 or positive");
+        f64::NAN
+    };
+    let settings = StaggeredSettings {
+        newton: NewtonSettings {
+            rtol: ck.number_in("solver.rtol", s.rtol, 0.0, 1.0, "in (0, 1)"),
+            max_iterations: s.max_newton,
+            reuse_factorisation: s.reuse_factorisation,
+            linear: match s.linear {
+                LinearWord::LdltGmres => LinearSolver::LdltGmres,
+                LinearWord::Lu => LinearSolver::Lu,
+            },
+        },
+        max_iterations: s.max_staggered,
+        d_tol: ck.number_in("solver.d_tol", s.d_tol, 0.0, 1.0, "in (0, 1)"),
+        anderson_depth: s.anderson_depth,
+        monotone_history: s.monotone_history,
+        stall_factor,
+        time: TimeStepping {
+            dt0,
+            dt_min,
+            dt_max,
+            growth: ck.number_in("time.growth", t.growth, 1.0 - 1e-12, f64::INFINITY, "at least 1"),
+            cut: ck.number_in("time.cut", t.cut, 0.0, 1.0, "in (0, 1)"),
+            easy_iterations: t.easy_iterations,
+            max_dd: ck.number_in("time.max_dd", t.max_dd, 0.0, 1.0 + 1e-12, "in (0, 1]"),
+        },
+    };
+    (settings, end)
+}
+
+/// A point [x, y] that must lie in the domain.
+fn point_in_domain(ck: &mut Checker, key: &str, p: &[RawQuantity; 2], width: f64, height: f64) -> [f64; 2] {
+    let x = ck.si(&format!("{key}[0]"), &p[0], Dimension::Length);
+    let y = ck.si(&format!("{key}[1]"), &p[1], Dimension::Length);
+    let known = [x, y, width, height].iter().all(|v| v.is_finite());
+    if known && !((0.0..=width).contains(&x) && (0.0..=height).contains(&y)) {
+        ck.fail(key, format!("[{x}, {y}] m"), "lies outside the domain");
+    }
+    [x, y]
+}
+
+fn outputs(ck: &mut Checker, o: &OutputsConfig, end: f64, width: f64, height: f64) -> Outputs {
+    let mut fields_at = Vec::new();
+    for (i, q) in o.fields_at.iter().enumerate() {
+        let key = format!("outputs.fields_at[{i}]");
+        let v = ck.positive(&key, q, Dimension::Time);
+        if v > end {
+            ck.fail(&key, shown(q), format!("is after time.end = {end} s"));
+        }
+        fields_at.push(v);
+    }
+    fields_at.sort_by(f64::total_cmp);
+    let monitors = o
+        .monitors
+        .iter()
+        .map(|(name, p)| {
+            let at = point_in_domain(ck, &format!("outputs.monitors.{name}"), p, width, height);
+            (name.clone(), at)
+        })
+        .collect();
+    let mut profiles = Vec::new();
+    for (name, p) in &o.profiles {
+        let k = format!("outputs.profiles.{name}");
+        let from = point_in_domain(ck, &format!("{k}.from"), &p.from, width, height);
+        let to = point_in_domain(ck, &format!("{k}.to"), &p.to, width, height);
+        if p.points < 2 {
+            ck.fail(&format!("{k}.points"), p.points, "needs at least 2 points");
+        }
+        let n = p.points.max(2);
+        let pts = (0..n)
+            .map(|i| {
+                let s = i as f64 / (n - 1) as f64;
+                [from[0] + s * (to[0] - from[0]), from[1] + s * (to[1] - from[1])]
+            })
+            .collect();
+        profiles.push((name.clone(), pts));
+    }
+    Outputs {
+        fields_at,
+        monitors,
+        profiles,
+        mirror: o.mirror.unwrap_or(true),
+    }
+}
+
+fn hydraulics(ck: &mut Checker, hy: &HydraulicsConfig) -> Hydraulics {
+    let what = match hy.fracture {
+        FractureFlow::CubicLaw => "`fracture: cubic_law`",
+        FractureFlow::Multiplier => "`fracture: multiplier`",
+        FractureFlow::None => "`fracture: none`",
+    };
+    if hy.fracture != FractureFlow::Multiplier && hy.multiplier.is_some() {
+        ck.fail("hydraulics.multiplier", "", "applies only to `fracture: multiplier`");
+    }
+    if hy.fracture != FractureFlow::CubicLaw && hy.residual_aperture.is_some() {
+        ck.fail(
+            "hydraulics.residual_aperture",
+            "",
+            format!("applies only to `fracture: cubic_law`, not {what}"),
+        );
+    }
+    let fracture = match hy.fracture {
+        FractureFlow::CubicLaw => FracturePermeability::CubicLaw {
+            residual_aperture: hy.residual_aperture.as_ref().map_or(0.0, |q| {
+                ck.non_negative("hydraulics.residual_aperture", q, Dimension::Length)
+            }),
+        },
+        FractureFlow::None => FracturePermeability::None,
+        FractureFlow::Multiplier => {
+            let f = ck
+                .needed(
+                    "hydraulics.multiplier",
+                    hy.multiplier.as_ref(),
+                    "`fracture: multiplier` needs it",
+                )
+                .map_or(f64::NAN, |&f| {
+                    ck.number_in("hydraulics.multiplier", f, 0.0, f64::INFINITY, "positive")
+                });
+            FracturePermeability::Multiplier(f)
+        }
+    };
+    let kozeny_carman = hy.permeability == PermeabilityLaw::KozenyCarman;
+    if kozeny_carman && !hy.porosity_update {
+        ck.fail(
+            "hydraulics.permeability",
+            "\"kozeny_carman\"",
+            "needs `porosity_update: true`",
+        );
+    }
+    Hydraulics {
+        porosity_update: hy.porosity_update,
+        kozeny_carman,
+        fracture,
+        theta_t: ck.number_in("hydraulics.theta_t", hy.theta_t, 0.0, f64::INFINITY, "positive"),
+        d_cr: ck.number_in("hydraulics.d_cr", hy.d_cr, 0.0, 1.0, "in (0, 1)"),
+    }
+}
