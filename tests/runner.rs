@@ -109,6 +109,81 @@ fn load_err(text: &str) -> String {
 }
 
 #[test]
+fn a_misspelt_choice_is_rejected_with_the_nearest_word() {
+    // In the base: serde's unknown variant, with the key path, the line and the suggestion.
+    let e = load_err(&STUDY.replace("permeability: constant", "permeability: konstant"));
+    assert!(
+        e.contains("base.hydraulics.permeability") && e.contains("konstant") && e.contains("line"),
+        "{e}"
+    );
+    assert!(e.contains("did you mean `constant`?"), "{e}");
+    // In the short form of a boundary condition.
+    let e = load_err(&STUDY.replace("left: { mechanical: symmetry }", "left: { mechanical: symetry }"));
+    assert!(
+        e.contains("boundaries.left.mechanical") && e.contains("did you mean `symmetry`?"),
+        "{e}"
+    );
+    // In a swept value, which is only checked once the case is expanded: the case is named.
+    let e = load_err(
+        &STUDY
+            .replace("solver: { rtol: 1e-8 }", "solver: { rtol: 1e-8, linear: lu }")
+            .replace(
+                "    - { label: broken, set: { solver.rtol: 1e-30 } }",
+                "    - { label: broken, set: { solver.linear: ldlt_gmers } }",
+            ),
+    );
+    assert!(
+        e.contains("broken") && e.contains("ldlt_gmers") && e.contains("did you mean `ldlt_gmres`?"),
+        "{e}"
+    );
+}
+
+#[test]
+fn every_bad_value_of_every_case_is_reported_at_once() {
+    let e = load_err(
+        &STUDY
+            .replace("poisson: 0.25", "poisson: 0.7")
+            .replace("dt_max: \"0.5 s\"", "dt_max: \"0.5 kg\""),
+    );
+    assert!(e.contains("materials.soil.poisson = 0.7"), "{e}");
+    assert!(e.contains("time.dt_max"), "{e}");
+    // The same error of the six cases is said once, naming them.
+    assert_eq!(e.matches("materials.soil.poisson").count(), 1, "{e}");
+    assert!(
+        e.contains("soft_pressure=100kPa") && e.contains("broken_pressure=200kPa"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_bad_check_is_rejected_before_any_case_runs() {
+    let dir = tmp("badcheck");
+    let out = dir.join("out");
+    let typo = STUDY.replace("y: bottom_pw_mpa_at_0p1s", "y: bottom_pw_mpa_at_0p2s");
+    let path = write_study(&dir, &typo);
+    let e = match run::load(&path, None) {
+        Ok(_) => panic!("study should not load"),
+        Err(e) => e.to_string(),
+    };
+    assert!(
+        e.contains("checks") && e.contains("bottom_pw_mpa_at_0p2s") && e.contains("bottom_pw_mpa_at_0p1s"),
+        "{e}"
+    );
+    // The command line stops there too: exit code 2, nothing run.
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_bentofrac"))
+        .args(["run", path.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(
+        status.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    assert!(!out.exists());
+}
+
+#[test]
 fn bad_input_is_rejected_naming_the_key() {
     // A typo in a key: the path, the location and the nearest valid key.
     let e = load_err(&STUDY.replace("young: \"10 MPa\", poisson", "youngs: \"10 MPa\", poisson"));
