@@ -293,7 +293,7 @@ fn run_checks(study: &LoadedStudy, out: &Path, df: &DataFrame) -> Result<bool, S
 }
 
 fn plot(study: &LoadedStudy, out: &Path) -> Result<(), String> {
-    let written = runner::plots::study_plots(out, &study.cases)?;
+    let written = runner::plots::study_plots(out, &study.cases).map_err(|e| e.to_string())?;
     say!(
         "figures: {}",
         if written.is_empty() {

@@ -2,6 +2,7 @@
 //! largest phase field, the fracture length, the monitors), and `timeseries.csv`, which a
 //! run writes and `collect` reads back.
 
+use crate::output::read::{read_table, ReadError};
 use crate::output::write_csv;
 use std::path::Path;
 
@@ -49,51 +50,40 @@ pub fn series_columns(monitor_names: &[String]) -> Vec<String> {
 
 /// Reads a `timeseries.csv` as written by a run: the monitor names and the samples, in SI
 /// units. An error names the file and what is wrong with it.
-pub fn read_timeseries(path: &Path) -> Result<(Vec<String>, Vec<Sample>), String> {
-    let at = |what: String| format!("{}: {what}", path.display());
-    let mut reader = csv::Reader::from_path(path).map_err(|e| at(e.to_string()))?;
-    let header: Vec<String> = reader
-        .headers()
-        .map_err(|e| at(e.to_string()))?
-        .iter()
-        .map(str::to_string)
-        .collect();
-    if header.len() < SERIES_COLUMNS.len()
-        || header[..SERIES_COLUMNS.len()] != SERIES_COLUMNS
-        || !(header.len() - SERIES_COLUMNS.len()).is_multiple_of(3)
-    {
-        return Err(at(format!("unexpected header {}", header.join(","))));
+pub fn read_timeseries(path: &Path) -> Result<(Vec<String>, Vec<Sample>), ReadError> {
+    let (header, records) = read_table(path)?;
+    let n = SERIES_COLUMNS.len();
+    if header.len() < n || header[..n] != SERIES_COLUMNS || !(header.len() - n).is_multiple_of(3) {
+        return Err(ReadError::content(
+            path,
+            format!("unexpected header {}", header.join(",")),
+        ));
     }
     let mut names = Vec::new();
-    for triple in header[SERIES_COLUMNS.len()..].chunks(3) {
+    for triple in header[n..].chunks(3) {
         let name = triple[0]
             .strip_suffix("_pw_mpa")
-            .filter(|n| triple[1] == format!("{n}_uy_mm") && triple[2] == format!("{n}_d"))
-            .ok_or_else(|| at(format!("unexpected monitor columns {}", triple.join(","))))?;
+            .filter(|m| triple[1] == format!("{m}_uy_mm") && triple[2] == format!("{m}_d"))
+            .ok_or_else(|| ReadError::content(path, format!("unexpected monitor columns {}", triple.join(","))))?;
         names.push(name.to_string());
     }
     let mut samples = Vec::new();
-    for (i, record) in reader.records().enumerate() {
-        let record = record.map_err(|e| at(e.to_string()))?;
+    for (i, record) in records.iter().enumerate() {
         let v = record
             .iter()
             .map(|x| x.parse::<f64>())
             .collect::<Result<Vec<f64>, _>>()
-            .map_err(|e| at(format!("row {}: {e}", i + 2)))?;
+            .map_err(|e| ReadError::content(path, format!("row {}: {e}", i + 2)))?;
         if v.len() != header.len() {
-            return Err(at(format!(
-                "row {}: {} values for {} columns",
-                i + 2,
-                v.len(),
-                header.len()
-            )));
+            let message = format!("row {}: {} values for {} columns", i + 2, v.len(), header.len());
+            return Err(ReadError::content(path, message));
         }
         samples.push(Sample {
             t: v[0],
             p_inj: v[1] * 1e6,
             max_d: v[2],
             fracture_length: v[3] * 1e-3,
-            monitors: v[SERIES_COLUMNS.len()..]
+            monitors: v[n..]
                 .chunks(3)
                 .map(|m| MonitorValue {
                     pw: m[0] * 1e6,

@@ -1,6 +1,7 @@
 //! Files people open: ParaView fields and CSV tables, all written atomically.
 
 pub mod fields;
+pub mod read;
 pub mod vtu;
 
 use std::io;

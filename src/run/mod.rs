@@ -187,7 +187,12 @@ pub fn collect_rows(study: &LoadedStudy, out: &Path) -> Vec<CaseRow> {
         .collect()
 }
 
-fn refreshed(study: &LoadedStudy, case: &StudyCase, stored: &CaseRow, dir: &Path) -> Result<CaseRow, String> {
+fn refreshed(
+    study: &LoadedStudy,
+    case: &StudyCase,
+    stored: &CaseRow,
+    dir: &Path,
+) -> Result<CaseRow, crate::output::read::ReadError> {
     let series = dir.join("timeseries.csv");
     if !series.exists() {
         return Ok(stored.clone());

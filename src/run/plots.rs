@@ -5,20 +5,24 @@
 
 use super::StudyCase;
 use crate::mesh::Mesh;
+use crate::mesh::MeshError;
+use crate::output::read::{read_table, ReadError};
 use crate::plot::{field_maps_labelled, profile, time_series, Curve, FieldMap, PlotError};
 use std::path::Path;
 
-/// Reads a CSV written by this program into (header, records).
-fn read_table(path: &Path) -> Result<(Vec<String>, Vec<csv::StringRecord>), String> {
-    let at = |e: csv::Error| format!("{}: {e}", path.display());
-    let mut r = csv::Reader::from_path(path).map_err(at)?;
-    let header = r.headers().map_err(at)?.iter().map(str::to_string).collect();
-    let records = r.records().collect::<Result<Vec<_>, _>>().map_err(at)?;
-    Ok((header, records))
+/// A figure that cannot be drawn.
+#[derive(Debug, thiserror::Error)]
+pub enum FigureError {
+    #[error(transparent)]
+    Read(#[from] ReadError),
+    #[error(transparent)]
+    Plot(#[from] PlotError),
+    #[error("case {case}: {source}")]
+    Mesh { case: String, source: MeshError },
 }
 
 /// Reads numeric columns of a CSV written by this program into (header, columns).
-fn read_columns(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
+fn read_columns(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), ReadError> {
     let (header, records) = read_table(path)?;
     let mut cols = vec![Vec::new(); header.len()];
     for rec in &records {
@@ -30,9 +34,8 @@ fn read_columns(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
 }
 
 /// Writes `plots/` under `out` for the given cases; cases without results are skipped.
-pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, String> {
+pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, FigureError> {
     let dir = out.join("plots");
-    let err = |e: PlotError| e.to_string();
     let mut written = Vec::new();
     let mut pressure = Vec::new();
     let mut monitors: Vec<(String, Vec<Curve>)> = Vec::new();
@@ -80,8 +83,7 @@ pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, Strin
             "p_inj (MPa)",
             &pressure,
             (1000, 650),
-        )
-        .map_err(err)?;
+        )?;
         written.push(stem.display().to_string());
     }
     for (name, curves) in &monitors {
@@ -93,8 +95,7 @@ pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, Strin
             "pw (MPa)",
             curves,
             (1000, 650),
-        )
-        .map_err(err)?;
+        )?;
         written.push(stem.display().to_string());
     }
     // Nodal fields at every requested time and at the end, all cases side by side.
@@ -132,7 +133,7 @@ pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, Strin
         // The phase field only where something is damaged.
         if states.iter().any(|s| s.d.iter().any(|&d| d > 0.0)) {
             let stem = dir.join(format!("phase_field_{label}"));
-            draw_maps(&stem, &states, |s| &s.d, (0.0, 1.0), "phase field d").map_err(err)?;
+            draw_maps(&stem, &states, |s| &s.d, (0.0, 1.0), "phase field d")?;
             written.push(stem.display().to_string());
         }
         let range = states
@@ -142,7 +143,7 @@ pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, Strin
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
         if range.0 < range.1 {
             let stem = dir.join(format!("pw_{label}"));
-            draw_maps(&stem, &states, |s| &s.pw_mpa, range, "water pressure pw (MPa)").map_err(err)?;
+            draw_maps(&stem, &states, |s| &s.pw_mpa, range, "water pressure pw (MPa)")?;
             written.push(stem.display().to_string());
         }
     }
@@ -179,7 +180,7 @@ pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, Strin
     for (name, pw, d) in &profiles {
         for (what, curves, y_label) in [("pw", pw, "pw (MPa)"), ("d", d, "phase field d")] {
             let stem = dir.join(format!("profile_{name}_{what}"));
-            profile(&stem, &format!("{y_label} along {name}"), y_label, curves, (1000, 650)).map_err(err)?;
+            profile(&stem, &format!("{y_label} along {name}"), y_label, curves, (1000, 650))?;
             written.push(stem.display().to_string());
         }
     }
@@ -196,7 +197,7 @@ struct NodalState {
 }
 
 /// The nodal states in `<case>/<file>` of every case that has one.
-fn nodal_states(out: &Path, cases: &[StudyCase], file: &str) -> Result<Vec<NodalState>, String> {
+fn nodal_states(out: &Path, cases: &[StudyCase], file: &str) -> Result<Vec<NodalState>, FigureError> {
     let mut states = Vec::new();
     for case in cases {
         let id = &case.expanded.id;
@@ -204,19 +205,18 @@ fn nodal_states(out: &Path, cases: &[StudyCase], file: &str) -> Result<Vec<Nodal
         if !path.exists() {
             continue;
         }
-        let mesh = case.spec.build_mesh().map_err(|e| format!("case {id}: {e}"))?;
+        let mesh = case.spec.build_mesh().map_err(|source| FigureError::Mesh {
+            case: id.clone(),
+            source,
+        })?;
         let (header, cols) = read_columns(&path)?;
         let col = |name: &str| header.iter().position(|h| h == name);
         let (Some(it), Some(id_col), Some(ip)) = (col("t_s"), col("d"), col("pw_pa")) else {
-            return Err(format!("{}: needs columns t_s, d and pw_pa", path.display()));
+            return Err(ReadError::content(&path, "needs columns t_s, d and pw_pa").into());
         };
         if cols[id_col].len() != mesh.n_nodes() {
-            return Err(format!(
-                "{}: {} nodes, the case's mesh has {}",
-                path.display(),
-                cols[id_col].len(),
-                mesh.n_nodes()
-            ));
+            let message = format!("{} nodes, the case's mesh has {}", cols[id_col].len(), mesh.n_nodes());
+            return Err(ReadError::content(&path, message).into());
         }
         let t = cols[it].first().copied().unwrap_or(f64::NAN);
         states.push(NodalState {
@@ -264,13 +264,13 @@ struct ProfileCut {
 }
 
 /// The rows of a `profiles.csv` grouped per profile and time.
-fn read_profiles(path: &Path) -> Result<Vec<ProfileCut>, String> {
+fn read_profiles(path: &Path) -> Result<Vec<ProfileCut>, ReadError> {
     let (header, records) = read_table(path)?;
     let col = |name: &str| {
         header
             .iter()
             .position(|h| h == name)
-            .ok_or_else(|| format!("{}: no column {name}", path.display()))
+            .ok_or_else(|| ReadError::content(path, format!("no column {name}")))
     };
     let (ip, it, is, iw, id) = (col("profile")?, col("t_s")?, col("s_mm")?, col("pw_mpa")?, col("d")?);
     let mut out: Vec<ProfileCut> = Vec::new();
