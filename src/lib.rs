@@ -28,5 +28,6 @@ pub mod report;
 pub mod run;
 pub mod solver;
 pub mod study;
+pub mod suggest;
 pub mod units;
 pub mod verify;

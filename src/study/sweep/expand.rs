@@ -1,11 +1,6 @@
-//! Parameter-study expansion: a study file holds one complete `base` case, optional named
-//! `profiles` (override sets such as a cheap CI variant) and a `sweep` (`cases` × `grid` × `zip`).
-//! [`expand`] turns it into the list of concrete cases, each with a stable filesystem-safe id.
-//!
-//! The module knows nothing about the simulator: it works on [`serde_yaml::Value`] trees and
-//! addresses them with dotted paths (`loading.sigma_v`, `layers[2].k`). Overriding a path that
-//! does not exist in the base is an error, so typos in a study are caught before anything runs;
-//! the schema of each expanded case is checked elsewhere.
+//! The study file's sweep section and its expansion: parsing (`name`, `base`, `profiles`,
+//! `sweep`), the base-independent checks of a sweep, profiles and overrides applied to the
+//! base, the case matrix cases × grid × zip, and the errors naming the offending study key.
 
 use serde::de::{self, Deserializer, MapAccess, Visitor};
 use serde::Deserialize;
@@ -14,13 +9,13 @@ use std::collections::{BTreeMap, HashMap};
 use std::fmt;
 use std::marker::PhantomData;
 
+use super::ids::{make_id, sanitize, sanitize_name, text};
+use super::paths::{all_paths, column_key, get_path, last_segment, parse_path, set_path, Seg};
+use crate::suggest::nearest;
+
 /// Upper bound on the number of expanded cases, so a runaway grid fails fast instead of
 /// exhausting memory.
 pub const MAX_CASES: usize = 100_000;
-
-/// Longest id kept verbatim; longer ids are shortened and suffixed with a hash of the full id
-/// (file names are limited to 255 bytes on common filesystems).
-pub const MAX_ID_LEN: usize = 200;
 
 /// A parsed study file.
 #[derive(Debug, Clone, PartialEq)]
@@ -67,34 +62,6 @@ pub struct ExpandedCase {
     /// The base with the profile and this case's overrides applied.
     pub config: Value,
 }
-
-/// Error from [`get_path`]-style addressing used by [`set_path`].
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum PathError {
-    /// The path is not of the form `key(.key|[index])*`.
-    Syntax { path: String, reason: String },
-    /// The path is well formed but does not exist; `existing` is its longest existing prefix.
-    Missing { path: String, existing: String },
-}
-
-impl fmt::Display for PathError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            PathError::Syntax { path, reason } => write!(f, "invalid path `{path}`: {reason}"),
-            PathError::Missing { path, existing } if existing.is_empty() => {
-                write!(f, "path `{path}` does not exist (not even its first segment)")
-            }
-            PathError::Missing { path, existing } => {
-                write!(
-                    f,
-                    "path `{path}` does not exist (longest existing prefix: `{existing}`)"
-                )
-            }
-        }
-    }
-}
-
-impl std::error::Error for PathError {}
 
 /// An error in a study file; `Display` starts with the file name.
 #[derive(Debug, Clone, PartialEq)]
@@ -244,9 +211,6 @@ impl fmt::Display for SweepError {
 
 impl std::error::Error for SweepError {}
 
-// ---------------------------------------------------------------------------------------------
-// Parsing
-
 /// A mapping read in file order (serde's maps would sort or lose it).
 struct Ordered<T>(Vec<(String, T)>);
 
@@ -375,293 +339,11 @@ pub fn parse_study(file: &str, text: &str) -> Result<Study, SweepError> {
     Ok(study)
 }
 
-// ---------------------------------------------------------------------------------------------
-// Paths
-
-#[derive(Debug, Clone, PartialEq, Eq)]
-enum Seg {
-    Key(String),
-    Index(usize),
-}
-
-/// Splits `a.b[2].c` into segments.
-fn parse_path(path: &str) -> Result<Vec<Seg>, String> {
-    if path.is_empty() {
-        return Err("empty path".into());
-    }
-    let mut segs = Vec::new();
-    let mut chars = path.chars().peekable();
-    loop {
-        let mut key = String::new();
-        while let Some(&c) = chars.peek() {
-            match c {
-                '.' | '[' => break,
-                ']' => return Err("`]` without `[`".into()),
-                _ => key.push(c),
-            }
-            chars.next();
-        }
-        if !key.is_empty() {
-            segs.push(Seg::Key(key));
-        } else if !(segs.is_empty() && chars.peek() == Some(&'[')) {
-            return Err("empty key segment".into());
-        }
-        while chars.peek() == Some(&'[') {
-            chars.next();
-            let mut digits = String::new();
-            loop {
-                match chars.next() {
-                    Some(']') => break,
-                    Some(c) => digits.push(c),
-                    None => return Err("`[` without `]`".into()),
-                }
-            }
-            let index = digits
-                .parse::<usize>()
-                .map_err(|_| format!("index `{digits}` is not a non-negative integer"))?;
-            segs.push(Seg::Index(index));
-        }
-        match chars.next() {
-            None => return Ok(segs),
-            Some('.') => {}
-            Some(c) => return Err(format!("unexpected `{c}` after `]`")),
-        }
-    }
-}
-
-fn format_path(segs: &[Seg]) -> String {
-    let mut out = String::new();
-    for s in segs {
-        match s {
-            Seg::Key(k) if out.is_empty() => out.push_str(k),
-            Seg::Key(k) => {
-                out.push('.');
-                out.push_str(k);
-            }
-            Seg::Index(i) => out.push_str(&format!("[{i}]")),
-        }
-    }
-    out
-}
-
-/// The text a scalar mapping key is addressed by (`None` for keys no path can name).
-fn key_text(k: &Value) -> Option<String> {
-    match k {
-        Value::String(s) => Some(s.clone()),
-        Value::Number(n) => Some(n.to_string()),
-        Value::Bool(b) => Some(b.to_string()),
-        _ => None,
-    }
-}
-
-/// The key of `m` that segment `k` names: a string key, else a number or bool key with that text.
-fn find_key<'m>(m: &'m Mapping, k: &str) -> Option<&'m Value> {
-    m.keys()
-        .find(|key| key.as_str() == Some(k))
-        .or_else(|| m.keys().find(|key| key_text(key).as_deref() == Some(k)))
-}
-
-fn child<'a>(v: &'a Value, seg: &Seg) -> Option<&'a Value> {
-    match (v, seg) {
-        (Value::Tagged(t), _) => child(&t.value, seg),
-        (Value::Mapping(m), Seg::Key(k)) => m.get(find_key(m, k)?),
-        (Value::Sequence(s), Seg::Index(i)) => s.get(*i),
-        _ => None,
-    }
-}
-
-fn child_mut<'a>(v: &'a mut Value, seg: &Seg) -> Option<&'a mut Value> {
-    match (v, seg) {
-        (Value::Tagged(t), _) => child_mut(&mut t.value, seg),
-        (Value::Mapping(m), Seg::Key(k)) => {
-            let key = find_key(m, k)?.clone();
-            m.get_mut(key)
-        }
-        (Value::Sequence(s), Seg::Index(i)) => s.get_mut(*i),
-        _ => None,
-    }
-}
-
-/// The value at a dotted path (`a.b`, `a.b[2]`), or `None` if it is missing or malformed.
-pub fn get_path<'a>(v: &'a Value, path: &str) -> Option<&'a Value> {
-    parse_path(path).ok()?.iter().try_fold(v, child)
-}
-
-/// Replaces the value at an existing dotted path; a missing path is an error, never created.
-pub fn set_path(v: &mut Value, path: &str, new: Value) -> Result<(), PathError> {
-    let segs = parse_path(path).map_err(|reason| PathError::Syntax {
-        path: path.to_owned(),
-        reason,
-    })?;
-    let mut cur = v;
-    for (i, seg) in segs.iter().enumerate() {
-        cur = match child_mut(cur, seg) {
-            Some(next) => next,
-            None => {
-                return Err(PathError::Missing {
-                    path: path.to_owned(),
-                    existing: format_path(&segs[..i]),
-                });
-            }
-        };
-    }
-    *cur = new;
-    Ok(())
-}
-
-/// Every addressable path in `v` (mappings, sequences and leaves, depth first, in file order),
-/// used as candidates for "did you mean" suggestions.
-pub fn all_paths(v: &Value) -> Vec<String> {
-    fn walk(v: &Value, prefix: &str, out: &mut Vec<String>) {
-        match v {
-            Value::Tagged(t) => walk(&t.value, prefix, out),
-            Value::Mapping(m) => {
-                for (k, child) in m {
-                    let Some(k) = key_text(k) else { continue };
-                    let p = if prefix.is_empty() { k } else { format!("{prefix}.{k}") };
-                    out.push(p.clone());
-                    walk(child, &p, out);
-                }
-            }
-            Value::Sequence(s) => {
-                for (i, child) in s.iter().enumerate() {
-                    let p = format!("{prefix}[{i}]");
-                    out.push(p.clone());
-                    walk(child, &p, out);
-                }
-            }
-            _ => {}
-        }
-    }
-    let mut out = Vec::new();
-    walk(v, "", &mut out);
-    out
-}
-
-fn levenshtein(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    let mut cur = vec![0; b.len() + 1];
-    for (i, ca) in a.chars().enumerate() {
-        cur[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let sub = prev[j] + usize::from(ca != *cb);
-            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        std::mem::swap(&mut prev, &mut cur);
-    }
-    prev[b.len()]
-}
-
-/// The candidate closest to `word` by Levenshtein distance (first one on ties), if that distance
-/// is at most `max(2, len(word) / 3)`; otherwise a suggestion would be noise.
-pub fn nearest<'a>(candidates: impl IntoIterator<Item = &'a str>, word: &str) -> Option<&'a str> {
-    let limit = 2.max(word.chars().count() / 3);
-    let mut best: Option<(usize, &'a str)> = None;
-    for c in candidates {
-        let d = levenshtein(c, word);
-        if d <= limit && best.is_none_or(|(bd, _)| d < bd) {
-            best = Some((d, c));
-        }
-    }
-    best.map(|(_, c)| c)
-}
-
-// ---------------------------------------------------------------------------------------------
-// Expansion
-
-/// Plain text of a value, as used in ids.
-fn text(v: &Value) -> String {
-    match v {
-        Value::String(s) => s.clone(),
-        Value::Number(n) => n.to_string(),
-        Value::Bool(b) => b.to_string(),
-        Value::Null => "null".into(),
-        Value::Tagged(t) => format!("{}{}", t.tag, text(&t.value)),
-        _ => serde_yaml::to_string(v).unwrap_or_default().trim().replace('\n', " "),
-    }
-}
-
 /// A value as shown in messages (strings quoted, so `"3 MPa"` and `3` differ).
 fn show(v: &Value) -> String {
     match v {
         Value::String(s) => format!("{s:?}"),
         _ => text(v),
-    }
-}
-
-/// Keeps ASCII letters, digits and `._+-`; drops whitespace and `^` (so `m^2` reads `m2`);
-/// other characters become one `-`.
-fn sanitize(s: &str) -> String {
-    let mut out = String::new();
-    for c in s.chars() {
-        let m = match c {
-            c if c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '+' | '-') => c,
-            'µ' | 'μ' => 'u',
-            c if c.is_whitespace() || c == '^' => continue,
-            _ => '-',
-        };
-        if !(m == '-' && out.ends_with('-')) {
-            out.push(m);
-        }
-    }
-    out
-}
-
-/// A sanitised name that cannot be hidden (`.x`), look like an option (`-x`) or end in `-`.
-fn sanitize_name(s: &str) -> String {
-    sanitize(s)
-        .trim_start_matches(['.', '-'])
-        .trim_end_matches('-')
-        .to_owned()
-}
-
-/// Summary-column name of a swept key, before its unit: the last key, after the indexed
-/// segments of the path rendered as name and index (`initial.sigma_v` → `sigma_v`,
-/// `mesh.y[1].length` → `y1_length`).
-pub fn column_key(path: &str) -> String {
-    let segments: Vec<&str> = path.split('.').collect();
-    let (last, parents) = segments.split_last().expect("split yields at least one piece");
-    let mut pieces: Vec<String> = parents
-        .iter()
-        .filter(|s| s.contains('['))
-        .map(|s| s.chars().filter(|c| !matches!(c, '[' | ']')).collect())
-        .collect();
-    pieces.push(last.replace(['[', ']'], "_"));
-    pieces.join("_")
-}
-
-/// Name of the last path segment for ids: `fracture.zeta` → `zeta`, `layers[2]` → `layers-2`.
-fn last_segment(path: &str) -> String {
-    let last = path.rsplit('.').next().unwrap_or(path);
-    let name = sanitize_name(last);
-    if name.is_empty() {
-        sanitize_name(path)
-    } else {
-        name
-    }
-}
-
-fn fnv1a(s: &str) -> u64 {
-    s.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-    })
-}
-
-fn make_id(pieces: &[String]) -> String {
-    let id = pieces
-        .iter()
-        .filter(|p| !p.is_empty())
-        .cloned()
-        .collect::<Vec<_>>()
-        .join("_");
-    if id.is_empty() {
-        "base".into()
-    } else if id.len() > MAX_ID_LEN {
-        // All characters are ASCII, so any byte index is a char boundary.
-        format!("{}-{:016x}", &id[..MAX_ID_LEN - 17], fnv1a(&id))
-    } else {
-        id
     }
 }
 
@@ -928,48 +610,10 @@ fn describe_params(params: &[(String, Value)]) -> String {
 
 #[cfg(test)]
 mod tests {
+    use serde_yaml::Value;
+
+    use super::super::fixtures::{expand_err, ids, ok, parse_err, s, study, y, BASE, FILE};
     use super::*;
-
-    const FILE: &str = "study.yaml";
-
-    const BASE: &str = r#"
-name: water_anisotropic_rfc
-description: keep me
-base:
-  loading: { sigma_v: "5 MPa", sigma_h: "5 MPa", k_n: "0 GPa/m" }
-  fracture: { zeta: 1.0, mode: rfc }
-  mesh: { fine_size: "0.25 mm", layers: [1, 2, 3] }
-  time: { end: "4000 s" }
-"#;
-
-    fn study(sweep: &str) -> Result<Study, SweepError> {
-        parse_study(FILE, &format!("{BASE}{sweep}"))
-    }
-
-    fn ok(sweep: &str) -> Vec<ExpandedCase> {
-        expand(&study(sweep).unwrap(), FILE, None).unwrap()
-    }
-
-    fn expand_err(sweep: &str) -> String {
-        let s = study(sweep).unwrap();
-        expand(&s, FILE, None).unwrap_err().to_string()
-    }
-
-    fn parse_err(text: &str) -> SweepError {
-        parse_study(FILE, text).unwrap_err()
-    }
-
-    fn ids(cases: &[ExpandedCase]) -> Vec<&str> {
-        cases.iter().map(|c| c.id.as_str()).collect()
-    }
-
-    fn s(v: &str) -> Value {
-        Value::String(v.into())
-    }
-
-    fn y(text: &str) -> Value {
-        serde_yaml::from_str(text).unwrap()
-    }
 
     #[test]
     fn no_sweep_is_single_base_case() {
@@ -1335,57 +979,6 @@ sweep:
     }
 
     #[test]
-    fn ids_unique_and_filesystem_safe() {
-        let cases = ok(r#"
-sweep:
-  cases:
-    - { label: "../a b/\"q\"'", set: { time.end: "1 s" } }
-    - { label: "µ-case" }
-  grid:
-    loading.k_n: ["0 GPa/m", "-60 GPa/m", "a\\b:c*?"]
-    mesh.layers[1]: [2, {x: 1}]
-"#);
-        assert_eq!(cases.len(), 12);
-        let mut seen = std::collections::HashSet::new();
-        for c in &cases {
-            assert!(seen.insert(c.id.clone()), "duplicate {}", c.id);
-            assert!(
-                !c.id.is_empty() && !c.id.starts_with(['.', '-']) && c.id.len() <= MAX_ID_LEN,
-                "{}",
-                c.id
-            );
-            assert!(
-                c.id.chars()
-                    .all(|ch| ch.is_ascii_alphanumeric() || "._+-=".contains(ch)),
-                "unsafe id {}",
-                c.id
-            );
-        }
-        assert_eq!(cases[0].id, "ab-q_k_n=0GPa-m_layers-1=2");
-        assert_eq!(cases[2].id, "ab-q_k_n=-60GPa-m_layers-1=2");
-        assert_eq!(cases[6].id, "u-case_k_n=0GPa-m_layers-1=2");
-    }
-
-    #[test]
-    fn colliding_ids_rejected() {
-        let m = expand_err("sweep:\n  grid: { time.end: [\"1 s\", \"1s\"] }\n");
-        assert!(
-            m.contains("end=1s") && m.contains("\"1 s\"") && m.contains("\"1s\""),
-            "{m}"
-        );
-    }
-
-    #[test]
-    fn long_ids_are_shortened_stably() {
-        let long = "x".repeat(300);
-        let sweep = format!("sweep:\n  cases:\n    - {{ label: {long}1 }}\n    - {{ label: {long}2 }}\n");
-        let a = ok(&sweep);
-        assert!(a.iter().all(|c| c.id.len() <= MAX_ID_LEN));
-        assert_ne!(a[0].id, a[1].id);
-        assert_eq!(ids(&a), ids(&ok(&sweep)));
-    }
-
-    #[test]
     fn swept_keys_sharing_a_column_are_rejected_and_indexed_ones_are_told_apart() {
         let base = "base:\n  left: { flow: 1 }\n  right: { flow: 2 }\n  y: [{ length: 1 }, { length: 2 }]\n";
         let sweep =
@@ -1411,55 +1004,5 @@ sweep:
         let st = parse_study(FILE, &format!("name: big\nbase:\n{base}sweep:\n  grid:\n{keys}")).unwrap();
         let e = expand(&st, FILE, None).unwrap_err();
         assert_eq!(*e.kind, SweepErrorKind::TooManyCases { count: Some(1 << 17) });
-    }
-
-    #[test]
-    fn get_and_set_paths() {
-        let mut v = y("a: { b: [10, { c: x }] }\n1: one\n");
-        assert_eq!(get_path(&v, "a.b[0]"), Some(&y("10")));
-        assert_eq!(get_path(&v, "a.b[1].c"), Some(&s("x")));
-        assert_eq!(get_path(&v, "1"), Some(&s("one")));
-        assert_eq!(get_path(&v, "a.b[2]"), None);
-        assert_eq!(get_path(&v, "a.b.c"), None);
-        assert_eq!(get_path(&v, "a..b"), None);
-        set_path(&mut v, "a.b[1].c", s("y")).unwrap();
-        assert_eq!(get_path(&v, "a.b[1].c"), Some(&s("y")));
-        assert_eq!(
-            set_path(&mut v, "a.b[1].d", s("z")),
-            Err(PathError::Missing {
-                path: "a.b[1].d".into(),
-                existing: "a.b[1]".into()
-            })
-        );
-        for bad in ["", "a.", ".a", "a[x]", "a[1", "a]", "a[0]b"] {
-            assert!(
-                matches!(set_path(&mut v, bad, Value::Null), Err(PathError::Syntax { .. })),
-                "{bad:?}"
-            );
-        }
-        let e = study("sweep:\n  grid: { \"mesh.layers[x]\": [1] }\n")
-            .unwrap_err()
-            .to_string();
-        assert!(
-            e.contains("sweep.grid.mesh.layers[x]") && e.contains("invalid path"),
-            "{e}"
-        );
-    }
-
-    #[test]
-    fn all_paths_lists_mappings_sequences_and_leaves() {
-        let v = y("a: { b: [10, { c: x }] }\nd: 1\n");
-        assert_eq!(all_paths(&v), ["a", "a.b", "a.b[0]", "a.b[1]", "a.b[1].c", "d"]);
-    }
-
-    #[test]
-    fn nearest_respects_threshold() {
-        let c = ["loading.sigma_v", "loading.sigma_h", "fracture.zeta"];
-        assert_eq!(nearest(c, "loading.sigma_vv"), Some("loading.sigma_v"));
-        assert_eq!(nearest(c, "fracture.zetta"), Some("fracture.zeta"));
-        assert_eq!(nearest(c, "zeta"), None);
-        assert_eq!(nearest(["ab"], "xy"), Some("ab"));
-        assert_eq!(nearest(["abc"], "xyz"), None);
-        assert_eq!(nearest([], "a"), None);
     }
 }
