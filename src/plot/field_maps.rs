@@ -1,0 +1,611 @@
+//! Field maps: nodal fields drawn on the real Q4 mesh, one panel per case with equal
+//! aspect, optional mirroring and zoom, bilinear sub-cells clipped to the window, and the
+//! shared colour bar.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::{
+    check_size, colour, fmt_tick, font_px, non_degenerate, register_fonts, render_png, render_svg, write_pair,
+    PlotError, FONT,
+};
+
+/// How finely quads are split into bilinear sub-cells: about one per `sub_px` pixels, at most
+/// `budget` polygons per panel. The SVG gets coarser tiles to keep the file small.
+#[derive(Clone, Copy)]
+struct Detail {
+    sub_px: f64,
+    budget: usize,
+}
+const PNG_DETAIL: Detail = Detail {
+    sub_px: 4.0,
+    budget: 150_000,
+};
+const SVG_DETAIL: Detail = Detail {
+    sub_px: 5.0,
+    budget: 25_000,
+};
+
+/// One panel: a nodal field on a Q4 mesh (nodes in m, cells counter-clockwise).
+#[derive(Clone, Debug)]
+pub struct FieldMap<'a> {
+    pub title: String,
+    pub nodes: &'a [[f64; 2]],
+    pub cells: &'a [[usize; 4]],
+    pub values: &'a [f64],
+    pub range: (f64, f64),
+}
+
+/// Several nodal fields side by side (one panel per case) on the real mesh geometry, axes
+/// in mm with equal aspect and a shared colour bar (over the union of the maps' ranges).
+/// `mirror` also draws the mirror image about x = 0 (the model is a half domain with its
+/// symmetry axis at x = 0); `window` = `[x0, x1, y0, y1]` in m zooms in (in displayed,
+/// i.e. mirrored, coordinates). Each quad is split into bilinear sub-cells, so the colour
+/// follows the Q4 interpolation of the nodal values.
+pub fn field_maps(
+    stem: &Path,
+    maps: &[FieldMap],
+    mirror: bool,
+    window: Option<[f64; 4]>,
+    size: (u32, u32),
+) -> Result<(), PlotError> {
+    field_maps_labelled(stem, maps, "", mirror, window, size)
+}
+
+/// [`field_maps`] with a quantity name on the colour bar (e.g. `"damage d (-)"`).
+pub fn field_maps_labelled(
+    stem: &Path,
+    maps: &[FieldMap],
+    bar_label: &str,
+    mirror: bool,
+    window: Option<[f64; 4]>,
+    size: (u32, u32),
+) -> Result<(), PlotError> {
+    register_fonts()?;
+    check_size(size)?;
+    let (png, _) = render_png(size, |root| {
+        draw_field_maps(root, maps, bar_label, mirror, window, PNG_DETAIL)
+    })?;
+    let svg = render_svg(size, |root| {
+        draw_field_maps(root, maps, bar_label, mirror, window, SVG_DETAIL).map(|_| ())
+    })?;
+    // Without anti-aliasing of the tile edges, SVG viewers show no hairline seams between cells.
+    let svg = svg.replace("<polygon ", "<polygon shape-rendering=\"crispEdges\" ");
+    write_pair(stem, &png, &svg)
+}
+
+fn validate_map(m: &FieldMap) -> Result<(), PlotError> {
+    let bad = |what: String| Err(PlotError::Input(format!("field map '{}': {what}", m.title)));
+    if m.values.len() != m.nodes.len() {
+        return bad(format!("{} values for {} nodes", m.values.len(), m.nodes.len()));
+    }
+    if let Some(c) = m.cells.iter().find(|c| c.iter().any(|&n| n >= m.nodes.len())) {
+        return bad(format!("cell {c:?} refers to a node past {}", m.nodes.len()));
+    }
+    if m.nodes.iter().any(|p| !(p[0].is_finite() && p[1].is_finite())) {
+        return bad("a node has a non-finite coordinate".into());
+    }
+    if !(m.range.0.is_finite() && m.range.1.is_finite()) {
+        return bad(format!("colour range {:?} is not finite", m.range));
+    }
+    if m.cells.is_empty() {
+        return bad("no cells".into());
+    }
+    Ok(())
+}
+
+/// Displayed extent `[x0, x1, y0, y1]` in m of one map.
+fn map_extent(m: &FieldMap, mirror: bool, window: Option<[f64; 4]>) -> [f64; 4] {
+    if let Some(w) = window {
+        return w;
+    }
+    let mut e = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
+    for c in m.cells {
+        for &n in c {
+            let [x, y] = m.nodes[n];
+            e = [e[0].min(x), e[1].max(x), e[2].min(y), e[3].max(y)];
+            if mirror {
+                e = [e[0].min(-x), e[1].max(-x), e[2], e[3]];
+            }
+        }
+    }
+    let (x0, x1) = non_degenerate(e[0], e[1]);
+    let (y0, y1) = non_degenerate(e[2], e[3]);
+    [x0, x1, y0, y1]
+}
+
+/// Pixel rectangle `[x0, y0, x1, y1]` of a plotting area (x1, y1 exclusive).
+type PixelRect = [i32; 4];
+
+fn pixel_rect<DB: DrawingBackend, CT: CoordTranslate>(a: &DrawingArea<DB, CT>) -> PixelRect {
+    let (xr, yr) = a.get_pixel_range();
+    [xr.start, yr.start, xr.end, yr.end]
+}
+
+/// Draws all panels and the colour bar; returns each panel's plotting rectangle in pixels.
+fn draw_field_maps<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    maps: &[FieldMap],
+    bar_label: &str,
+    mirror: bool,
+    window: Option<[f64; 4]>,
+    detail: Detail,
+) -> Result<Vec<PixelRect>, PlotError> {
+    if maps.is_empty() {
+        return Err(PlotError::Input("no field maps given".into()));
+    }
+    for m in maps {
+        validate_map(m)?;
+    }
+    if let Some(w) = window {
+        if !(w.iter().all(|v| v.is_finite()) && w[1] > w[0] && w[3] > w[2]) {
+            return Err(PlotError::Input(format!(
+                "zoom window {w:?} must be [x0, x1, y0, y1] with x0 < x1, y0 < y1"
+            )));
+        }
+    }
+    let lo = maps
+        .iter()
+        .map(|m| m.range.0.min(m.range.1))
+        .fold(f64::INFINITY, f64::min);
+    let hi = maps
+        .iter()
+        .map(|m| m.range.0.max(m.range.1))
+        .fold(f64::NEG_INFINITY, f64::max);
+    let range = non_degenerate(lo, hi);
+
+    let (w, h) = root.dim_in_pixel();
+    let n = maps.len() as u32;
+    let fs = font_px(w / n, h).min(h as f64 / 24.0).max(10.0);
+    // Colour bar column: gap, bar, tick labels as wide as the widest likely label, bar label.
+    let span = range.1 - range.0;
+    let tick_style: TextStyle = (FONT, fs).into();
+    let mut tick_w = 0;
+    for f in [0.0, 0.25, 0.5, 0.75, 1.0, 0.1, 0.9] {
+        tick_w = tick_w.max(
+            root.estimate_text_size(&fmt_tick(range.0 + f * span, span), &tick_style)?
+                .0,
+        );
+    }
+    let label_w = if bar_label.is_empty() { 0 } else { (fs * 2.0) as u32 };
+    let bar_w = (fs * 2.1) as u32 + tick_w + (fs * 1.0) as u32 + label_w;
+    if w <= bar_w + 40 * n {
+        return Err(PlotError::Input(format!(
+            "figure width {w} px is too small for {n} panels"
+        )));
+    }
+    let (panels_area, bar_area) = root.split_horizontally(w - bar_w);
+    let mut rects = Vec::with_capacity(maps.len());
+    for (m, area) in maps.iter().zip(panels_area.split_evenly((1, maps.len()))) {
+        rects.push(draw_panel(
+            &area,
+            m,
+            map_extent(m, mirror, window),
+            mirror,
+            range,
+            fs,
+            detail,
+        )?);
+    }
+    let top = rects.iter().map(|r| r[1]).min().unwrap_or(0);
+    let bottom = rects.iter().map(|r| r[3]).max().unwrap_or(h as i32);
+    draw_colour_bar(&bar_area, range, bar_label, top, bottom, fs)?;
+    Ok(rects)
+}
+
+/// One panel: title, axes in mm with equal aspect (the plotting area is shrunk to the data's
+/// aspect ratio and centred), and the field. Returns the plotting rectangle in pixels.
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    m: &FieldMap,
+    ext: [f64; 4],
+    mirror: bool,
+    range: (f64, f64),
+    fs: f64,
+    detail: Detail,
+) -> Result<PixelRect, PlotError> {
+    let title_style: TextStyle = (FONT, fs * 1.1).into();
+    let (_, text_h) = area.estimate_text_size(&m.title, &title_style)?;
+    let title_h = text_h as i32 + 2 * (text_h as i32 / 2).min(5);
+    let (left, bottom) = ((fs * 4.6) as i32, (fs * 3.0) as i32);
+    let (pad_top, pad_right) = ((fs * 0.6) as i32, (fs * 1.4) as i32);
+    let (pw, ph) = area.dim_in_pixel();
+    let aw = pw as i32 - left - pad_right;
+    let ah = ph as i32 - title_h - bottom - pad_top;
+    if aw < 20 || ah < 20 {
+        return Err(PlotError::Input(format!("panel of {pw}x{ph} px is too small")));
+    }
+    let (dx, dy) = (ext[1] - ext[0], ext[3] - ext[2]);
+    let (mx, my) = if dx / dy > aw as f64 / ah as f64 {
+        (0, ah - (aw as f64 * dy / dx).round() as i32)
+    } else {
+        (aw - (ah as f64 * dx / dy).round() as i32, 0)
+    };
+    let area = area.margin(my / 2, my - my / 2, mx / 2, mx - mx / 2);
+    let area = area.titled(&m.title, title_style)?;
+
+    let mm = |v: f64| v * 1e3;
+    let (x0, x1, y0, y1) = (mm(ext[0]), mm(ext[1]), mm(ext[2]), mm(ext[3]));
+    let mut chart = ChartBuilder::on(&area)
+        .margin_top(pad_top)
+        .margin_right(pad_right)
+        .x_label_area_size(bottom)
+        .y_label_area_size(left)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    let (xs, ys) = (x1 - x0, y1 - y0);
+    let xf = move |v: &f64| fmt_tick(*v, xs);
+    let yf = move |v: &f64| fmt_tick(*v, ys);
+    let plot_rect = pixel_rect(chart.plotting_area());
+    let (paw, pah) = (
+        (plot_rect[2] - plot_rect[0]) as f64,
+        (plot_rect[3] - plot_rect[1]) as f64,
+    );
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("x (mm)")
+        .y_desc("y (mm)")
+        .x_labels(((paw / (fs * 4.5)) as usize).clamp(2, 10))
+        .y_labels(((pah / (fs * 1.8)) as usize).clamp(3, 10))
+        .x_label_formatter(&xf)
+        .y_label_formatter(&yf)
+        .label_style((FONT, fs))
+        .axis_desc_style((FONT, fs))
+        .draw()?;
+
+    // Visible cells (with the copies that show) and their size in pixels.
+    let px_per_m = paw / dx;
+    let signs: &[f64] = if mirror { &[1.0, -1.0] } else { &[1.0] };
+    let mut visible = Vec::new();
+    for cell in m.cells {
+        let p = cell.map(|i| m.nodes[i]);
+        let (cx0, cx1) = p.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, q| {
+            (a.0.min(q[0]), a.1.max(q[0]))
+        });
+        let (cy0, cy1) = p.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, q| {
+            (a.0.min(q[1]), a.1.max(q[1]))
+        });
+        let shows = |s: f64| {
+            let (ax0, ax1) = if s > 0.0 { (cx0, cx1) } else { (-cx1, -cx0) };
+            ax1 >= ext[0] && ax0 <= ext[1] && cy1 >= ext[2] && cy0 <= ext[3]
+        };
+        let copies: Vec<f64> = signs.iter().copied().filter(|&s| shows(s)).collect();
+        if !copies.is_empty() {
+            visible.push((cell, copies, (cx1 - cx0).max(cy1 - cy0) * px_per_m));
+        }
+    }
+    // Sub-cells per quad edge: about one per `sub_px` pixels, coarser if over the budget.
+    let k_for = |size_px: f64, sub_px: f64| ((size_px / sub_px).ceil() as usize).clamp(1, 64);
+    let wanted: usize = visible
+        .iter()
+        .map(|(_, c, sz)| c.len() * k_for(*sz, detail.sub_px).pow(2))
+        .sum();
+    let sub_px = detail.sub_px * (wanted as f64 / detail.budget as f64).sqrt().max(1.0);
+    let mut polys: Vec<Polygon<(f64, f64)>> = Vec::new();
+    for (cell, copies, size_px) in visible {
+        let p = cell.map(|i| m.nodes[i]);
+        let v = cell.map(|i| m.values[i]);
+        let k = k_for(size_px, sub_px);
+        for j in 0..k {
+            for i in 0..k {
+                let (a0, a1) = (i as f64 / k as f64, (i + 1) as f64 / k as f64);
+                let (b0, b1) = (j as f64 / k as f64, (j + 1) as f64 / k as f64);
+                let val = bilinear_scalar(&v, 0.5 * (a0 + a1), 0.5 * (b0 + b1));
+                let col = colour(val, range).filled();
+                let corners = [(a0, b0), (a1, b0), (a1, b1), (a0, b1)].map(|(a, b)| bilinear_point(&p, a, b));
+                for &s in &copies {
+                    let poly: Vec<[f64; 2]> = corners.iter().map(|q| [s * q[0], q[1]]).collect();
+                    let poly = clip_to_rect(&poly, ext);
+                    if poly.len() >= 3 {
+                        polys.push(Polygon::new(
+                            poly.iter().map(|q| (mm(q[0]), mm(q[1]))).collect::<Vec<_>>(),
+                            col,
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    chart.draw_series(polys)?;
+    // Frame the plotting area (plotters draws only the left and bottom axes).
+    chart
+        .plotting_area()
+        .draw(&Rectangle::new([(x0, y0), (x1, y1)], BLACK.stroke_width(1)))?;
+    Ok(plot_rect)
+}
+
+/// Point of the quad `p` at local coordinates `(a, b)` in [0, 1]² (corner order CCW).
+fn bilinear_point(p: &[[f64; 2]; 4], a: f64, b: f64) -> [f64; 2] {
+    let w = [(1.0 - a) * (1.0 - b), a * (1.0 - b), a * b, (1.0 - a) * b];
+    [0, 1].map(|d| (0..4).map(|i| w[i] * p[i][d]).sum())
+}
+
+/// Q4 interpolation of nodal values `v` at local `(a, b)` in [0, 1]².
+fn bilinear_scalar(v: &[f64; 4], a: f64, b: f64) -> f64 {
+    (1.0 - a) * (1.0 - b) * v[0] + a * (1.0 - b) * v[1] + a * b * v[2] + (1.0 - a) * b * v[3]
+}
+
+/// Sutherland–Hodgman clip of a polygon against the rectangle `[x0, x1, y0, y1]`.
+fn clip_to_rect(poly: &[[f64; 2]], r: [f64; 4]) -> Vec<[f64; 2]> {
+    // (axis, bound, keep-if-greater)
+    let planes = [(0, r[0], true), (0, r[1], false), (1, r[2], true), (1, r[3], false)];
+    let mut out = poly.to_vec();
+    for (ax, bound, greater) in planes {
+        if out.is_empty() {
+            break;
+        }
+        let inside = |q: &[f64; 2]| if greater { q[ax] >= bound } else { q[ax] <= bound };
+        let input = std::mem::take(&mut out);
+        for (i, cur) in input.iter().enumerate() {
+            let prev = &input[(i + input.len() - 1) % input.len()];
+            let cross = || {
+                let t = (bound - prev[ax]) / (cur[ax] - prev[ax]);
+                [prev[0] + t * (cur[0] - prev[0]), prev[1] + t * (cur[1] - prev[1])]
+            };
+            match (inside(prev), inside(cur)) {
+                (true, true) => out.push(*cur),
+                (true, false) => out.push(cross()),
+                (false, true) => {
+                    out.push(cross());
+                    out.push(*cur);
+                }
+                (false, false) => {}
+            }
+        }
+    }
+    out
+}
+
+/// Vertical colour bar spanning pixel rows `top..bottom`, ticks and an optional label on the right.
+fn draw_colour_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    range: (f64, f64),
+    label: &str,
+    top: i32,
+    bottom: i32,
+    fs: f64,
+) -> Result<(), PlotError> {
+    let (_, ay) = area.get_base_pixel();
+    let (aw, ah) = area.dim_in_pixel();
+    let bar_w = (fs * 1.3) as i32;
+    let left_pad = (fs * 0.8) as i32;
+    let label_w = if label.is_empty() { 0 } else { (fs * 2.0) as i32 };
+    let ticks_w = aw as i32 - left_pad - bar_w - label_w;
+    let mut chart = ChartBuilder::on(area)
+        .margin_top((top - ay).max(0))
+        .margin_bottom((ah as i32 - (bottom - ay)).max(0))
+        .margin_left(left_pad)
+        .margin_right(label_w)
+        .right_y_label_area_size(ticks_w)
+        .build_cartesian_2d(0.0..1.0, range.0..range.1)?;
+    let span = range.1 - range.0;
+    let yf = move |v: &f64| fmt_tick(*v, span);
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .set_all_tick_mark_size((fs * 0.4) as i32)
+        .y_labels((((bottom - top) as f64 / (fs * 1.8)) as usize).clamp(3, 11))
+        .y_label_formatter(&yf)
+        .label_style((FONT, fs))
+        .draw()?;
+    let rect = pixel_rect(chart.plotting_area());
+    let rows = (rect[3] - rect[1]).max(1) as usize;
+    let strips = (0..rows).map(|i| {
+        let a = range.0 + span * i as f64 / rows as f64;
+        let b = range.0 + span * (i + 1) as f64 / rows as f64;
+        Rectangle::new([(0.0, a), (1.0, b)], colour(0.5 * (a + b), range).filled())
+    });
+    chart.draw_series(strips)?;
+    chart
+        .plotting_area()
+        .draw(&Rectangle::new([(0.0, range.0), (1.0, range.1)], BLACK.stroke_width(1)))?;
+    if !label.is_empty() {
+        // Drawn by hand: plotters puts a right-hand axis description at the area's outer edge,
+        // where it is clipped.
+        let style = TextStyle::from((FONT, fs).into_font())
+            .transform(FontTransform::Rotate270)
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        let x = aw as i32 - label_w / 2;
+        let y = (rect[1] + rect[3]) / 2 - ay;
+        area.draw_text(label, &style, (x, y))?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::fixtures::{check_outputs, grid, luminance, out_dir};
+    use super::*;
+
+    #[test]
+    fn field_maps_render_two_panels_mirrored_and_zoomed() {
+        let (nodes, cells) = grid(4, 3, 0.04, 0.03);
+        let a: Vec<f64> = nodes.iter().map(|p| p[0] * 25.0).collect();
+        let b: Vec<f64> = nodes
+            .iter()
+            .map(|p| (p[0] * p[0] + p[1] * p[1]).sqrt() * 20.0)
+            .collect();
+        let maps = [
+            FieldMap {
+                title: "case A, t = 60 s".into(),
+                nodes: &nodes,
+                cells: &cells,
+                values: &a,
+                range: (0.0, 1.0),
+            },
+            FieldMap {
+                title: "case B, t = 60 s".into(),
+                nodes: &nodes,
+                cells: &cells,
+                values: &b,
+                range: (0.0, 1.0),
+            },
+        ];
+        let size = (1000, 420);
+        let stem = out_dir().join("field_maps");
+        field_maps_labelled(&stem, &maps, "damage d (-)", true, None, size).unwrap();
+        check_outputs(&stem, size);
+        let stem = out_dir().join("field_maps_zoom");
+        field_maps(&stem, &maps, false, Some([0.01, 0.03, 0.0, 0.02]), size).unwrap();
+        check_outputs(&stem, size);
+    }
+
+    #[test]
+    fn field_map_of_linear_field_is_a_monotone_ramp_with_equal_aspect() {
+        let (lx, ly) = (0.1, 0.02);
+        let (nodes, cells) = grid(10, 2, lx, ly);
+        let d: Vec<f64> = nodes.iter().map(|p| p[0] / lx).collect();
+        let maps = [FieldMap {
+            title: "d = x/L".into(),
+            nodes: &nodes,
+            cells: &cells,
+            values: &d,
+            range: (0.0, 1.0),
+        }];
+        let size = (900, 400);
+        let stem = out_dir().join("field_ramp");
+        field_maps_labelled(&stem, &maps, "d (-)", false, None, size).unwrap();
+        let img = check_outputs(&stem, size);
+        register_fonts().unwrap();
+        let (_, rects) = render_png(size, |root| {
+            draw_field_maps(root, &maps, "d (-)", false, None, PNG_DETAIL)
+        })
+        .unwrap();
+        let [x0, y0, x1, y1] = rects[0];
+        let aspect = (x1 - x0) as f64 / (y1 - y0) as f64;
+        assert!(
+            (aspect - lx / ly).abs() < 0.1 * lx / ly,
+            "aspect {aspect} vs {}",
+            lx / ly
+        );
+        let yc = ((y0 + y1) / 2) as u32;
+        let lum: Vec<f64> = (x0 + 3..x1 - 3)
+            .map(|x| {
+                let p = img.get_pixel(x as u32, yc);
+                luminance(p[0], p[1], p[2])
+            })
+            .collect();
+        for w in lum.windows(2) {
+            assert!(w[1] >= w[0] - 2e-3, "luminance decreases: {} -> {}", w[0], w[1]);
+        }
+        assert!(
+            lum[lum.len() - 1] - lum[0] > 0.5,
+            "ramp too flat: {} .. {}",
+            lum[0],
+            lum[lum.len() - 1]
+        );
+    }
+
+    #[test]
+    fn mirrored_map_is_symmetric() {
+        let (nodes, cells) = grid(6, 2, 0.06, 0.02);
+        let v: Vec<f64> = nodes.iter().map(|p| p[0] / 0.06).collect();
+        let maps = [FieldMap {
+            title: "mirror".into(),
+            nodes: &nodes,
+            cells: &cells,
+            values: &v,
+            range: (0.0, 1.0),
+        }];
+        register_fonts().unwrap();
+        let size = (800, 300);
+        let (png, rects) = render_png(size, |root| draw_field_maps(root, &maps, "", true, None, PNG_DETAIL)).unwrap();
+        let img = image::load_from_memory(&png).unwrap().to_rgb8();
+        let [x0, y0, x1, y1] = rects[0];
+        let yc = ((y0 + y1) / 2) as u32;
+        for dx in 3..(x1 - x0) / 2 - 3 {
+            let l = img.get_pixel((x0 + dx) as u32, yc);
+            let r = img.get_pixel((x1 - 1 - dx) as u32, yc);
+            let diff = (luminance(l[0], l[1], l[2]) - luminance(r[0], r[1], r[2])).abs();
+            assert!(diff < 0.03, "asymmetric at {dx}: {l:?} vs {r:?}");
+        }
+    }
+
+    #[test]
+    fn fine_graded_mesh_has_no_seams() {
+        // 160 × 60 cells, graded towards x = 0 as in a crack-refined mesh.
+        let (mut nodes, cells) = grid(160, 60, 1.0, 0.3);
+        for p in &mut nodes {
+            p[0] = 0.5 * p[0] * p[0];
+        }
+        let v: Vec<f64> = nodes
+            .iter()
+            .map(|p| (-(p[0] * p[0] + p[1] * p[1]) / 0.01).exp())
+            .collect();
+        let maps = [FieldMap {
+            title: "fine".into(),
+            nodes: &nodes,
+            cells: &cells,
+            values: &v,
+            range: (0.0, 1.0),
+        }];
+        register_fonts().unwrap();
+        let size = (1200, 400);
+        let t = std::time::Instant::now();
+        let (png, rects) = render_png(size, |root| draw_field_maps(root, &maps, "", true, None, PNG_DETAIL)).unwrap();
+        let svg = render_svg(size, |root| {
+            draw_field_maps(root, &maps, "", true, None, SVG_DETAIL).map(|_| ())
+        })
+        .unwrap();
+        eprintln!("fine mesh: {:?}, svg {} kB", t.elapsed(), svg.len() / 1000);
+        let stem = out_dir().join("field_fine");
+        field_maps_labelled(
+            &stem,
+            &maps,
+            "p_w (MPa)",
+            true,
+            Some([-0.2, 0.2, 0.0, 0.15]),
+            (900, 420),
+        )
+        .unwrap();
+        check_outputs(&stem, (900, 420));
+        let img = image::load_from_memory(&png).unwrap().to_rgb8();
+        let [x0, y0, x1, y1] = rects[0];
+        for y in y0 + 2..y1 - 2 {
+            for x in x0 + 2..x1 - 2 {
+                let p = img.get_pixel(x as u32, y as u32).0;
+                assert!(p != [255, 255, 255], "white seam pixel at ({x}, {y})");
+            }
+        }
+    }
+
+    #[test]
+    fn field_maps_reject_bad_input() {
+        let (nodes, cells) = grid(2, 2, 1.0, 1.0);
+        let short = vec![0.0; 3];
+        let maps = [FieldMap {
+            title: "bad".into(),
+            nodes: &nodes,
+            cells: &cells,
+            values: &short,
+            range: (0.0, 1.0),
+        }];
+        let stem = out_dir().join("never_written_map");
+        assert!(matches!(
+            field_maps(&stem, &maps, false, None, (400, 300)),
+            Err(PlotError::Input(_))
+        ));
+        assert!(matches!(
+            field_maps(&stem, &[], false, None, (400, 300)),
+            Err(PlotError::Input(_))
+        ));
+    }
+
+    #[test]
+    fn clip_keeps_the_part_inside_the_rectangle() {
+        let sq = [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]];
+        let c = clip_to_rect(&sq, [1.0, 3.0, -1.0, 1.0]);
+        let area: f64 = (0..c.len())
+            .map(|i| {
+                let (p, q) = (c[i], c[(i + 1) % c.len()]);
+                p[0] * q[1] - q[0] * p[1]
+            })
+            .sum::<f64>()
+            / 2.0;
+        assert!((area - 1.0).abs() < 1e-12);
+    }
+}
