@@ -6,10 +6,11 @@
 //! infinities included, so a diverged state can still be inspected.
 
 use std::fmt::Write as _;
-use std::fs::{self, File, OpenOptions};
-use std::io::{self, Write as _};
+use std::io;
 use std::path::{Component, Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+
+/// The writer used for .vtu and .pvd files, kept at this path for existing callers.
+pub use super::atomic::write_atomic;
 
 /// VTK cell type id of a 4-node quadrilateral.
 const VTK_QUAD: u8 = 9;
@@ -379,54 +380,11 @@ fn pvd_file_name(file: &Path, dir: &Path) -> String {
         .unwrap_or_else(|| abs_file.to_string_lossy().into_owned())
 }
 
-/// Write bytes to `path` atomically: write a temporary file in the same folder, fsync, then rename over the target.
-///
-/// On Unix the folder is fsynced too, so the rename itself survives a crash. On
-/// error the temporary file is removed and any existing target is left untouched.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let name = path
-        .file_name()
-        .ok_or_else(|| invalid(format!("\"{}\" does not name a file", path.display())))?;
-    let dir = path.parent().unwrap_or(Path::new(""));
-
-    let (tmp, mut file) = loop {
-        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-        let mut tmp_name = std::ffi::OsString::from(".");
-        tmp_name.push(name);
-        tmp_name.push(format!(".{}.{n}.tmp", std::process::id()));
-        let tmp = dir.join(tmp_name);
-        match OpenOptions::new().write(true).create_new(true).open(&tmp) {
-            Ok(f) => break (tmp, f),
-            Err(e) if e.kind() == io::ErrorKind::AlreadyExists => continue,
-            Err(e) => return Err(e),
-        }
-    };
-
-    let written = file.write_all(bytes).and_then(|()| file.sync_all()).and_then(|()| {
-        drop(file);
-        fs::rename(&tmp, path)
-    });
-    if let Err(e) = written {
-        let _ = fs::remove_file(&tmp);
-        return Err(e);
-    }
-    #[cfg(unix)]
-    {
-        let d = if dir.as_os_str().is_empty() {
-            Path::new(".")
-        } else {
-            dir
-        };
-        File::open(d)?.sync_all()?;
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use std::collections::HashMap;
+    use std::fs;
 
     /// A fresh, empty folder under the system temp dir, removed on drop unless
     /// `BENTOFRAC_VTU_KEEP` is set (to open test output in ParaView/meshio).
@@ -854,19 +812,5 @@ mod tests {
         assert_eq!(Path::new(&outside), cwd.join("other/a.vtu"));
         let up = pvd_file_name(Path::new("out/../a.vtu"), Path::new("out"));
         assert!(Path::new(&up).is_absolute(), "{up}");
-    }
-
-    #[test]
-    fn write_atomic_replaces_target_and_leaves_no_temp_file() {
-        let tmp = TempDir::new("atomic");
-        let path = tmp.0.join("data.bin");
-        write_atomic(&path, b"first").unwrap();
-        write_atomic(&path, b"second, longer").unwrap();
-        assert_eq!(fs::read(&path).unwrap(), b"second, longer");
-        assert_eq!(entries(&tmp.0), ["data.bin"]);
-
-        let missing = tmp.0.join("no_such_dir").join("f");
-        assert!(write_atomic(&missing, b"x").is_err());
-        assert_eq!(entries(&tmp.0), ["data.bin"]);
     }
 }

@@ -1,11 +1,12 @@
 //! CSV input/output of summary tables and small helpers shared by the report modules
 //! (cell extraction from polars columns, number formatting, plain-text tables).
 
-use std::fs;
-use std::io::{self, BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::io;
+use std::path::Path;
 
 use polars::prelude::*;
+
+use crate::output::atomic::write_atomic;
 
 /// Reads a CSV file with a header row. The schema is inferred from *all* rows, so a column whose first
 /// values look like integers but later holds floats (or is empty for the first cases) is typed correctly.
@@ -17,37 +18,16 @@ pub fn read_csv(path: &Path) -> PolarsResult<DataFrame> {
         .finish()
 }
 
-/// Writes `df` as CSV (with header) atomically: the data goes to a hidden temporary file in the same
-/// folder, which is flushed, synced and then renamed over `path`. Readers therefore never see a
-/// half-written table, and a crash leaves the previous file intact. The temporary file is removed on error.
+/// Writes `df` as CSV (with header) atomically: the table is built in memory and written with
+/// [`write_atomic`], so readers never see a half-written table and a crash leaves the previous
+/// file intact.
 pub fn write_csv_atomic(df: &mut DataFrame, path: &Path) -> io::Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = path.file_name().ok_or_else(|| {
-        io::Error::new(
-            io::ErrorKind::InvalidInput,
-            format!("not a file path: {}", path.display()),
-        )
-    })?;
-    let tmp = dir.join(format!(".{}.tmp{}", name.to_string_lossy(), std::process::id()));
-    let result = (|| {
-        let file = fs::File::create(&tmp)?;
-        let mut w = BufWriter::new(file);
-        CsvWriter::new(&mut w)
-            .include_header(true)
-            .finish(df)
-            .map_err(io::Error::other)?;
-        w.flush()?;
-        w.get_ref().sync_all()?;
-        drop(w);
-        fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result
+    let mut bytes = Vec::new();
+    CsvWriter::new(&mut bytes)
+        .include_header(true)
+        .finish(df)
+        .map_err(io::Error::other)?;
+    write_atomic(path, &bytes)
 }
 
 /// One table cell, reduced to what the report modules compare: null, number or text.
@@ -148,6 +128,8 @@ pub fn text_table(headers: &[&str], rows: &[Vec<String>]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::fs;
+    use std::path::PathBuf;
 
     fn tmp_dir(tag: &str) -> PathBuf {
         let d = std::env::temp_dir().join(format!("report-table-{tag}-{}", std::process::id()));
