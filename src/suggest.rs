@@ -1,19 +1,6 @@
-//! "Did you mean" suggestions: the known name nearest to a misspelt one.
-
-fn levenshtein(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    let mut cur = vec![0; b.len() + 1];
-    for (i, ca) in a.chars().enumerate() {
-        cur[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let sub = prev[j] + usize::from(ca != *cb);
-            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        std::mem::swap(&mut prev, &mut cur);
-    }
-    prev[b.len()]
-}
+//! "Did you mean" suggestions: the known name nearest to a misspelt one, by Levenshtein
+//! distance (`strsim`). Study keys, profiles and paths use [`nearest`]; unit symbols keep
+//! their own rule in `units` (case-insensitive distance first, every tie listed, at most 2 edits).
 
 /// The candidate closest to `word` by Levenshtein distance (first one on ties), if that distance
 /// is at most `max(2, len(word) / 3)`; otherwise a suggestion would be noise.
@@ -21,7 +8,7 @@ pub fn nearest<'a>(candidates: impl IntoIterator<Item = &'a str>, word: &str) ->
     let limit = 2.max(word.chars().count() / 3);
     let mut best: Option<(usize, &'a str)> = None;
     for c in candidates {
-        let d = levenshtein(c, word);
+        let d = strsim::levenshtein(c, word);
         if d <= limit && best.is_none_or(|(bd, _)| d < bd) {
             best = Some((d, c));
         }

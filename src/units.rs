@@ -447,16 +447,21 @@ fn unknown_symbol(symbol: &str) -> String {
 }
 
 /// Known symbols nearest by edit distance, ignoring case first, then with case.
+///
+/// Not [`crate::suggest::nearest`]: symbols are short and often differ only in case
+/// (`gpa` → `GPa`), so every symbol at the best distance is listed and at most 2 edits
+/// (fewer than the symbol's length) are accepted.
 fn nearest_known(symbol: &str) -> Vec<String> {
-    let chars: Vec<char> = symbol.chars().collect();
-    let lower: Vec<char> = symbol.to_lowercase().chars().collect();
+    let len = symbol.chars().count();
+    let lower = symbol.to_lowercase();
     let scored = SUGGESTIONS.iter().map(|c| {
-        let cand: Vec<char> = c.chars().collect();
-        let cand_lower: Vec<char> = c.to_lowercase().chars().collect();
-        let key = (edit_distance(&lower, &cand_lower), edit_distance(&chars, &cand));
+        let key = (
+            strsim::levenshtein(&lower, &c.to_lowercase()),
+            strsim::levenshtein(symbol, c),
+        );
         (key, *c)
     });
-    let plausible: Vec<_> = scored.filter(|((ci, _), _)| *ci <= 2 && *ci < chars.len()).collect();
+    let plausible: Vec<_> = scored.filter(|((ci, _), _)| *ci <= 2 && *ci < len).collect();
     let Some(best) = plausible.iter().map(|(k, _)| *k).min() else {
         return Vec::new();
     };
@@ -465,19 +470,6 @@ fn nearest_known(symbol: &str) -> Vec<String> {
         .filter(|(k, _)| *k == best)
         .map(|(_, c)| c.to_string())
         .collect()
-}
-
-fn edit_distance(a: &[char], b: &[char]) -> usize {
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.iter().enumerate() {
-        let mut cur = vec![i + 1];
-        for (j, cb) in b.iter().enumerate() {
-            let substitute = prev[j] + usize::from(ca != cb);
-            cur.push(substitute.min(prev[j + 1] + 1).min(cur[j] + 1));
-        }
-        prev = cur;
-    }
-    prev[b.len()]
 }
 
 #[derive(Clone, Debug, PartialEq)]

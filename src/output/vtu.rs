@@ -6,8 +6,11 @@
 //! infinities included, so a diverged state can still be inspected.
 
 use std::fmt::Write as _;
-use std::io;
+use std::io::{self, Write as _};
 use std::path::{Component, Path, PathBuf};
+
+use base64::engine::general_purpose::{GeneralPurpose, STANDARD};
+use base64::write::EncoderStringWriter;
 
 /// The writer used for .vtu and .pvd files, kept at this path for existing callers.
 pub use super::atomic::write_atomic;
@@ -203,22 +206,16 @@ fn b64_len(n: usize) -> usize {
     (n + 4).div_ceil(3) * 4 + 64
 }
 
-const B64_ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-
-/// Streaming RFC 4648 base64 encoder appending to a `String`; carries up to two
-/// bytes between calls so values can be fed one at a time without a staging buffer.
+/// Streaming RFC 4648 base64 (the `base64` crate's standard alphabet, padded) appending to
+/// a `String`, so values can be fed one at a time without a staging buffer.
 struct Base64<'o> {
-    out: &'o mut String,
-    pending: [u8; 3],
-    npending: usize,
+    enc: EncoderStringWriter<'static, GeneralPurpose, &'o mut String>,
 }
 
 impl<'o> Base64<'o> {
     fn new(out: &'o mut String) -> Self {
         Base64 {
-            out,
-            pending: [0; 3],
-            npending: 0,
+            enc: EncoderStringWriter::from_consumer(out, &STANDARD),
         }
     }
 
@@ -228,53 +225,13 @@ impl<'o> Base64<'o> {
         }
     }
 
-    fn push(&mut self, mut bytes: &[u8]) {
-        if self.npending > 0 {
-            while self.npending < 3 {
-                let Some((&b, rest)) = bytes.split_first() else {
-                    return;
-                };
-                self.pending[self.npending] = b;
-                self.npending += 1;
-                bytes = rest;
-            }
-            let chunk = self.pending;
-            self.quad(&chunk);
-            self.npending = 0;
-        }
-        let chunks = bytes.chunks_exact(3);
-        let rest = chunks.remainder();
-        for c in chunks {
-            self.quad(c);
-        }
-        self.pending[..rest.len()].copy_from_slice(rest);
-        self.npending = rest.len();
-    }
-
-    fn quad(&mut self, c: &[u8]) {
-        let n = (u32::from(c[0]) << 16) | (u32::from(c[1]) << 8) | u32::from(c[2]);
-        for shift in [18, 12, 6, 0] {
-            self.out.push(char::from(B64_ALPHABET[(n >> shift) as usize & 63]));
-        }
+    fn push(&mut self, bytes: &[u8]) {
+        self.enc.write_all(bytes).expect("appending to a String cannot fail");
     }
 
     /// Flushes the last partial group with `=` padding and returns the output.
     fn finish(self) -> &'o mut String {
-        // Bytes past `npending` are stale leftovers of earlier groups; never encode them.
-        let a = self.pending[0];
-        let b = if self.npending == 2 { self.pending[1] } else { 0 };
-        let n = (u32::from(a) << 16) | (u32::from(b) << 8);
-        let sym = |shift: u32| char::from(B64_ALPHABET[(n >> shift) as usize & 63]);
-        match self.npending {
-            1 => {
-                self.out.extend([sym(18), sym(12), '=', '=']);
-            }
-            2 => {
-                self.out.extend([sym(18), sym(12), sym(6), '=']);
-            }
-            _ => {}
-        }
-        self.out
+        self.enc.into_inner()
     }
 }
 
@@ -425,6 +382,9 @@ mod tests {
         enc.finish();
         s
     }
+
+    /// The standard alphabet, for an independent decoder of what the encoder wrote.
+    const B64_ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
 
     fn b64_decode(s: &str) -> Vec<u8> {
         let val = |c: u8| B64_ALPHABET.iter().position(|&a| a == c).unwrap() as u32;
@@ -663,6 +623,34 @@ mod tests {
 
         assert!(same_bits(&v.arrays["CellData/damage"].f64s(), &damage));
         assert_eq!(entries(&tmp.0), ["x.vtu"]);
+    }
+
+    #[test]
+    fn data_array_decodes_with_the_base64_crate() {
+        use base64::Engine as _;
+        let tmp = TempDir::new("crate-decode");
+        let path = tmp.0.join("p.vtu");
+        let p: Vec<f64> = vec![1.5, -2.0e-7, f64::MAX, f64::NAN, 0.1, 3.0];
+        let mesh = VtuMesh {
+            points: &POINTS,
+            cells: &CELLS,
+        };
+        let pd = [NamedField {
+            name: "p",
+            data: FieldData::Scalar(&p),
+        }];
+        write_vtu(&path, &mesh, &pd, &[]).unwrap();
+        let xml = fs::read_to_string(&path).unwrap();
+        let open = xml.find("<DataArray type=\"Float64\" Name=\"p\"").unwrap();
+        let start = open + xml[open..].find('>').unwrap() + 1;
+        let end = start + xml[start..].find("</DataArray>").unwrap();
+        let raw = STANDARD.decode(xml[start..end].trim()).unwrap();
+        assert_eq!(u32::from_le_bytes(raw[..4].try_into().unwrap()) as usize, 8 * p.len());
+        let got: Vec<f64> = raw[4..]
+            .chunks_exact(8)
+            .map(|b| f64::from_le_bytes(b.try_into().unwrap()))
+            .collect();
+        assert!(same_bits(&got, &p));
     }
 
     #[test]
