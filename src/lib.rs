@@ -29,5 +29,6 @@ pub mod run;
 pub mod solver;
 pub mod spec;
 pub mod study;
+pub mod suggest;
 pub mod units;
 pub mod verify;

@@ -1,5 +1,6 @@
 //! Files people open: ParaView fields and CSV tables, all written atomically.
 
+pub mod atomic;
 pub mod fields;
 pub mod read;
 pub mod vtu;
@@ -7,7 +8,7 @@ pub mod vtu;
 use std::io;
 use std::path::Path;
 
-/// Writes rows as CSV (header first) atomically.
+/// Writes rows as CSV (header first) atomically: built in memory, then [`atomic::write_atomic`].
 pub fn write_csv(path: &Path, header: &[&str], rows: &[Vec<String>]) -> io::Result<()> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(header)?;
@@ -15,5 +16,5 @@ pub fn write_csv(path: &Path, header: &[&str], rows: &[Vec<String>]) -> io::Resu
         w.write_record(r)?;
     }
     let bytes = w.into_inner().map_err(|e| io::Error::other(e.to_string()))?;
-    vtu::write_atomic(path, &bytes)
+    atomic::write_atomic(path, &bytes)
 }

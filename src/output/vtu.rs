@@ -6,10 +6,14 @@
 //! infinities included, so a diverged state can still be inspected.
 
 use std::fmt::Write as _;
-use std::fs::{self, File, OpenOptions};
 use std::io::{self, Write as _};
 use std::path::{Component, Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+
+use base64::engine::general_purpose::{GeneralPurpose, STANDARD};
+use base64::write::EncoderStringWriter;
+
+/// The writer used for .vtu and .pvd files, kept at this path for existing callers.
+pub use super::atomic::write_atomic;
 
 /// VTK cell type id of a 4-node quadrilateral.
 const VTK_QUAD: u8 = 9;
@@ -202,22 +206,16 @@ fn b64_len(n: usize) -> usize {
     (n + 4).div_ceil(3) * 4 + 64
 }
 
-const B64_ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-
-/// Streaming RFC 4648 base64 encoder appending to a `String`; carries up to two
-/// bytes between calls so values can be fed one at a time without a staging buffer.
+/// Streaming RFC 4648 base64 (the `base64` crate's standard alphabet, padded) appending to
+/// a `String`, so values can be fed one at a time without a staging buffer.
 struct Base64<'o> {
-    out: &'o mut String,
-    pending: [u8; 3],
-    npending: usize,
+    enc: EncoderStringWriter<'static, GeneralPurpose, &'o mut String>,
 }
 
 impl<'o> Base64<'o> {
     fn new(out: &'o mut String) -> Self {
         Base64 {
-            out,
-            pending: [0; 3],
-            npending: 0,
+            enc: EncoderStringWriter::from_consumer(out, &STANDARD),
         }
     }
 
@@ -227,53 +225,13 @@ impl<'o> Base64<'o> {
         }
     }
 
-    fn push(&mut self, mut bytes: &[u8]) {
-        if self.npending > 0 {
-            while self.npending < 3 {
-                let Some((&b, rest)) = bytes.split_first() else {
-                    return;
-                };
-                self.pending[self.npending] = b;
-                self.npending += 1;
-                bytes = rest;
-            }
-            let chunk = self.pending;
-            self.quad(&chunk);
-            self.npending = 0;
-        }
-        let chunks = bytes.chunks_exact(3);
-        let rest = chunks.remainder();
-        for c in chunks {
-            self.quad(c);
-        }
-        self.pending[..rest.len()].copy_from_slice(rest);
-        self.npending = rest.len();
-    }
-
-    fn quad(&mut self, c: &[u8]) {
-        let n = (u32::from(c[0]) << 16) | (u32::from(c[1]) << 8) | u32::from(c[2]);
-        for shift in [18, 12, 6, 0] {
-            self.out.push(char::from(B64_ALPHABET[(n >> shift) as usize & 63]));
-        }
+    fn push(&mut self, bytes: &[u8]) {
+        self.enc.write_all(bytes).expect("appending to a String cannot fail");
     }
 
     /// Flushes the last partial group with `=` padding and returns the output.
     fn finish(self) -> &'o mut String {
-        // Bytes past `npending` are stale leftovers of earlier groups; never encode them.
-        let a = self.pending[0];
-        let b = if self.npending == 2 { self.pending[1] } else { 0 };
-        let n = (u32::from(a) << 16) | (u32::from(b) << 8);
-        let sym = |shift: u32| char::from(B64_ALPHABET[(n >> shift) as usize & 63]);
-        match self.npending {
-            1 => {
-                self.out.extend([sym(18), sym(12), '=', '=']);
-            }
-            2 => {
-                self.out.extend([sym(18), sym(12), sym(6), '=']);
-            }
-            _ => {}
-        }
-        self.out
+        self.enc.into_inner()
     }
 }
 
@@ -379,54 +337,11 @@ fn pvd_file_name(file: &Path, dir: &Path) -> String {
         .unwrap_or_else(|| abs_file.to_string_lossy().into_owned())
 }
 
-/// Write bytes to `path` atomically: write a temporary file in the same folder, fsync, then rename over the target.
-///
-/// On Unix the folder is fsynced too, so the rename itself survives a crash. On
-/// error the temporary file is removed and any existing target is left untouched.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let name = path
-        .file_name()
-        .ok_or_else(|| invalid(format!("\"{}\" does not name a file", path.display())))?;
-    let dir = path.parent().unwrap_or(Path::new(""));
-
-    let (tmp, mut file) = loop {
-        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-        let mut tmp_name = std::ffi::OsString::from(".");
-        tmp_name.push(name);
-        tmp_name.push(format!(".{}.{n}.tmp", std::process::id()));
-        let tmp = dir.join(tmp_name);
-        match OpenOptions::new().write(true).create_new(true).open(&tmp) {
-            Ok(f) => break (tmp, f),
-            Err(e) if e.kind() == io::ErrorKind::AlreadyExists => continue,
-            Err(e) => return Err(e),
-        }
-    };
-
-    let written = file.write_all(bytes).and_then(|()| file.sync_all()).and_then(|()| {
-        drop(file);
-        fs::rename(&tmp, path)
-    });
-    if let Err(e) = written {
-        let _ = fs::remove_file(&tmp);
-        return Err(e);
-    }
-    #[cfg(unix)]
-    {
-        let d = if dir.as_os_str().is_empty() {
-            Path::new(".")
-        } else {
-            dir
-        };
-        File::open(d)?.sync_all()?;
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use std::collections::HashMap;
+    use std::fs;
 
     /// A fresh, empty folder under the system temp dir, removed on drop unless
     /// `BENTOFRAC_VTU_KEEP` is set (to open test output in ParaView/meshio).
@@ -467,6 +382,9 @@ mod tests {
         enc.finish();
         s
     }
+
+    /// The standard alphabet, for an independent decoder of what the encoder wrote.
+    const B64_ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
 
     fn b64_decode(s: &str) -> Vec<u8> {
         let val = |c: u8| B64_ALPHABET.iter().position(|&a| a == c).unwrap() as u32;
@@ -708,6 +626,34 @@ mod tests {
     }
 
     #[test]
+    fn data_array_decodes_with_the_base64_crate() {
+        use base64::Engine as _;
+        let tmp = TempDir::new("crate-decode");
+        let path = tmp.0.join("p.vtu");
+        let p: Vec<f64> = vec![1.5, -2.0e-7, f64::MAX, f64::NAN, 0.1, 3.0];
+        let mesh = VtuMesh {
+            points: &POINTS,
+            cells: &CELLS,
+        };
+        let pd = [NamedField {
+            name: "p",
+            data: FieldData::Scalar(&p),
+        }];
+        write_vtu(&path, &mesh, &pd, &[]).unwrap();
+        let xml = fs::read_to_string(&path).unwrap();
+        let open = xml.find("<DataArray type=\"Float64\" Name=\"p\"").unwrap();
+        let start = open + xml[open..].find('>').unwrap() + 1;
+        let end = start + xml[start..].find("</DataArray>").unwrap();
+        let raw = STANDARD.decode(xml[start..end].trim()).unwrap();
+        assert_eq!(u32::from_le_bytes(raw[..4].try_into().unwrap()) as usize, 8 * p.len());
+        let got: Vec<f64> = raw[4..]
+            .chunks_exact(8)
+            .map(|b| f64::from_le_bytes(b.try_into().unwrap()))
+            .collect();
+        assert!(same_bits(&got, &p));
+    }
+
+    #[test]
     fn length_mismatch_is_invalid_input_naming_the_field() {
         let tmp = TempDir::new("mismatch");
         let path = tmp.0.join("bad.vtu");
@@ -854,19 +800,5 @@ mod tests {
         assert_eq!(Path::new(&outside), cwd.join("other/a.vtu"));
         let up = pvd_file_name(Path::new("out/../a.vtu"), Path::new("out"));
         assert!(Path::new(&up).is_absolute(), "{up}");
-    }
-
-    #[test]
-    fn write_atomic_replaces_target_and_leaves_no_temp_file() {
-        let tmp = TempDir::new("atomic");
-        let path = tmp.0.join("data.bin");
-        write_atomic(&path, b"first").unwrap();
-        write_atomic(&path, b"second, longer").unwrap();
-        assert_eq!(fs::read(&path).unwrap(), b"second, longer");
-        assert_eq!(entries(&tmp.0), ["data.bin"]);
-
-        let missing = tmp.0.join("no_such_dir").join("f");
-        assert!(write_atomic(&missing, b"x").is_err());
-        assert_eq!(entries(&tmp.0), ["data.bin"]);
     }
 }

@@ -10,7 +10,7 @@ pub mod summary;
 pub use load::{load, LoadedStudy, MetricsConfig, StudyCase};
 
 use crate::case::{self, CaseOutcome, Progress};
-use crate::output::vtu::write_atomic;
+use crate::output::atomic::write_atomic;
 use crate::report::checks::{self as checks, CheckError, CheckResult};
 use crate::study::sweep::SweepError;
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
