@@ -8,7 +8,7 @@
 //! know nothing of clay; [`material`] holds pure constitutive laws; [`model`] composes
 //! them into element assemblers; [`solver`] runs Newton and the time loop; [`linsolve`]
 //! wraps faer's sparse factorisations; [`output`] writes files; [`verify`] holds the
-//! closed-form verification problems.
+//! closed-form verification problems; [`workflow`] holds what the command line runs.
 
 // Element kernels index several parallel arrays by node and component; index loops say
 // that more plainly than zipped iterators.
@@ -30,3 +30,4 @@ pub mod solver;
 pub mod study;
 pub mod units;
 pub mod verify;
+pub mod workflow;

@@ -1,13 +1,13 @@
-//! The `bentofrac` command line.
+//! The `bentofrac` command line: the arguments, one call into [`bentofrac::workflow`] per
+//! command, and the exit code.
 
 use bentofrac::output::{fields::FieldWriter, write_csv};
-use bentofrac::report::{checks, compare, read_csv, write_csv_atomic};
-use bentofrac::run::{self as runner, summary, LoadedStudy, RunOptions};
+use bentofrac::run::RunOptions;
+use bentofrac::say;
 use bentofrac::solver::newton::LinearSolver;
 use bentofrac::verify::terzaghi::Terzaghi;
+use bentofrac::workflow;
 use clap::{Parser, Subcommand, ValueEnum};
-use polars::prelude::*;
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -113,25 +113,6 @@ enum Problem {
     Terzaghi,
 }
 
-/// `println!` that ends the program quietly when stdout is a closed pipe (as in
-/// `bentofrac compare a b | head`), with the exit status of a process killed by SIGPIPE.
-macro_rules! say {
-    ($($arg:tt)*) => {
-        emit(format_args!($($arg)*))
-    };
-}
-
-fn emit(line: std::fmt::Arguments) {
-    use std::io::Write;
-    if let Err(e) = writeln!(std::io::stdout().lock(), "{line}") {
-        if e.kind() == std::io::ErrorKind::BrokenPipe {
-            std::process::exit(141);
-        }
-        eprintln!("bentofrac: cannot write to stdout: {e}");
-        std::process::exit(2);
-    }
-}
-
 fn parse_shard(s: &str) -> Result<(usize, usize), String> {
     let (i, n) = s
         .split_once('/')
@@ -148,11 +129,11 @@ fn parse_shard(s: &str) -> Result<(usize, usize), String> {
 
 /// Exit codes: 0 all good, 1 a check or a case failed, 2 bad input or I/O.
 fn main() -> ExitCode {
-    let code = |r: Result<bool, String>| match r {
+    let code = |r: workflow::Result<bool>| match r {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::from(1),
         Err(e) => {
-            eprintln!("bentofrac: {e}");
+            eprintln!("bentofrac: {}", e.chain());
             ExitCode::from(2)
         }
     };
@@ -165,7 +146,7 @@ fn main() -> ExitCode {
             only,
             resume,
             shard,
-        } => code(run_study(
+        } => code(workflow::run_study(
             &study,
             profile.as_deref(),
             RunOptions {
@@ -177,221 +158,34 @@ fn main() -> ExitCode {
                 quiet: false,
             },
         )),
-        Command::RunCase { case, out } => code(run_case(&case, &out)),
-        Command::List { study, profile } => code(list(&study, profile.as_deref())),
-        Command::Check { dir } => code(check_dir(&dir)),
-        Command::Compare { a, b, rtol, ignore } => code(compare_summaries(&a, &b, rtol, &ignore)),
-        Command::Collect { dir } => code(collect(&dir)),
-        Command::Plot { dir } => code(load_copy(&dir).and_then(|s| plot(&s, &dir)).map(|_| true)),
+        Command::RunCase { case, out } => code(workflow::run_case(&case, &out)),
+        Command::List { study, profile } => code(workflow::list(&study, profile.as_deref())),
+        Command::Check { dir } => code(workflow::check_dir(&dir)),
+        Command::Compare { a, b, rtol, ignore } => code(workflow::compare_summaries(&a, &b, rtol, &ignore)),
+        Command::Collect { dir } => code(workflow::collect(&dir)),
+        Command::Plot { dir } => code(workflow::plot_dir(&dir)),
         Command::Verify {
             problem: Problem::Terzaghi,
             out,
             elements,
-        } => code(verify_terzaghi(out, elements).map_err(|e| e.to_string())),
+        } => code(verify_terzaghi(&out, elements).map_err(|source| workflow::Error::Io { path: out, source })),
         Command::Bench { repeats, steps, linear } => {
-            if repeats > 0 {
-                bentofrac::bench::run(repeats);
-            }
-            if steps > 0 {
-                bentofrac::bench::staggered(
-                    steps,
-                    match linear {
-                        LinearArg::Lu => LinearSolver::Lu,
-                        LinearArg::LdltGmres => LinearSolver::LdltGmres,
-                    },
-                );
-            }
-            ExitCode::SUCCESS
-        }
-    }
-}
-
-/// Where `run` keeps what `check` and `collect` need to know about the study.
-const STUDY_COPY: &str = "study.yaml";
-const PROFILE_FILE: &str = "profile.txt";
-
-fn run_study(path: &Path, profile: Option<&str>, opts: RunOptions) -> Result<bool, String> {
-    let study = runner::load(path, profile).map_err(|e| e.to_string())?;
-    let out = opts.out.clone().unwrap_or_else(|| study.default_out());
-    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let text = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    bentofrac::output::vtu::write_atomic(&out.join(STUDY_COPY), &text).map_err(|e| e.to_string())?;
-    bentofrac::output::vtu::write_atomic(&out.join(PROFILE_FILE), profile.unwrap_or("").as_bytes())
-        .map_err(|e| e.to_string())?;
-    let n = study.selected(&opts).len();
-    say!(
-        "{}: {} of {} cases, {} jobs, results in {}",
-        study.file,
-        n,
-        study.cases.len(),
-        opts.jobs,
-        out.display()
-    );
-    let sharded = opts.shard.is_some();
-    let opts = RunOptions {
-        out: Some(out.clone()),
-        ..opts
-    };
-    runner::run(&study, &opts).map_err(|e| e.to_string())?;
-    if sharded {
-        say!(
-            "shard done; merge the shards with `bentofrac collect {}`",
-            out.display()
-        );
-        return Ok(true);
-    }
-    summarise_and_check(&study, &out)
-}
-
-/// Writes summary.csv from every case result in `out`, prints it, evaluates the checks.
-fn summarise_and_check(study: &LoadedStudy, out: &Path) -> Result<bool, String> {
-    let rows = runner::collect_rows(study, out);
-    let missing: Vec<&str> = study
-        .cases
-        .iter()
-        .map(|(c, _)| c.id.as_str())
-        .filter(|id| !rows.iter().any(|r| r.case == *id))
-        .collect();
-    let mut df = summary::frame(&rows).map_err(|e| e.to_string())?;
-    write_csv_atomic(&mut df, &out.join("summary.csv")).map_err(|e| e.to_string())?;
-    say!("{}", summary::brief(&rows));
-    let failed: Vec<&summary::CaseRow> = rows.iter().filter(|r| r.status != "ok").collect();
-    for r in &failed {
-        say!("case {} FAILED: {}", r.case, r.message);
-    }
-    if !missing.is_empty() {
-        say!("no result yet for: {}", missing.join(", "));
-    }
-    let ok_checks = run_checks(study, out, &df)?;
-    plot(study, out)?;
-    Ok(ok_checks && failed.is_empty() && missing.is_empty())
-}
-
-fn run_checks(study: &LoadedStudy, out: &Path, df: &DataFrame) -> Result<bool, String> {
-    for why in &study.skipped_checks {
-        say!("skipped in this profile: {why}");
-    }
-    if study.checks.is_empty() {
-        say!("no checks declared");
-        return Ok(true);
-    }
-    let mut series = HashMap::new();
-    for (c, _) in &study.cases {
-        let p = out.join(&c.id).join("timeseries.csv");
-        if p.exists() {
-            series.insert(c.id.clone(), read_csv(&p).map_err(|e| format!("{}: {e}", p.display()))?);
-        }
-    }
-    let results = runner::evaluate_checks(study, df, &series)?;
-    say!("{}", checks::print_table(&results));
-    let mut table = checks::results_frame(&results);
-    write_csv_atomic(&mut table, &out.join("checks.csv")).map_err(|e| e.to_string())?;
-    Ok(results.iter().all(|r| r.pass))
-}
-
-fn plot(study: &LoadedStudy, out: &Path) -> Result<(), String> {
-    let cases: Vec<(String, bentofrac::study::schema::CaseConfig)> =
-        study.cases.iter().map(|(c, cfg)| (c.id.clone(), cfg.clone())).collect();
-    let written = runner::plots::study_plots(out, &cases)?;
-    say!(
-        "figures: {}",
-        if written.is_empty() {
-            "none".into()
-        } else {
-            written.join(", ")
-        }
-    );
-    Ok(())
-}
-
-fn load_copy(dir: &Path) -> Result<LoadedStudy, String> {
-    let profile = std::fs::read_to_string(dir.join(PROFILE_FILE)).unwrap_or_default();
-    let profile = Some(profile.trim()).filter(|p| !p.is_empty());
-    runner::load(&dir.join(STUDY_COPY), profile).map_err(|e| e.to_string())
-}
-
-fn check_dir(dir: &Path) -> Result<bool, String> {
-    let study = load_copy(dir)?;
-    let p = dir.join("summary.csv");
-    let df = read_csv(&p).map_err(|e| format!("{}: {e}", p.display()))?;
-    run_checks(&study, dir, &df)
-}
-
-fn collect(dir: &Path) -> Result<bool, String> {
-    let study = load_copy(dir)?;
-    summarise_and_check(&study, dir)
-}
-
-fn summary_path(p: &Path) -> PathBuf {
-    if p.is_dir() {
-        p.join("summary.csv")
-    } else {
-        p.to_path_buf()
-    }
-}
-
-fn compare_summaries(a: &Path, b: &Path, rtol: f64, ignore: &[String]) -> Result<bool, String> {
-    let (pa, pb) = (summary_path(a), summary_path(b));
-    let drop = |df: DataFrame| df.drop_many(ignore.iter().map(|s| s.as_str()));
-    let da = drop(read_csv(&pa).map_err(|e| format!("{}: {e}", pa.display()))?);
-    let db = drop(read_csv(&pb).map_err(|e| format!("{}: {e}", pb.display()))?);
-    let report = compare::compare(&da, &db, rtol);
-    say!("{report}");
-    Ok(report.within())
-}
-
-fn list(path: &Path, profile: Option<&str>) -> Result<bool, String> {
-    let study = runner::load(path, profile).map_err(|e| e.to_string())?;
-    say!(
-        "{}: {} cases{}",
-        study.file,
-        study.cases.len(),
-        profile.map(|p| format!(" (profile {p})")).unwrap_or_default()
-    );
-    for (c, _) in &study.cases {
-        let params: Vec<String> = c
-            .parameters
-            .iter()
-            .map(|(k, v)| format!("{k} = {}", runner::show_value(v)))
-            .collect();
-        say!("  {:<32} {}", c.id, params.join(", "));
-    }
-    Ok(true)
-}
-
-fn run_case(path: &Path, out: &Path) -> Result<bool, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let config: bentofrac::study::schema::CaseConfig =
-        serde_yaml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-    bentofrac::study::build::build(&config).map_err(|e| format!("{}: {e}", path.display()))?;
-    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    faer::set_global_parallelism(faer::Par::Seq);
-    let o = bentofrac::case::run(&config, out, &[], |p| {
-        eprint!("\rt = {:.4e} / {:.4e} s, dt {:.2e} s   ", p.t, p.end, p.dt);
-    });
-    eprintln!();
-    match o.status {
-        bentofrac::case::Status::Ok => {
-            say!(
-                "{}: {} steps ({} rejected) in {:.1} s; results in {}",
-                path.display(),
-                o.steps,
-                o.rejected_steps,
-                o.wall_s,
-                out.display()
+            workflow::bench(
+                repeats,
+                steps,
+                match linear {
+                    LinearArg::Lu => LinearSolver::Lu,
+                    LinearArg::LdltGmres => LinearSolver::LdltGmres,
+                },
             );
-            Ok(true)
-        }
-        bentofrac::case::Status::Failed(m) => {
-            say!("{}: FAILED: {m}", path.display());
-            Ok(false)
+            ExitCode::SUCCESS
         }
     }
 }
 
 /// Runs Terzaghi, writes `profiles.csv` and `fields/`, prints the error table; true when
 /// every sampled pressure is within 1 % of the load.
-fn verify_terzaghi(out: PathBuf, elements: usize) -> std::io::Result<bool> {
+fn verify_terzaghi(out: &Path, elements: usize) -> std::io::Result<bool> {
     const TIMES: [f64; 5] = [0.001, 0.01, 0.05, 0.2, 0.5];
     let k = (elements as f64 / 10.0).log2().max(0.0);
     let case = Terzaghi {
@@ -401,8 +195,8 @@ fn verify_terzaghi(out: PathBuf, elements: usize) -> std::io::Result<bool> {
         dt_max: 0.02 / 2f64.powf(k),
         ..Default::default()
     };
-    std::fs::create_dir_all(&out)?;
-    let mut fields = FieldWriter::new(&out)?;
+    std::fs::create_dir_all(out)?;
+    let mut fields = FieldWriter::new(out)?;
     let mut io_error = None;
     let (profiles, steps) = case.run_observed(&TIMES, |problem, rec, x| {
         let d = vec![0.0; problem.setup.mesh.n_nodes()];

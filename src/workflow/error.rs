@@ -1,0 +1,75 @@
+//! The workflow's error: what went wrong, with the file it concerns and the underlying
+//! error as its source, so that the caller can print the whole chain.
+
+use crate::run::StudyError;
+use crate::study::build::CaseError;
+use polars::prelude::PolarsError;
+use std::fmt;
+use std::path::PathBuf;
+
+/// Bad input or failed I/O in a workflow (a failed check or case is `Ok(false)`, not this).
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A file or folder that could not be read, written or created.
+    #[error("{path}")]
+    Io { path: PathBuf, source: std::io::Error },
+    /// A study that does not load or run.
+    #[error(transparent)]
+    Study(#[from] StudyError),
+    /// A case file that is not valid YAML for a case.
+    #[error("{path}")]
+    Yaml { path: PathBuf, source: serde_yaml::Error },
+    /// A case file with a value that cannot be used.
+    #[error("{path}")]
+    Case { path: PathBuf, source: CaseError },
+    /// A table that could not be read or built.
+    #[error("{path}")]
+    Polars { path: PathBuf, source: PolarsError },
+    /// The figures could not be drawn (the plotting code's message).
+    #[error("{0}")]
+    Plot(String),
+    /// The study's checks could not be evaluated (the checks' message).
+    #[error("{0}")]
+    Checks(String),
+}
+
+/// Result of a workflow.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+impl Error {
+    /// The error and its causes on one line: `outer: cause: cause`.
+    pub fn chain(&self) -> Chain<'_> {
+        Chain(self)
+    }
+}
+
+/// Display of an error with its sources, from [`Error::chain`].
+pub struct Chain<'a>(&'a Error);
+
+impl fmt::Display for Chain<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.0)?;
+        let mut cause = std::error::Error::source(self.0);
+        while let Some(c) = cause {
+            write!(f, ": {c}")?;
+            cause = c.source();
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn chain_names_the_file_then_the_cause() {
+        let e = Error::Io {
+            path: "out/summary.csv".into(),
+            source: std::io::Error::new(std::io::ErrorKind::NotFound, "gone"),
+        };
+        assert_eq!(e.chain().to_string(), "out/summary.csv: gone");
+        let e = Error::from(StudyError("s.yaml: cannot read".into()));
+        assert_eq!(e.chain().to_string(), "s.yaml: cannot read");
+    }
+}

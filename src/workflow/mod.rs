@@ -1,0 +1,107 @@
+//! The command line's workflows as library calls: running, collecting, checking, plotting
+//! and listing a study ([`study`]), running one case file ([`case`]), comparing two
+//! summaries ([`compare`]) and the benchmarks. This module holds
+//! the conventions of a results folder (the study copy and profile that `check`, `collect`
+//! and `plot` reload), the calls into the loader and the table I/O they share, and
+//! [`say!`](crate::say), their stdout. Each workflow returns `Ok(true)` when all is well,
+//! `Ok(false)` when a check or a case failed, and an [`Error`] for bad input or I/O.
+
+pub mod case;
+pub mod compare;
+pub mod error;
+pub mod study;
+
+pub use case::run_case;
+pub use compare::compare_summaries;
+pub use error::{Error, Result};
+pub use study::{check_dir, collect, list, plot, plot_dir, run_checks, run_study, summarise_and_check};
+
+use crate::report::{read_csv, write_csv_atomic};
+use crate::run::{self as runner, LoadedStudy};
+use crate::solver::newton::LinearSolver;
+use polars::prelude::DataFrame;
+use std::path::Path;
+
+/// `println!` that ends the program quietly when stdout is a closed pipe (as in
+/// `bentofrac compare a b | head`), with the exit status of a process killed by SIGPIPE.
+#[macro_export]
+macro_rules! say {
+    ($($arg:tt)*) => {
+        $crate::workflow::emit(format_args!($($arg)*))
+    };
+}
+pub use crate::say;
+
+/// Writes one line to stdout for [`say!`](crate::say): exits with 141 on a closed pipe,
+/// with 2 on any other write error.
+pub fn emit(line: std::fmt::Arguments) {
+    use std::io::Write;
+    if let Err(e) = writeln!(std::io::stdout().lock(), "{line}") {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(141);
+        }
+        eprintln!("bentofrac: cannot write to stdout: {e}");
+        std::process::exit(2);
+    }
+}
+
+/// Where `run` keeps what `check` and `collect` need to know about the study.
+const STUDY_COPY: &str = "study.yaml";
+const PROFILE_FILE: &str = "profile.txt";
+
+/// Loads and validates a study file with a profile (the one call of [`runner::load`]).
+fn load_study(path: &Path, profile: Option<&str>) -> Result<LoadedStudy> {
+    Ok(runner::load(path, profile)?)
+}
+
+/// Keeps a copy of the study file and the profile name in the results folder `out`.
+fn save_copy(path: &Path, profile: Option<&str>, out: &Path) -> Result<()> {
+    let text = std::fs::read(path).map_err(|e| io_err(path, e))?;
+    write_file(&out.join(STUDY_COPY), &text)?;
+    write_file(&out.join(PROFILE_FILE), profile.unwrap_or("").as_bytes())
+}
+
+/// Reloads the study of a results folder from the copy `run` left there, with its profile.
+pub fn load_copy(dir: &Path) -> Result<LoadedStudy> {
+    let profile = std::fs::read_to_string(dir.join(PROFILE_FILE)).unwrap_or_default();
+    let profile = Some(profile.trim()).filter(|p| !p.is_empty());
+    load_study(&dir.join(STUDY_COPY), profile)
+}
+
+/// An I/O error about `path`.
+fn io_err(path: &Path, source: std::io::Error) -> Error {
+    Error::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+fn create_dir(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))
+}
+
+fn write_file(path: &Path, bytes: &[u8]) -> Result<()> {
+    crate::output::vtu::write_atomic(path, bytes).map_err(|e| io_err(path, e))
+}
+
+fn read_table(path: &Path) -> Result<DataFrame> {
+    read_csv(path).map_err(|source| Error::Polars {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+fn write_table(df: &mut DataFrame, path: &Path) -> Result<()> {
+    write_csv_atomic(df, path).map_err(|e| io_err(path, e))
+}
+
+/// The benchmarks: `repeats` assemblies and factorisations per mesh, then `steps`
+/// staggered steps with the `linear` solver; either is skipped when zero.
+pub fn bench(repeats: usize, steps: usize, linear: LinearSolver) {
+    if repeats > 0 {
+        crate::bench::run(repeats);
+    }
+    if steps > 0 {
+        crate::bench::staggered(steps, linear);
+    }
+}

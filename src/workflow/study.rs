@@ -1,0 +1,153 @@
+//! A study's workflows: `run` (the cases, then the summary, checks and figures), `collect`
+//! (the same from the per-case results in a folder, after sharded runs), `check`, `plot`
+//! and `list`. These hold the one call each of [`runner::run`] and
+//! [`runner::collect_rows`].
+
+use super::{create_dir, load_copy, load_study, read_table, save_copy, write_table, Error, Result};
+use crate::report::checks;
+use crate::run::{self as runner, summary, LoadedStudy, RunOptions};
+use crate::say;
+use crate::study::schema::CaseConfig;
+use polars::prelude::DataFrame;
+use std::collections::HashMap;
+use std::path::Path;
+
+/// Runs the selected cases of the study at `path` into `opts.out` (default
+/// `results/<study>[-<profile>]`), keeping a copy of the study there; unless sharded,
+/// then writes the summary, evaluates the checks and draws the figures.
+pub fn run_study(path: &Path, profile: Option<&str>, opts: RunOptions) -> Result<bool> {
+    let study = load_study(path, profile)?;
+    let out = opts.out.clone().unwrap_or_else(|| study.default_out());
+    create_dir(&out)?;
+    save_copy(path, profile, &out)?;
+    let n = study.selected(&opts).len();
+    say!(
+        "{}: {} of {} cases, {} jobs, results in {}",
+        study.file,
+        n,
+        study.cases.len(),
+        opts.jobs,
+        out.display()
+    );
+    let sharded = opts.shard.is_some();
+    let opts = RunOptions {
+        out: Some(out.clone()),
+        ..opts
+    };
+    runner::run(&study, &opts)?;
+    if sharded {
+        say!(
+            "shard done; merge the shards with `bentofrac collect {}`",
+            out.display()
+        );
+        return Ok(true);
+    }
+    summarise_and_check(&study, &out)
+}
+
+/// Writes summary.csv from every case result in `out`, prints it, evaluates the checks
+/// and draws the figures; true when every case has a good result and every check passes.
+pub fn summarise_and_check(study: &LoadedStudy, out: &Path) -> Result<bool> {
+    let rows = runner::collect_rows(study, out);
+    let missing: Vec<&str> = study
+        .cases
+        .iter()
+        .map(|(c, _)| c.id.as_str())
+        .filter(|id| !rows.iter().any(|r| r.case == *id))
+        .collect();
+    let path = out.join("summary.csv");
+    let mut df = summary::frame(&rows).map_err(|source| Error::Polars {
+        path: path.clone(),
+        source,
+    })?;
+    write_table(&mut df, &path)?;
+    say!("{}", summary::brief(&rows));
+    let failed: Vec<&summary::CaseRow> = rows.iter().filter(|r| r.status != "ok").collect();
+    for r in &failed {
+        say!("case {} FAILED: {}", r.case, r.message);
+    }
+    if !missing.is_empty() {
+        say!("no result yet for: {}", missing.join(", "));
+    }
+    let ok_checks = run_checks(study, out, &df)?;
+    plot(study, out)?;
+    Ok(ok_checks && failed.is_empty() && missing.is_empty())
+}
+
+/// Evaluates the study's checks on the summary `df` and the cases' time series in `out`,
+/// prints them and writes checks.csv; true when all pass (or none are declared).
+pub fn run_checks(study: &LoadedStudy, out: &Path, df: &DataFrame) -> Result<bool> {
+    for why in &study.skipped_checks {
+        say!("skipped in this profile: {why}");
+    }
+    if study.checks.is_empty() {
+        say!("no checks declared");
+        return Ok(true);
+    }
+    let mut series = HashMap::new();
+    for (c, _) in &study.cases {
+        let p = out.join(&c.id).join("timeseries.csv");
+        if p.exists() {
+            series.insert(c.id.clone(), read_table(&p)?);
+        }
+    }
+    let results = runner::evaluate_checks(study, df, &series).map_err(Error::Checks)?;
+    say!("{}", checks::print_table(&results));
+    let mut table = checks::results_frame(&results);
+    write_table(&mut table, &out.join("checks.csv"))?;
+    Ok(results.iter().all(|r| r.pass))
+}
+
+/// Draws the study's figures into `out/plots/` and names them.
+pub fn plot(study: &LoadedStudy, out: &Path) -> Result<()> {
+    let cases: Vec<(String, CaseConfig)> = study.cases.iter().map(|(c, cfg)| (c.id.clone(), cfg.clone())).collect();
+    let written = runner::plots::study_plots(out, &cases).map_err(Error::Plot)?;
+    say!(
+        "figures: {}",
+        if written.is_empty() {
+            "none".into()
+        } else {
+            written.join(", ")
+        }
+    );
+    Ok(())
+}
+
+/// `plot`: (re)draws the figures of the results folder `dir`.
+pub fn plot_dir(dir: &Path) -> Result<bool> {
+    plot(&load_copy(dir)?, dir)?;
+    Ok(true)
+}
+
+/// `check`: re-evaluates the checks of the results folder `dir` on its summary.csv.
+pub fn check_dir(dir: &Path) -> Result<bool> {
+    let study = load_copy(dir)?;
+    let df = read_table(&dir.join("summary.csv"))?;
+    run_checks(&study, dir, &df)
+}
+
+/// `collect`: merges the per-case results in `dir` (of sharded runs) as `run` does at its end.
+pub fn collect(dir: &Path) -> Result<bool> {
+    let study = load_copy(dir)?;
+    summarise_and_check(&study, dir)
+}
+
+/// `list`: prints the study's expanded case matrix and each case's parameters.
+pub fn list(path: &Path, profile: Option<&str>) -> Result<bool> {
+    let study = load_study(path, profile)?;
+    say!(
+        "{}: {} cases{}",
+        study.file,
+        study.cases.len(),
+        profile.map(|p| format!(" (profile {p})")).unwrap_or_default()
+    );
+    for (c, _) in &study.cases {
+        let params: Vec<String> = c
+            .parameters
+            .iter()
+            .map(|(k, v)| format!("{k} = {}", runner::show_value(v)))
+            .collect();
+        say!("  {:<32} {}", c.id, params.join(", "));
+    }
+    Ok(true)
+}
