@@ -2,3 +2,4 @@
 //! `verify` command and the benchmarks.
 
 pub mod terzaghi;
+pub mod terzaghi_report;

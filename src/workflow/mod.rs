@@ -1,6 +1,6 @@
 //! The command line's workflows as library calls: running, collecting, checking, plotting
 //! and listing a study ([`study`]), running one case file ([`case`]), comparing two
-//! summaries ([`compare`]) and the benchmarks. This module holds
+//! summaries ([`compare`]), the Terzaghi verification and the benchmarks. This module holds
 //! the conventions of a results folder (the study copy and profile that `check`, `collect`
 //! and `plot` reload), the calls into the loader and the table I/O they share, and
 //! [`say!`](crate::say), their stdout. Each workflow returns `Ok(true)` when all is well,
@@ -93,6 +93,12 @@ fn read_table(path: &Path) -> Result<DataFrame> {
 
 fn write_table(df: &mut DataFrame, path: &Path) -> Result<()> {
     write_csv_atomic(df, path).map_err(|e| io_err(path, e))
+}
+
+/// Runs the Terzaghi verification into `out` (see [`crate::verify::terzaghi_report`]);
+/// true when it passes.
+pub fn verify_terzaghi(out: &Path, elements: usize) -> Result<bool> {
+    crate::verify::terzaghi_report::run(out, elements).map_err(|e| io_err(out, e))
 }
 
 /// The benchmarks: `repeats` assemblies and factorisations per mesh, then `steps`
