@@ -3,6 +3,7 @@
 //! for one and two jobs, and checks that fail on results built to violate them.
 //! Run: `cargo test --release --test runner`.
 
+use bentofrac::chain::Chain;
 use bentofrac::report::checks::{self, Check};
 use bentofrac::report::compare::compare;
 use bentofrac::run::{self, summary, RunOptions};
@@ -104,7 +105,7 @@ fn load_err(text: &str) -> String {
     let dir = tmp("err");
     match run::load(&write_study(&dir, text), None) {
         Ok(_) => panic!("study should not load"),
-        Err(e) => e.to_string(),
+        Err(e) => Chain(&e).to_string(),
     }
 }
 
@@ -163,7 +164,7 @@ fn a_bad_check_is_rejected_before_any_case_runs() {
     let path = write_study(&dir, &typo);
     let e = match run::load(&path, None) {
         Ok(_) => panic!("study should not load"),
-        Err(e) => e.to_string(),
+        Err(e) => Chain(&e).to_string(),
     };
     assert!(
         e.contains("checks") && e.contains("bottom_pw_mpa_at_0p2s") && e.contains("bottom_pw_mpa_at_0p1s"),
@@ -443,7 +444,7 @@ fn checks_take_per_profile_overrides() {
     );
     let err = match run::load(&write_study(&dir, &no_reason), Some("ci")) {
         Ok(_) => panic!("a skip without a reason should not load"),
-        Err(e) => e.to_string(),
+        Err(e) => Chain(&e).to_string(),
     };
     assert!(err.contains("checks[0]: profiles.ci.skip"), "{err}");
 }

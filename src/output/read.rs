@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 /// A file written by a run that cannot be read back.
 #[derive(Debug, thiserror::Error)]
 pub enum ReadError {
-    #[error("{}: {source}", path.display())]
+    #[error("{}", path.display())]
     Csv { path: PathBuf, source: csv::Error },
     /// Readable, but not what this program writes there.
     #[error("{}: {message}", path.display())]

@@ -5,15 +5,13 @@
 //! layout VTK's own writer produces). Values are written bit-exact, NaN and
 //! infinities included, so a diverged state can still be inspected.
 
+use super::atomic::write_atomic;
 use std::fmt::Write as _;
 use std::io::{self, Write as _};
 use std::path::{Component, Path, PathBuf};
 
 use base64::engine::general_purpose::{GeneralPurpose, STANDARD};
 use base64::write::EncoderStringWriter;
-
-/// The writer used for .vtu and .pvd files, kept at this path for existing callers.
-pub use super::atomic::write_atomic;
 
 /// VTK cell type id of a 4-node quadrilateral.
 const VTK_QUAD: u8 = 9;

@@ -22,7 +22,7 @@ use summary::{CaseRow, Cell};
 /// A study that cannot be loaded or run, with the file and what is wrong.
 #[derive(Debug, thiserror::Error)]
 pub enum StudyError {
-    #[error("{file}: cannot read: {source}")]
+    #[error("{file}: cannot read")]
     Read { file: String, source: std::io::Error },
     /// The file does not have the shape of a study (serde's message with the key path,
     /// line and column, and the nearest valid key or word).
@@ -41,9 +41,9 @@ pub enum StudyError {
     #[error("{file}: {key}: {message}")]
     Key { file: String, key: String, message: String },
     /// A check that cannot be evaluated on this study's results.
-    #[error("{file}: checks: {source}")]
+    #[error("{file}: checks")]
     Checks { file: String, source: CheckError },
-    #[error("{}: {source}", path.display())]
+    #[error("{}", path.display())]
     Io { path: PathBuf, source: std::io::Error },
     #[error("case {case}: {message}")]
     Case { case: String, message: String },
@@ -179,6 +179,7 @@ pub fn collect_rows(study: &LoadedStudy, out: &Path) -> Vec<CaseRow> {
             match refreshed(study, c, &stored, &dir) {
                 Ok(row) => Some(row),
                 Err(e) => {
+                    let e = crate::chain::Chain(&e);
                     eprintln!("warning: {}: summary row kept as stored: {e}", c.expanded.id);
                     Some(stored)
                 }

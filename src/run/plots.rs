@@ -17,7 +17,7 @@ pub enum FigureError {
     Read(#[from] ReadError),
     #[error(transparent)]
     Plot(#[from] PlotError),
-    #[error("case {case}: {source}")]
+    #[error("case {case}")]
     Mesh { case: String, source: MeshError },
 }
 

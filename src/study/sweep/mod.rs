@@ -11,7 +11,6 @@ mod expand;
 mod ids;
 mod paths;
 
-pub use crate::suggest::nearest;
 pub use expand::{
     expand, parse_study, CaseOverride, ExpandedCase, Study, Sweep, SweepError, SweepErrorKind, MAX_CASES,
 };
