@@ -576,3 +576,127 @@ fn profiles_carry_the_effective_stress() {
     // The element under the drained top has taken over more than half of the load.
     assert!(top_syy < -0.05, "σ'_yy below the top {top_syy}");
 }
+
+/// An injection case: a water source in a drained, confined column.
+const INJECTION: &str = r#"
+name: balance
+base:
+  geometry: { width: "0.1 m", height: "1 m" }
+  mesh:
+    x: [{ length: "0.1 m", size: "0.05 m" }]
+    y: [{ length: "1 m", size: "0.125 m" }]
+  materials:
+    soil: { young: "10 MPa", poisson: 0.25, porosity: 0.3, permeability: "1e-14 m^2" }
+  default_material: soil
+  flow: water
+  zones:
+    inj: { kind: injection, x: ["0 m", "0.05 m"], y: ["0.25 m", "0.375 m"], rate: "1 kg/(m^3 s)" }
+    scar: { kind: damage, x: ["0 m", "0.05 m"], y: ["0.75 m", "0.875 m"] }
+  initial: { pw: "1 MPa", sigma_v: "2 MPa", sigma_h: "2 MPa" }
+  boundaries:
+    left: { mechanical: symmetry }
+    right: { mechanical: confining }
+    bottom: { mechanical: symmetry }
+    top: { mechanical: confining, flow: drained }
+  hydraulics: { porosity_update: true, permeability: kozeny_carman, fracture: none }
+  fracture: { criterion: rankine, sigma_cr: "50 MPa", length: "0.01 m", mass: lumped }
+  time: { end: "20 s", dt0: "0.5 s", dt_min: "0.01 s", dt_max: "5 s" }
+  solver: { rtol: 1e-8 }
+"#;
+
+/// The water balance of every step closes to the Newton tolerance, and the injected mass
+/// is the source's rate × zone area × time (1 kg/(m³ s) × 0.05 m × 0.125 m × 20 s).
+#[test]
+fn the_water_balance_closes_on_an_injection_case() {
+    let dir = tmp("balance");
+    let study = run::load(&write_study(&dir, INJECTION), None).unwrap();
+    let out = dir.join("out");
+    let rows = run::run(&study, &opts(&out, 1)).unwrap();
+    assert_eq!(rows[0].status, "ok", "{}", rows[0].message);
+    let error = rows[0]
+        .metrics
+        .iter()
+        .find(|(k, _)| k == "mass_error_max_water")
+        .map(|(_, c)| c.clone());
+    match error {
+        Some(summary::Cell::Num(e)) => assert!(e < 1e-6, "largest relative water-balance error {e}"),
+        other => panic!("no mass_error_max_water: {other:?}"),
+    }
+    let log = std::fs::read_to_string(out.join(&study.cases[0].expanded.id).join("log.txt")).unwrap();
+    let last = log
+        .lines()
+        .filter(|l| l.contains("water, kg/m"))
+        .last()
+        .expect("water lines");
+    let total = |what: &str| -> f64 {
+        let tail = last.split("since t = 0:").nth(1).unwrap();
+        let field = tail.split(',').find(|f| f.trim().starts_with(what)).unwrap();
+        field.trim().trim_start_matches(what).trim().parse().unwrap()
+    };
+    let (injected, stored, outflow) = (total("injected"), total("stored"), total("outflow"));
+    assert!((injected - 0.125).abs() < 1e-9, "{last}");
+    assert!((injected - stored - outflow).abs() < 1e-6 * injected, "{last}");
+    // Most of what was injected is still in the column after 20 s.
+    assert!(stored > 0.9 * injected, "{last}");
+}
+
+/// A non-finite residual, a phase field outside [0, 1] and a Newton failure at the
+/// minimum step each end their case as failed, naming the step, the time and what
+/// failed, with the last good state written; the good case finishes and the exit code is 1.
+#[test]
+fn diverging_cases_fail_with_their_reason_and_the_others_finish() {
+    let dir = tmp("diverge");
+    let text = INJECTION.to_string()
+        + r#"sweep:
+  cases:
+    - { label: good, set: { solver.rtol: 1e-8 } }
+    - { label: nonfinite, set: { fluid.bulk_modulus: "1e-320 Pa" } }
+    - { label: outside, set: { fracture.mass: consistent } }
+    - { label: newton, set: { solver.rtol: 1e-30 } }
+"#;
+    let text = text.replace(
+        "  flow: water\n",
+        "  fluid: { bulk_modulus: \"2.2 GPa\" }\n  flow: water\n",
+    );
+    let path = write_study(&dir, &text);
+    let out = dir.join("out");
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_bentofrac"))
+        .args([
+            "run",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--jobs",
+            "2",
+        ])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert_eq!(
+        run.status.code(),
+        Some(1),
+        "{stdout}{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let study = run::load(&path, None).unwrap();
+    let rows = run::collect_rows(&study, &out);
+    let row = |label: &str| rows.iter().find(|r| r.label == label).unwrap();
+    assert_eq!(row("good").status, "ok", "{}", row("good").message);
+    for (label, why) in [
+        ("nonfinite", "non-finite"),
+        ("outside", "outside [0, 1]"),
+        ("newton", "did not converge"),
+    ] {
+        let r = row(label);
+        assert_eq!(r.status, "failed", "{label}");
+        assert!(
+            r.message.contains("step 1:") && r.message.contains("t = 0") && r.message.contains(why),
+            "{label}: {}",
+            r.message
+        );
+        let case = out.join(&r.case);
+        for file in ["fields/fields.pvd", "final_state.csv", "timeseries.csv", "log.txt"] {
+            assert!(case.join(file).exists(), "{label}: no {file}");
+        }
+    }
+}

@@ -2,6 +2,7 @@
 //! step with its reason, and where the time went. A failed write is kept and reported,
 //! so that a case whose log could not be written does not pass as complete.
 
+use crate::model::hm::WaterBalance;
 use crate::solver::staggered::{Simulation, StepLog};
 use crate::spec::CaseSpec;
 use std::fmt;
@@ -52,6 +53,22 @@ impl CaseLog {
             step.newton_iterations,
             step.max_dd,
             step.note.as_deref().map(|n| format!(" ({n})")).unwrap_or_default()
+        ));
+    }
+
+    /// The water balance of a step and of the run so far, kg/m.
+    pub fn water(&mut self, step: &WaterBalance, run: &super::MassTally) {
+        let t = &run.total;
+        self.line(format_args!(
+            "  water, kg/m: injected {:.6e}, stored {:.6e}, outflow {:.6e}, relative error {:.2e}; \
+             since t = 0: injected {:.6e}, stored {:.6e}, outflow {:.6e}",
+            step.injected,
+            step.stored,
+            step.outflow,
+            step.relative_error(),
+            t.injected,
+            t.stored,
+            t.outflow
         ));
     }
 

@@ -16,6 +16,7 @@ pub use build::{build, Built, Probes};
 pub use metrics::{orientation, FractureShape, CRACKED};
 pub use series::{read_timeseries, time_label, MonitorValue, Sample, SERIES_COLUMNS};
 
+use crate::model::hm::WaterBalance;
 use crate::output::fields::FieldWriter;
 use crate::spec::CaseSpec;
 use log::CaseLog;
@@ -61,6 +62,9 @@ pub struct CaseOutcome {
     pub steps: usize,
     pub rejected_steps: usize,
     pub wall_s: f64,
+    /// Largest relative error of the water balance over the steps (None without flow or
+    /// before the first step).
+    pub mass_error_max_water: Option<f64>,
 }
 
 impl CaseOutcome {
@@ -77,6 +81,7 @@ impl CaseOutcome {
             steps: 0,
             rejected_steps: 0,
             wall_s,
+            mass_error_max_water: None,
         }
     }
 }
@@ -115,6 +120,8 @@ pub fn run(spec: &CaseSpec, dir: &Path, stops: &[f64], mut progress: impl FnMut(
     let mut next_field = 0;
     let mut status = Status::Ok;
     let (mut steps, mut rejected) = (0, 0);
+    let mut balance = MassTally::default();
+    let mut x_start = sim.state.x.clone();
     if let Err(e) = fields.write(&sim.hm, &sim.state.x, &sim.state.d, 0.0) {
         fail(&mut status, format!("cannot write fields: {e}"));
     }
@@ -133,11 +140,17 @@ pub fn run(spec: &CaseSpec, dir: &Path, stops: &[f64], mut progress: impl FnMut(
             .copied()
             .find(|&tl| tl > sim.state.t * (1.0 + 1e-12))
             .unwrap_or(spec.end);
+        x_start.clone_from(&sim.state.x);
         match sim.advance(stop) {
             Ok(step) => {
                 steps += 1;
                 rejected += step.rejections.len();
                 log.step(&step);
+                let hm_step = sim.hm.step(&x_start, &sim.state.d, sim.state.t, step.dt);
+                if let Some(b) = hm_step.water_balance(&sim.state.x) {
+                    balance.add(&b);
+                    log.water(&b, &balance);
+                }
                 if let Some(e) = log.take_error() {
                     fail(&mut status, format!("cannot write log.txt: {e}"));
                 }
@@ -187,8 +200,8 @@ pub fn run(spec: &CaseSpec, dir: &Path, stops: &[f64], mut progress: impl FnMut(
                         r.t, r.dt, r.reason
                     ));
                 }
-                log.line(format_args!("FAILED: {f}"));
-                fail(&mut status, f.to_string());
+                log.line(format_args!("FAILED: step {}: {f}", steps + 1));
+                fail(&mut status, format!("step {}: {f}", steps + 1));
             }
         }
     }
@@ -225,5 +238,25 @@ pub fn run(spec: &CaseSpec, dir: &Path, stops: &[f64], mut progress: impl FnMut(
         steps,
         rejected_steps: rejected,
         wall_s,
+        mass_error_max_water: balance.steps.then_some(balance.max_relative_error),
+    }
+}
+
+/// The water balance summed over a run's steps.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MassTally {
+    /// Whether any step had a balance (the case has flow).
+    pub steps: bool,
+    pub total: WaterBalance,
+    pub max_relative_error: f64,
+}
+
+impl MassTally {
+    fn add(&mut self, b: &WaterBalance) {
+        self.steps = true;
+        self.total.injected += b.injected;
+        self.total.stored += b.stored;
+        self.total.outflow += b.outflow;
+        self.max_relative_error = self.max_relative_error.max(b.relative_error());
     }
 }

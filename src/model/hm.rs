@@ -415,6 +415,130 @@ pub struct HmStep<'a> {
     dt: f64,
 }
 
+impl HmStep<'_> {
+    /// Element `e`'s residual, tangent, reference magnitudes and stored volume at state
+    /// `x`; `xe` and `xn` are work buffers for its dofs at `x` and at the step's start.
+    #[allow(clippy::too_many_arguments)]
+    fn element(
+        &self,
+        e: usize,
+        x: &[f64],
+        xe: &mut [f64; 12],
+        xn: &mut [f64; 12],
+        k: &mut [f64; 144],
+        r: &mut [f64; 12],
+        rref: &mut [f64; 12],
+        stored: &mut f64,
+    ) {
+        let pb = self.problem;
+        let s = &pb.setup;
+        let ne = 4 * pb.nf;
+        let d = pb.element_dofs(e);
+        let nodes = s.mesh.elems()[e];
+        let mi = s.elem_material[e];
+        let m = &s.materials[mi];
+        let input = ElementInput {
+            mat: m,
+            eps0: pb.eps0[mi],
+            source: s.elem_source[e] / m.fluid_density,
+            dt: self.dt,
+            stabilisation: s.stabilisation,
+            degradation_k: s.degradation_k,
+            split: s.split,
+            crack_pressure: s.crack_pressure,
+            hydraulics: s.hydraulics,
+            h_e: s.mesh.elem_size(e),
+        };
+        for i in 0..ne {
+            xe[i] = x[d[i]];
+            xn[i] = self.x_n[d[i]];
+        }
+        let de = [self.d[nodes[0]], self.d[nodes[1]], self.d[nodes[2]], self.d[nodes[3]]];
+        hm_element(
+            &pb.geometry.elems[e],
+            &input,
+            pb.nf,
+            &xe[..ne],
+            &xn[..ne],
+            &de,
+            &mut k[..ne * ne],
+            &mut r[..ne],
+            &mut rref[..ne],
+            stored,
+        );
+    }
+
+    /// The water balance of the step ending at state `x` (see [`WaterBalance`]); None
+    /// without flow.
+    pub fn water_balance(&self, x: &[f64]) -> Option<WaterBalance> {
+        let pb = self.problem;
+        if !pb.has_flow() {
+            return None;
+        }
+        let s = &pb.setup;
+        let nf = pb.nf;
+        let (mut k, mut r, mut rref) = ([0.0; 144], [0.0; 12], [0.0; 12]);
+        let (mut xe, mut xn) = ([0.0; 12], [0.0; 12]);
+        // Mass-balance rows of the whole mesh, before any is replaced by a constraint.
+        let mut rows = vec![0.0; pb.dofs.n_dofs()];
+        let (mut injected, mut stored) = (0.0, 0.0);
+        let density = s.materials[0].fluid_density;
+        for e in 0..s.mesh.n_elems() {
+            let mut stored_e = 0.0;
+            self.element(e, x, &mut xe, &mut xn, &mut k, &mut r, &mut rref, &mut stored_e);
+            stored += stored_e;
+            let area: f64 = pb.geometry.elems[e].wdet.iter().sum();
+            injected += self.dt * s.elem_source[e] / s.materials[s.elem_material[e]].fluid_density * area;
+            for (a, &dof) in pb.element_dofs(e).iter().enumerate() {
+                if a % nf == OFF_P {
+                    rows[dof] += r[a];
+                }
+            }
+        }
+        // The flux into a node held at a pressure is the reaction of its row: what the
+        // row lacks to balance is what the condition supplies.
+        let outflow: f64 = -pb
+            .constraints
+            .iter()
+            .filter(|c| c.dof % nf == OFF_P)
+            .map(|c| rows[c.dof])
+            .sum::<f64>();
+        Some(WaterBalance {
+            injected: density * injected,
+            stored: density * stored,
+            outflow: density * outflow,
+        })
+    }
+}
+
+/// Water mass over one step, kg per metre of thickness, as the discretised mass balance
+/// counts it: injected by the sources, stored in the pores (α Δε_v + S Δp), and leaving
+/// through the nodes held at a pressure (drained sides, fixed-pressure zones), taken as
+/// the reactions of their mass-balance rows. The residual of the converged free rows is
+/// what remains, `injected − stored − outflow`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct WaterBalance {
+    pub injected: f64,
+    pub stored: f64,
+    pub outflow: f64,
+}
+
+impl WaterBalance {
+    pub fn error(&self) -> f64 {
+        self.injected - self.stored - self.outflow
+    }
+
+    /// |error| over the largest of the three terms (0 when nothing moves).
+    pub fn relative_error(&self) -> f64 {
+        let scale = self.injected.abs().max(self.stored.abs()).max(self.outflow.abs());
+        if scale > 0.0 {
+            self.error().abs() / scale
+        } else {
+            0.0
+        }
+    }
+}
+
 impl NonlinearProblem for HmStep<'_> {
     fn pattern(&self) -> &SparsePattern {
         &self.problem.pattern
@@ -443,38 +567,10 @@ impl NonlinearProblem for HmStep<'_> {
         let mut rref = [0.0; 12];
         let mut xe = [0.0; 12];
         let mut xn = [0.0; 12];
-        for (e, nodes) in s.mesh.elems().iter().enumerate() {
+        let mut stored = 0.0;
+        for e in 0..s.mesh.n_elems() {
+            self.element(e, x, &mut xe, &mut xn, &mut k, &mut r, &mut rref, &mut stored);
             let d = pb.element_dofs(e);
-            let mi = s.elem_material[e];
-            let m = &s.materials[mi];
-            let input = ElementInput {
-                mat: m,
-                eps0: pb.eps0[mi],
-                source: s.elem_source[e] / m.fluid_density,
-                dt: self.dt,
-                stabilisation: s.stabilisation,
-                degradation_k: s.degradation_k,
-                split: s.split,
-                crack_pressure: s.crack_pressure,
-                hydraulics: s.hydraulics,
-                h_e: s.mesh.elem_size(e),
-            };
-            for i in 0..ne {
-                xe[i] = x[d[i]];
-                xn[i] = self.x_n[d[i]];
-            }
-            let de = [self.d[nodes[0]], self.d[nodes[1]], self.d[nodes[2]], self.d[nodes[3]]];
-            hm_element(
-                &pb.geometry.elems[e],
-                &input,
-                nf,
-                &xe[..ne],
-                &xn[..ne],
-                &de,
-                &mut k[..ne * ne],
-                &mut r[..ne],
-                &mut rref[..ne],
-            );
             sys.add_element(&pb.pattern, e, d, &k[..ne * ne], &r[..ne], &rref[..ne]);
         }
         let (mut re, mut ke) = ([0.0; 4], [0.0; 16]);
@@ -648,7 +744,8 @@ pub struct ElementInput<'a> {
 /// (u_x, u_y[, p]); `d` holds the frozen nodal phase field. `rref` receives, per row, the
 /// sum of the magnitudes of the terms of the residual (including the stored fluid S·p),
 /// so that "converged" means small compared with the stresses and fluid volumes present
-/// even when they balance exactly.
+/// even when they balance exactly. `stored` receives the water volume the element stores
+/// over the step, ∫ (α Δε_v + S Δp) (Eq. 50 in volume form; 0 without flow).
 #[allow(clippy::too_many_arguments)]
 pub fn hm_element(
     g: &ElementGeometry,
@@ -660,12 +757,14 @@ pub fn hm_element(
     k: &mut [f64],
     r: &mut [f64],
     rref: &mut [f64],
+    stored: &mut f64,
 ) {
     let ne = 4 * nf;
     let flow = nf == 3;
     k.fill(0.0);
     r.fill(0.0);
     rref.fill(0.0);
+    *stored = 0.0;
     let m = inp.mat;
     let (lam, mu) = (m.elastic.lambda, m.elastic.mu);
     let dt = inp.dt;
@@ -744,6 +843,7 @@ pub fn hm_element(
             dq_de[1][j] = (hp.dk[2][j] * gpx + hp.dk[1][j] * gpy) / visc;
         }
         let storage = hp.storage;
+        *stored += w * (alpha * div_inc + storage * dp);
         for a in 0..4 {
             let (ax, ay) = (dn[a][0], dn[a][1]);
             let (ia, ja, pa) = (nf * a, nf * a + 1, nf * a + OFF_P);
@@ -829,15 +929,16 @@ mod tests {
                 }
             }
             let (mut k, mut r, mut rref) = (vec![0.0; ne * ne], vec![0.0; ne], vec![0.0; ne]);
-            hm_element(&g, &inp, nf, &x, &xn, &d, &mut k, &mut r, &mut rref);
+            let mut stored = 0.0;
+            hm_element(&g, &inp, nf, &x, &xn, &d, &mut k, &mut r, &mut rref, &mut stored);
             let (mut kp, mut rp, mut rm) = (vec![0.0; ne * ne], vec![0.0; ne], vec![0.0; ne]);
             for j in 0..ne {
                 let h = if nf == 3 && j % 3 == 2 { 1.0 } else { 1e-11 };
                 let (mut xp, mut xm) = (x.clone(), x.clone());
                 xp[j] += h;
                 xm[j] -= h;
-                hm_element(&g, &inp, nf, &xp, &xn, &d, &mut kp, &mut rp, &mut rref);
-                hm_element(&g, &inp, nf, &xm, &xn, &d, &mut kp, &mut rm, &mut rref);
+                hm_element(&g, &inp, nf, &xp, &xn, &d, &mut kp, &mut rp, &mut rref, &mut stored);
+                hm_element(&g, &inp, nf, &xm, &xn, &d, &mut kp, &mut rm, &mut rref, &mut stored);
                 for i in 0..ne {
                     let fd = (rp[i] - rm[i]) / (2.0 * h);
                     let row_max = (0..ne).map(|c| k[i * ne + c].abs()).fold(0.0, f64::max);

@@ -150,6 +150,7 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
             ));
         }
     }
+    m.push(("mass_error_max_water".into(), opt(o.mass_error_max_water)));
     m.push(("steps".into(), Cell::Num(o.steps as f64)));
     m.push(("rejected_steps".into(), Cell::Num(o.rejected_steps as f64)));
     m.push(("wall_s".into(), Cell::Num(o.wall_s)));
@@ -221,6 +222,7 @@ pub fn refresh(
         steps: num("steps").unwrap_or(0.0) as usize,
         rejected_steps: num("rejected_steps").unwrap_or(0.0) as usize,
         wall_s: num("wall_s").unwrap_or(f64::NAN),
+        mass_error_max_water: num("mass_error_max_water"),
     };
     row(case, &outcome, metrics)
 }
