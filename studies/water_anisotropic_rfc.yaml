@@ -79,15 +79,25 @@ checks:
     # at the slot end is smoothed over 1 mm, so the threshold is reached at a higher
     # pressure (0.34-0.38 MPa above it).
     profiles: { ci: { max: 0.5 } }
-  # The paper's (7,5) curve peaks "as high as 8.5 MPa" = pw0 + σ_v + σ_cr. Here the
+  # (7,5): the paper's curve peaks "as high as 8.5 MPa" = pw0 + σ_v + σ_cr. Here the
   # injection zone's σ'_xx reaches σ_cr (p ≈ 7.8 MPa) before its σ'_yy would (≈ 8.4), so
   # the zone fails vertically first; the peak is 8.30 MPa on the ci mesh and 8.09 at
-  # paper resolution (README, "Known limitations"). Kept as the paper states it.
-  - name: "(7,5): peak within 0.3 MPa of the paper's 8.5 MPa (pw0 + σ_v + σ_cr)"
+  # paper resolution (README, "Known limitations"), with the paper's stated rate and
+  # permeability (MODEL.md). As decided in issue #19, the checks state the physics: the
+  # peak lies between the vertical-opening level pw0 + σ_h + σ_cr and the horizontal one
+  # pw0 + σ_v + σ_cr (as a fraction of the way from the first to the second), and the
+  # pressure then falls by at least 0.5 MPa as the fracture opens against σ_h. The
+  # paper's 8.5 MPa is reproduced with ten times the rate (studies/drafts/water_75_rate_x10.yaml).
+  - name: "(7,5): the peak lies between pw0 + σ_h + σ_cr and pw0 + σ_v + σ_cr"
     kind: bounds
-    expr: "peak1_mpa - 1 - sigma_v_mpa - 0.5"
-    min: -0.3
-    max: 0.3
+    expr: "(peak1_mpa - 1 - 0.5 - sigma_h_mpa) / (sigma_v_mpa - sigma_h_mpa)"
+    min: 0.0
+    max: 1.0
+    cases: ["7-5"]
+  - name: "(7,5): the pressure falls by at least 0.5 MPa after the peak"
+    kind: bounds
+    expr: "peak1_mpa - p_inj_mpa_end"
+    min: 0.5
     cases: ["7-5"]
   - name: horizontal fracture when σ_h > σ_v (perpendicular to the least principal stress)
     kind: equals
