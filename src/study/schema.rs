@@ -1,7 +1,7 @@
 //! The case file format: one complete case as written in a study's `base` (and, after
 //! sweeps and profiles are applied, in each case's `case.yaml`). Every struct rejects
 //! unknown keys; quantities are kept as written (`"5 MPa"`) and converted, with checks
-//! that name the key, by `study::build`.
+//! that name the key, by `study::validate`.
 //!
 //! Stresses and confining pressures are compressive-positive magnitudes, as the paper
 //! writes them.
