@@ -236,6 +236,18 @@ fn bad_input_is_rejected_naming_the_key() {
         "  default_material: soil\n  zones:\n    inj: { kind: injection, x: [\"0 m\", \"0.2 m\"], y: [\"0.5 m\", \"0.75 m\"], rate: \"0.1 kg/(m^3 s)\" }",
     ));
     assert!(e.contains("zones.inj.x"), "{e}");
+    // A mesh or a cut line too large to allocate (found by tests/load_fuzz.rs).
+    let e = load_err(&STUDY.replace("size: \"0.25 m\"", "size: \"1e-9 m\""));
+    assert!(e.contains("mesh") && e.contains("more than the limit"), "{e}");
+    let e = load_err(&STUDY.replace("size: \"0.25 m\" }", "size: \"0.25 m\", grade_to: \"1e-9 m\" }"));
+    assert!(
+        e.contains("mesh.y[0].grade_to") && e.contains("grades by more than"),
+        "{e}"
+    );
+    let e = load_err(&converging_with_outputs(
+        "    profiles: { axis: { from: [\"0 m\", \"0 m\"], to: [\"0 m\", \"1 m\"], points: 1000000000000 } }",
+    ));
+    assert!(e.contains("outputs.profiles.axis.points") && e.contains("limit"), "{e}");
 }
 
 #[test]

@@ -134,6 +134,33 @@ impl Checker {
     }
 }
 
+/// Most elements a case's mesh may have: far beyond what the solver can run, and small
+/// enough that a mistyped size is an error rather than an allocation that fails.
+pub const MAX_ELEMENTS: f64 = 2e6;
+
+/// Largest ratio of a graded segment's end sizes (beyond it the element sizes along the
+/// segment cannot be computed in double precision).
+pub const MAX_GRADING: f64 = 1e6;
+
+/// Most points of one cut line in `outputs.profiles`.
+pub const MAX_PROFILE_POINTS: usize = 100_000;
+
+/// Elements along an axis, as the mesh builder will place them (without the few extra
+/// ones that zone edges add).
+fn axis_elements(segs: &[AxisSegment]) -> f64 {
+    segs.iter()
+        .map(|s| {
+            let (ha, hb) = (s.size, s.grade_to.unwrap_or(s.size));
+            let n = if ((hb - ha) / ha).abs() < 1e-9 {
+                s.length / ha
+            } else {
+                s.length / (hb - ha) * (hb / ha).ln()
+            };
+            n.max(1.0)
+        })
+        .sum()
+}
+
 /// Validates one case file.
 pub fn validate(c: &CaseConfig) -> Result<CaseSpec, CaseErrors> {
     let mut ck = Checker::default();
@@ -152,6 +179,14 @@ pub fn validate(c: &CaseConfig) -> Result<CaseSpec, CaseErrors> {
     };
     // Only a mesh whose values are all usable is built; it then checks that every zone
     // lies on mesh lines.
+    let elements = axis_elements(&mesh_spec.x) * axis_elements(&mesh_spec.y);
+    if ck.errors.len() == before_mesh && (elements.is_nan() || elements > MAX_ELEMENTS) {
+        ck.fail(
+            "mesh",
+            format!("{elements:.3e} elements"),
+            format!("more than the limit of {MAX_ELEMENTS:.0} elements (is a size mistyped?)"),
+        );
+    }
     let mesh = if ck.errors.len() == before_mesh {
         match Mesh::build(&mesh_spec) {
             Ok(m) => Some(m),
@@ -304,6 +339,13 @@ fn axis(ck: &mut Checker, name: &str, segs: &[SegmentConfig], total: f64) -> Vec
             .grade_to
             .as_ref()
             .map(|g| ck.positive(&format!("{k}.grade_to"), g, Dimension::Length));
+        if let Some(g) = grade_to.filter(|g| g / size > MAX_GRADING || size / g > MAX_GRADING) {
+            ck.fail(
+                &format!("{k}.grade_to"),
+                format!("{g} m from size {size} m"),
+                format!("grades by more than a factor of {MAX_GRADING:.0e}"),
+            );
+        }
         out.push(AxisSegment { length, size, grade_to });
     }
     let sum: f64 = out.iter().map(|s| s.length).sum();
@@ -632,7 +674,14 @@ fn outputs(ck: &mut Checker, o: &OutputsConfig, end: f64, width: f64, height: f6
         if p.points < 2 {
             ck.fail(&format!("{k}.points"), p.points, "needs at least 2 points");
         }
-        let n = p.points.max(2);
+        if p.points > MAX_PROFILE_POINTS {
+            ck.fail(
+                &format!("{k}.points"),
+                p.points,
+                format!("more than the limit of {MAX_PROFILE_POINTS} points"),
+            );
+        }
+        let n = p.points.clamp(2, MAX_PROFILE_POINTS);
         let pts = (0..n)
             .map(|i| {
                 let s = i as f64 / (n - 1) as f64;
