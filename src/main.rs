@@ -1,7 +1,7 @@
 //! The `bentofrac` command line: the arguments, one call into [`bentofrac::workflow`] per
 //! command, and the exit code.
 
-use bentofrac::run::RunOptions;
+use bentofrac::run::{interrupt, RunOptions, StopFlag};
 use bentofrac::solver::newton::LinearSolver;
 use bentofrac::workflow;
 use clap::{Parser, Subcommand, ValueEnum};
@@ -36,7 +36,8 @@ enum Command {
         /// Only cases whose id contains this text.
         #[arg(long)]
         only: Option<String>,
-        /// Skip cases that already finished successfully in the output folder.
+        /// Run only the cases without a current good result in the output folder: failed,
+        /// interrupted, not run, or computed from a case.yaml the study no longer gives.
         #[arg(long)]
         resume: bool,
         /// Run shard I of N (0-based, cases with index ≡ I mod N); merge with `collect`.
@@ -124,14 +125,15 @@ fn parse_shard(s: &str) -> Result<(usize, usize), String> {
     Ok((i, n))
 }
 
-/// Exit codes: 0 all good, 1 a check or a case failed, 2 bad input or I/O.
+/// Exit codes: 0 all good, 1 a check or a case failed, 2 bad input or I/O, 130 a run
+/// stopped by Ctrl-C (or SIGTERM).
 fn main() -> ExitCode {
     let code = |r: workflow::Result<bool>| match r {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::from(1),
         Err(e) => {
             eprintln!("bentofrac: {}", e.chain());
-            ExitCode::from(2)
+            ExitCode::from(e.exit_code())
         }
     };
     match Cli::parse().command {
@@ -143,18 +145,26 @@ fn main() -> ExitCode {
             only,
             resume,
             shard,
-        } => code(workflow::run_study(
-            &study,
-            profile.as_deref(),
-            RunOptions {
-                jobs,
-                out,
-                only,
-                resume,
-                shard,
-                quiet: false,
-            },
-        )),
+        } => {
+            // The first Ctrl-C stops the run gracefully, a second one ends it at once.
+            let stop = interrupt::on_signals().unwrap_or_else(|e| {
+                eprintln!("bentofrac: warning: Ctrl-C will end the run at once: {e}");
+                StopFlag::default()
+            });
+            code(workflow::run_study(
+                &study,
+                profile.as_deref(),
+                RunOptions {
+                    jobs,
+                    out,
+                    only,
+                    resume,
+                    shard,
+                    quiet: false,
+                    stop,
+                },
+            ))
+        }
         Command::RunCase { case, out } => code(workflow::run_case(&case, &out)),
         Command::List { study, profile } => code(workflow::list(&study, profile.as_deref())),
         Command::Check { dir } => code(workflow::check_dir(&dir)),

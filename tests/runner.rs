@@ -588,3 +588,304 @@ fn profiles_carry_the_effective_stress() {
     // The element under the drained top has taken over more than half of the load.
     assert!(top_syy < -0.05, "σ'_yy below the top {top_syy}");
 }
+
+/// `STUDY`'s converging cases: soft and stiff under two loads.
+fn converging() -> String {
+    STUDY.replace("    - { label: broken, set: { solver.rtol: 1e-30 } }\n", "")
+}
+
+/// Runs the `bentofrac` binary with `args`; returns the exit code and stdout + stderr.
+fn cli(args: &[&str]) -> (Option<i32>, String) {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_bentofrac"))
+        .args(args)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&o.stdout).to_string() + &String::from_utf8_lossy(&o.stderr);
+    (o.status.code(), text)
+}
+
+/// The cases of summary.csv in `out` with their status.
+fn summary_status(out: &Path) -> Vec<(String, String)> {
+    let df = bentofrac::report::read_csv(&out.join("summary.csv")).unwrap();
+    let col = |name: &str| -> Vec<String> {
+        let c = df.column(name).unwrap().str().unwrap().clone();
+        c.into_iter().map(|v| v.unwrap_or_default().to_string()).collect()
+    };
+    col("case").into_iter().zip(col("status")).collect()
+}
+
+fn modified(path: &Path) -> std::time::SystemTime {
+    std::fs::metadata(path).unwrap().modified().unwrap()
+}
+
+/// A result computed from another case file than the study now gives is not trusted:
+/// the summary leaves it out, and `--resume` runs it again.
+#[test]
+fn a_result_from_another_case_file_is_left_out_and_resume_reruns_it() {
+    let dir = tmp("stale");
+    let out = dir.join("out");
+    let before = run::load(&write_study(&dir, &converging()), None).unwrap();
+    run::run(&before, &opts(&out, 2)).unwrap();
+    let edited = converging().replace("young: \"20 MPa\" } }", "young: \"30 MPa\" } }");
+    let after = run::load(&write_study(&dir, &edited), None).unwrap();
+    let rows = run::collect_rows(&after, &out);
+    let ids: Vec<&str> = rows.iter().map(|r| r.case.as_str()).collect();
+    assert_eq!(ids, ["soft_pressure=100kPa", "soft_pressure=200kPa"]);
+    let resume = RunOptions {
+        resume: true,
+        ..opts(&out, 2)
+    };
+    let plan = run::plan(&after, &resume, &out);
+    assert_eq!(plan.changed, ["stiff_pressure=100kPa", "stiff_pressure=200kPa"]);
+    assert_eq!(plan.todo, [2, 3]);
+    // A case without case.yaml beside its result is not finished either.
+    std::fs::remove_file(out.join("soft_pressure=100kPa").join(run::CASE_FILE)).unwrap();
+    assert_eq!(run::plan(&after, &resume, &out).todo, [0, 2, 3]);
+    assert_eq!(run::collect_rows(&after, &out).len(), 1);
+    assert_eq!(run::run(&after, &resume).unwrap().len(), 4);
+    assert!(run::plan(&after, &resume, &out).todo.is_empty());
+}
+
+/// The bug of issue #18: a study edited between run and resume. The resume says which
+/// cases changed, reruns them (only them), and the summary and the folder's study copy
+/// show the new value; a case removed from the study leaves the summary.
+#[test]
+fn resume_after_an_edit_reruns_the_changed_cases_and_the_summary_shows_the_new_values() {
+    let dir = tmp("edit");
+    let out = dir.join("out");
+    let first = dir.join("first.yaml");
+    std::fs::write(&first, converging()).unwrap();
+    let (code, text) = cli(&["run", first.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{text}");
+    let soft = out.join("soft_pressure=100kPa").join(run::RESULT_FILE);
+    let stamp = modified(&soft);
+    let young = |out: &Path| {
+        let df = bentofrac::report::read_csv(&out.join("summary.csv")).unwrap();
+        let v: Vec<Option<f64>> = df.column("young_mpa").unwrap().f64().unwrap().into_iter().collect();
+        v
+    };
+    assert_eq!(young(&out), [Some(10.0), Some(10.0), Some(20.0), Some(20.0)]);
+    let result = |case: &str| std::fs::read_to_string(out.join(case).join(run::RESULT_FILE)).unwrap();
+    let stiff_before = result("stiff_pressure=100kPa");
+
+    let edited = converging().replace("young: \"20 MPa\" } }", "young: \"40 MPa\" } }");
+    let second = dir.join("second.yaml");
+    std::fs::write(&second, &edited).unwrap();
+    let args = [
+        "run",
+        second.to_str().unwrap(),
+        "--resume",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let (code, text) = cli(&args);
+    assert_eq!(code, Some(0), "{text}");
+    assert!(
+        text.contains("case stiff_pressure=100kPa: changed since its result")
+            && text.contains("case stiff_pressure=200kPa: changed since its result")
+            && !text.contains("case soft_pressure=100kPa: changed"),
+        "{text}"
+    );
+    assert!(
+        text.contains("resume: 2 finished, running 2: stiff_pressure=100kPa, stiff_pressure=200kPa"),
+        "{text}"
+    );
+    assert_eq!(modified(&soft), stamp, "an unchanged case was rerun");
+    assert_eq!(young(&out), [Some(10.0), Some(10.0), Some(40.0), Some(40.0)]);
+    assert_ne!(result("stiff_pressure=100kPa"), stiff_before);
+    assert_eq!(std::fs::read_to_string(out.join("study.yaml")).unwrap(), edited);
+    // Resumed again, nothing is left to run.
+    let (code, text) = cli(&args);
+    assert_eq!(code, Some(0), "{text}");
+    assert!(text.contains("resume: 4 finished, running 0: none"), "{text}");
+
+    // A case removed from the study is left out of the summary (its folder stays).
+    let fewer = edited.replace(
+        "    - { label: stiff, set: { materials.soil.young: \"40 MPa\" } }\n",
+        "",
+    );
+    std::fs::write(&second, &fewer).unwrap();
+    let (code, text) = cli(&args);
+    assert_eq!(code, Some(0), "{text}");
+    let cases: Vec<String> = summary_status(&out).into_iter().map(|(c, _)| c).collect();
+    assert_eq!(cases, ["soft_pressure=100kPa", "soft_pressure=200kPa"]);
+    assert!(out.join("stiff_pressure=100kPa").join(run::RESULT_FILE).exists());
+}
+
+/// A case's stored result whose case.yaml no longer matches the folder's study copy is
+/// reported as stale by `collect` and left out of its summary (exit 1: a case has no result).
+#[test]
+fn collect_leaves_out_a_case_whose_case_file_differs_from_the_study_copy() {
+    let dir = tmp("collect-stale");
+    let out = dir.join("out");
+    let study = write_study(&dir, &converging());
+    let (code, text) = cli(&["run", study.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{text}");
+    let case = out.join("soft_pressure=200kPa").join(run::CASE_FILE);
+    let yaml = std::fs::read_to_string(&case).unwrap();
+    std::fs::write(&case, yaml.replace("porosity: 0.3", "porosity: 0.35")).unwrap();
+    let (code, text) = cli(&["collect", out.to_str().unwrap()]);
+    assert_eq!(code, Some(1), "{text}");
+    assert!(
+        text.contains("warning: soft_pressure=200kPa: left out of the summary")
+            && text.contains("no result yet for: soft_pressure=200kPa"),
+        "{text}"
+    );
+    let cases: Vec<String> = summary_status(&out).into_iter().map(|(c, _)| c).collect();
+    assert!(
+        !cases.iter().any(|c| c == "soft_pressure=200kPa") && cases.len() == 3,
+        "{cases:?}"
+    );
+}
+
+/// A quick case, then two that take about 2.5 s each (50 000 steps), run one at a
+/// time: `fast`, `slow1`, `slow2`; no checks.
+fn slow_study() -> String {
+    let text = converging();
+    text[..text.find("checks:").unwrap()]
+        .replace(
+            "    - { label: soft, set: { materials.soil.young: \"10 MPa\" } }\n    - { label: stiff, set: { materials.soil.young: \"20 MPa\" } }\n",
+            "    - { label: fast, set: { time.end: \"0.2 s\", time.dt0: \"0.1 s\", time.dt_max: \"0.1 s\" } }\n    - { label: slow1, set: { materials.soil.young: \"11 MPa\" } }\n    - { label: slow2, set: { materials.soil.young: \"12 MPa\" } }\n",
+        )
+        .replace("  grid:\n    boundaries.top.mechanical.pressure: [\"100 kPa\", \"200 kPa\"]\n", "")
+        .replace(
+            "time: { end: \"2 s\", dt0: \"0.1 s\", dt_min: \"0.025 s\", dt_max: \"0.5 s\" }",
+            "time: { end: \"5 s\", dt0: \"1e-4 s\", dt_min: \"1e-5 s\", dt_max: \"1e-4 s\" }",
+        )
+        .replace("times: [\"0.1 s\", \"2 s\"]", "times: [\"0.1 s\"]")
+}
+
+/// Starts `run STUDY --jobs 1 --out OUT` and waits until the `fast` case has its result.
+fn start_slow_run(dir: &Path, out: &Path) -> (std::process::Child, PathBuf) {
+    let study = dir.join("slow.yaml");
+    std::fs::write(&study, slow_study()).unwrap();
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_bentofrac"))
+        .args([
+            "run",
+            study.to_str().unwrap(),
+            "--jobs",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let fast = out.join("fast").join(run::RESULT_FILE);
+    let start = std::time::Instant::now();
+    while !fast.exists() {
+        assert!(start.elapsed().as_secs() < 60, "the fast case did not finish");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    (child, study)
+}
+
+fn signal(child: &std::process::Child, sig: &str) {
+    let ok = std::process::Command::new("kill")
+        .args([sig, &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(ok.success());
+}
+
+/// `--resume` after a stop runs exactly `slow1` and `slow2`, keeping `fast`.
+fn resume_runs_exactly_the_unfinished(study: &Path, out: &Path) {
+    let fast = out.join("fast").join(run::RESULT_FILE);
+    let stamp = modified(&fast);
+    let (code, text) = cli(&[
+        "run",
+        study.to_str().unwrap(),
+        "--jobs",
+        "2",
+        "--resume",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(0), "{text}");
+    assert!(text.contains("resume: 1 finished, running 2: slow1, slow2"), "{text}");
+    assert_eq!(modified(&fast), stamp);
+    let status = summary_status(out);
+    assert_eq!(
+        status,
+        [("fast", "ok"), ("slow1", "ok"), ("slow2", "ok")].map(|(c, s)| (c.to_string(), s.to_string()))
+    );
+}
+
+/// Ctrl-C: no further case starts, the running one keeps its last good state and is
+/// `interrupted` in the summary of what finished, the exit code is 130, and `--resume`
+/// runs exactly the unfinished cases.
+#[test]
+fn sigint_stops_gracefully_and_resume_runs_the_unfinished_cases() {
+    let dir = tmp("sigint");
+    let out = dir.join("out");
+    let (child, study) = start_slow_run(&dir, &out);
+    signal(&child, "-INT");
+    let o = child.wait_with_output().unwrap();
+    let text = String::from_utf8_lossy(&o.stdout).to_string() + &String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{text}");
+    assert!(
+        text.contains("interrupted: 2 case(s) unfinished (slow1, slow2)"),
+        "{text}"
+    );
+    assert_eq!(
+        summary_status(&out),
+        [("fast", "ok"), ("slow1", "interrupted")].map(|(c, s)| (c.to_string(), s.to_string()))
+    );
+    assert!(out.join("slow1").join("timeseries.csv").exists());
+    assert!(out.join("slow1").join("final_state.csv").exists());
+    assert!(!out.join("slow2").exists(), "a case started after Ctrl-C");
+    resume_runs_exactly_the_unfinished(&study, &out);
+}
+
+/// `kill -9`: nothing is written after it, yet `--resume` runs exactly the unfinished
+/// cases (the running one had no result yet) and `collect` already works on what finished.
+#[test]
+fn sigkill_loses_only_the_running_case_and_resume_runs_the_unfinished_cases() {
+    let dir = tmp("sigkill");
+    let out = dir.join("out");
+    let (mut child, study) = start_slow_run(&dir, &out);
+    signal(&child, "-KILL");
+    assert_eq!(child.wait().unwrap().code(), None);
+    assert!(!out.join("slow1").join(run::RESULT_FILE).exists());
+    let (code, text) = cli(&["collect", out.to_str().unwrap()]);
+    assert_eq!(code, Some(1), "{text}");
+    assert!(text.contains("no result yet for: slow1, slow2"), "{text}");
+    resume_runs_exactly_the_unfinished(&study, &out);
+}
+
+/// Every results folder says what made it: version, commit, study hash, profile and
+/// command line; `compare` prints both sides' and warns when the studies differ.
+#[test]
+fn provenance_is_recorded_and_compare_warns_about_different_studies() {
+    let dir = tmp("provenance");
+    let text = converging();
+    let study = write_study(&dir, &text);
+    let other = dir.join("other.yaml");
+    std::fs::write(&other, text.replace("porosity: 0.3", "porosity: 0.31")).unwrap();
+    for (s, out) in [(&study, "a"), (&study, "b"), (&other, "c")] {
+        let (code, log) = cli(&["run", s.to_str().unwrap(), "--out", dir.join(out).to_str().unwrap()]);
+        assert_eq!(code, Some(0), "{log}");
+    }
+    let p: bentofrac::workflow::provenance::Provenance =
+        serde_yaml::from_str(&std::fs::read_to_string(dir.join("a").join("provenance.yaml")).unwrap()).unwrap();
+    assert_eq!(p.version, env!("CARGO_PKG_VERSION"));
+    assert!(!p.commit.is_empty());
+    assert_eq!(
+        p.study_hash,
+        bentofrac::workflow::provenance::study_hash(text.as_bytes())
+    );
+    assert_eq!(p.profile, None);
+    assert!(p.command.iter().any(|a| a == "run") && p.command.iter().any(|a| a.ends_with("study.yaml")));
+    let dir_arg = |n: &str| dir.join(n).to_str().unwrap().to_string();
+    let (code, log) = cli(&["compare", &dir_arg("a"), &dir_arg("b")]);
+    assert_eq!(code, Some(0), "{log}");
+    assert!(log.contains("a: bentofrac ") && log.contains("b: bentofrac "), "{log}");
+    assert!(!log.contains("warning"), "{log}");
+    let summary_c = dir.join("c").join("summary.csv");
+    let (_, log) = cli(&["compare", &dir_arg("a"), summary_c.to_str().unwrap()]);
+    assert!(
+        log.contains("warning: a and b come from different study files"),
+        "{log}"
+    );
+}

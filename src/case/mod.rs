@@ -42,6 +42,8 @@ pub enum Status {
     /// Could not be set up, stopped before its end time, or could not write a result (its
     /// last good state is written where possible).
     Failed(String),
+    /// Stopped between steps when asked to (Ctrl-C); its last good state is written.
+    Interrupted,
 }
 
 /// Wall-clock seconds between rewrites of a running case's `timeseries.csv`.
@@ -91,7 +93,14 @@ fn fail(status: &mut Status, message: String) {
 /// Runs a case into `dir` (which must exist), reporting progress after every step. The
 /// steps land on every `outputs.fields_at` time and on every time in `stops` (the times
 /// the study's metrics are read at), so that a value "at t" is the state at t.
-pub fn run(spec: &CaseSpec, dir: &Path, stops: &[f64], mut progress: impl FnMut(Progress)) -> CaseOutcome {
+/// `should_stop` is asked before every step: true ends the case as [`Status::Interrupted`].
+pub fn run(
+    spec: &CaseSpec,
+    dir: &Path,
+    stops: &[f64],
+    mut progress: impl FnMut(Progress),
+    should_stop: &dyn Fn() -> bool,
+) -> CaseOutcome {
     let start = Instant::now();
     let Built { mut sim, probes } = match build(spec) {
         Ok(b) => b,
@@ -128,6 +137,10 @@ pub fn run(spec: &CaseSpec, dir: &Path, stops: &[f64], mut progress: impl FnMut(
         .collect();
     landings.sort_by(f64::total_cmp);
     while status == Status::Ok && sim.state.t < spec.end * (1.0 - 1e-12) {
+        if should_stop() {
+            status = Status::Interrupted;
+            continue;
+        }
         let stop = landings
             .iter()
             .copied()

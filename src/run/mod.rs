@@ -1,17 +1,23 @@
 //! Running a study: load and validate every case up front, run the case matrix on a rayon
 //! pool (one thread per case, the solver single-threaded inside), show progress, write
 //! each case's results atomically as it finishes, then collect the summary table.
-//! This layer knows cases only through `case::run`.
+//! A case's result counts only while its stored `case.yaml` is the case the study now
+//! expands to: `--resume` reruns a changed case and the summary leaves it out. A stop
+//! asked for (Ctrl-C, see [`interrupt`]) starts no further case and ends running ones
+//! between steps. This layer knows cases only through `case::run`.
 
+pub mod interrupt;
 mod load;
 pub mod plots;
 pub mod summary;
 
+pub use interrupt::StopFlag;
 pub use load::{load, LoadedStudy, MetricsConfig, StudyCase};
 
 use crate::case::{self, CaseOutcome, Progress};
 use crate::output::atomic::write_atomic;
 use crate::report::checks::{self as checks, CheckError, CheckResult};
+use crate::study::schema::CaseConfig;
 use crate::study::sweep::SweepError;
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -69,11 +75,14 @@ pub struct RunOptions {
     pub out: Option<PathBuf>,
     /// Only cases whose id contains this text.
     pub only: Option<String>,
-    /// Skip cases that already finished successfully in `out`.
+    /// Skip cases that already finished successfully in `out` from the case file the study
+    /// now gives.
     pub resume: bool,
     /// (i, n): run only cases with index ≡ i (mod n), 0-based.
     pub shard: Option<(usize, usize)>,
     pub quiet: bool,
+    /// Once set, no further case starts and running cases end `interrupted`.
+    pub stop: StopFlag,
 }
 
 impl LoadedStudy {
@@ -102,6 +111,40 @@ impl LoadedStudy {
 /// File name of a finished case's summary row.
 pub const RESULT_FILE: &str = "result.yaml";
 
+/// File name of a case's fully expanded case file, which its result was computed from.
+pub const CASE_FILE: &str = "case.yaml";
+
+/// What a run of the study into a folder will do.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Plan {
+    /// Indices of the cases it runs, in case-matrix order.
+    pub todo: Vec<usize>,
+    /// Ids of the selected cases whose stored result was computed from another case file
+    /// than the study now gives (with `--resume` they are among `todo`).
+    pub changed: Vec<String>,
+}
+
+/// The cases a run with `opts` runs into `out`: the selected ones, and with `--resume`
+/// only those without a current `ok` result (failed, interrupted, changed or not run).
+pub fn plan(study: &LoadedStudy, opts: &RunOptions, out: &Path) -> Plan {
+    let mut plan = Plan::default();
+    for i in study.selected(opts) {
+        let case = &study.cases[i];
+        let done = match stored(&out.join(&case.expanded.id), case) {
+            Stored::Result(row) => row.status == "ok",
+            Stored::Changed => {
+                plan.changed.push(case.expanded.id.clone());
+                false
+            }
+            Stored::NoResult => false,
+        };
+        if !(opts.resume && done) {
+            plan.todo.push(i);
+        }
+    }
+    plan
+}
+
 /// Runs the selected cases; returns the rows of every case that has a result in `out`
 /// (this run's and, with `--resume` or earlier shards, previous ones).
 pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<Vec<CaseRow>, StudyError> {
@@ -111,11 +154,7 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<Vec<CaseRow>, Study
         source,
     })?;
     faer::set_global_parallelism(faer::Par::Seq);
-    let selected = study.selected(opts);
-    let todo: Vec<usize> = selected
-        .into_iter()
-        .filter(|&i| !(opts.resume && finished_ok(&out.join(&study.cases[i].expanded.id))))
-        .collect();
+    let todo = plan(study, opts, &out).todo;
     let multi = if opts.quiet {
         MultiProgress::with_draw_target(indicatif::ProgressDrawTarget::hidden())
     } else {
@@ -135,6 +174,9 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<Vec<CaseRow>, Study
         .map_err(|e| StudyError::ThreadPool(e.to_string()))?;
     pool.install(|| {
         todo.par_iter().for_each(|&i| {
+            if opts.stop.is_set() {
+                return;
+            }
             let case = &study.cases[i];
             let bar = multi.insert_before(&overall, ProgressBar::new(1000));
             bar.set_style(
@@ -143,7 +185,7 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<Vec<CaseRow>, Study
                     .progress_chars("=> "),
             );
             bar.set_prefix(case.expanded.id.clone());
-            if let Err(e) = run_one(study, case, &out, &bar) {
+            if let Err(e) = run_one(study, case, &out, &bar, &opts.stop) {
                 errors.lock().unwrap().push(e);
             }
             bar.finish_and_clear();
@@ -157,27 +199,65 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<Vec<CaseRow>, Study
     Ok(collect_rows(study, &out))
 }
 
-fn finished_ok(dir: &Path) -> bool {
-    read_row(&dir.join(RESULT_FILE)).is_some_and(|r| r.status == "ok")
+/// A case's folder against the case as the study now expands it.
+enum Stored {
+    /// No result: not run yet, or stopped without one (killed).
+    NoResult,
+    /// A result computed from another case file (or with none beside it).
+    Changed,
+    /// The result of this very case.
+    Result(CaseRow),
+}
+
+fn stored(dir: &Path, case: &StudyCase) -> Stored {
+    let Some(row) = read_row(&dir.join(RESULT_FILE)) else {
+        return Stored::NoResult;
+    };
+    let same = std::fs::read_to_string(dir.join(CASE_FILE))
+        .ok()
+        .and_then(|text| serde_yaml::from_str::<CaseConfig>(&text).ok())
+        .is_some_and(|config| config == case.config);
+    if same {
+        Stored::Result(row)
+    } else {
+        Stored::Changed
+    }
 }
 
 fn read_row(path: &Path) -> Option<CaseRow> {
     serde_yaml::from_str(&std::fs::read_to_string(path).ok()?).ok()
 }
 
-/// Rows of every case of the study with a result in `out`, in case-matrix order.
-/// Each row is rebuilt from the case's `timeseries.csv` with the current metric definitions
-/// ([`summary::refresh`]). A case without one (it failed at set-up), or whose time series
-/// cannot be read, keeps its stored row; the latter with a warning on stderr.
+/// Rows of every case of the study with a current result in `out`, in case-matrix order.
+/// A result computed from another case file than the study now gives is left out, with
+/// a warning on stderr. Each row is rebuilt from the case's `timeseries.csv` with the
+/// current metric definitions ([`summary::refresh`]), keeping its status and message. A
+/// case without one (it failed at set-up), or whose time series cannot be read, keeps its
+/// stored row; the latter with a warning on stderr.
 pub fn collect_rows(study: &LoadedStudy, out: &Path) -> Vec<CaseRow> {
     study
         .cases
         .iter()
         .filter_map(|c| {
             let dir = out.join(&c.expanded.id);
-            let stored = read_row(&dir.join(RESULT_FILE))?;
+            let stored = match stored(&dir, c) {
+                Stored::Result(row) => row,
+                Stored::NoResult => return None,
+                Stored::Changed => {
+                    eprintln!(
+                        "warning: {}: left out of the summary: its result was computed from another {CASE_FILE} \
+                         than the study gives now (`run --resume` runs it again)",
+                        c.expanded.id
+                    );
+                    return None;
+                }
+            };
             match refreshed(study, c, &stored, &dir) {
-                Ok(row) => Some(row),
+                Ok(row) => Some(CaseRow {
+                    status: stored.status,
+                    message: stored.message,
+                    ..row
+                }),
                 Err(e) => {
                     let e = crate::chain::Chain(&e);
                     eprintln!("warning: {}: summary row kept as stored: {e}", c.expanded.id);
@@ -210,8 +290,15 @@ fn refreshed(
     ))
 }
 
-/// Runs one case into `out/<id>/`; a failing or panicking case becomes a failed row.
-fn run_one(study: &LoadedStudy, case: &StudyCase, out: &Path, bar: &ProgressBar) -> Result<(), StudyError> {
+/// Runs one case into `out/<id>/`; a failing or panicking case becomes a failed row, one
+/// stopped by `stop` an interrupted row.
+fn run_one(
+    study: &LoadedStudy,
+    case: &StudyCase,
+    out: &Path,
+    bar: &ProgressBar,
+    stop: &StopFlag,
+) -> Result<(), StudyError> {
     let expanded = &case.expanded;
     let dir = out.join(&expanded.id);
     let io = |path: PathBuf| move |source| StudyError::Io { path, source };
@@ -226,7 +313,7 @@ fn run_one(study: &LoadedStudy, case: &StudyCase, out: &Path, bar: &ProgressBar)
         _ => {}
     }
     let yaml = serde_yaml::to_string(&case.config).map_err(serde)?;
-    write_atomic(&dir.join("case.yaml"), yaml.as_bytes()).map_err(io(dir.join("case.yaml")))?;
+    write_atomic(&dir.join(CASE_FILE), yaml.as_bytes()).map_err(io(dir.join(CASE_FILE)))?;
     let progress = |p: Progress| {
         bar.set_position((1000.0 * p.t / p.end) as u64);
         bar.set_message(format!(
@@ -235,7 +322,7 @@ fn run_one(study: &LoadedStudy, case: &StudyCase, out: &Path, bar: &ProgressBar)
         ));
     };
     let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        case::run(&case.spec, &dir, &study.metric_times, progress)
+        case::run(&case.spec, &dir, &study.metric_times, progress, &|| stop.is_set())
     }))
     .unwrap_or_else(|panic| {
         let msg = panic

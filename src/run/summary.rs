@@ -156,6 +156,10 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
     let (status, message) = match &o.status {
         Status::Ok => ("ok".to_string(), String::new()),
         Status::Failed(msg) => ("failed".to_string(), msg.clone()),
+        Status::Interrupted => (
+            "interrupted".to_string(),
+            format!("stopped at t = {} s", o.samples.last().map_or(0.0, |s| s.t)),
+        ),
     };
     CaseRow {
         case: case.id.clone(),

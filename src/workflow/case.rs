@@ -21,9 +21,15 @@ pub fn run_case(path: &Path, out: &Path) -> Result<bool> {
     })?;
     create_dir(out)?;
     faer::set_global_parallelism(faer::Par::Seq);
-    let o = case::run(&spec, out, &[], |p| {
-        eprint!("\rt = {:.4e} / {:.4e} s, dt {:.2e} s   ", p.t, p.end, p.dt);
-    });
+    let o = case::run(
+        &spec,
+        out,
+        &[],
+        |p| {
+            eprint!("\rt = {:.4e} / {:.4e} s, dt {:.2e} s   ", p.t, p.end, p.dt);
+        },
+        &|| false,
+    );
     eprintln!();
     match o.status {
         Status::Ok => {
@@ -39,6 +45,10 @@ pub fn run_case(path: &Path, out: &Path) -> Result<bool> {
         }
         Status::Failed(m) => {
             say!("{}: FAILED: {m}", path.display());
+            Ok(false)
+        }
+        Status::Interrupted => {
+            say!("{}: interrupted", path.display());
             Ok(false)
         }
     }

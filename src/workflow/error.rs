@@ -8,7 +8,8 @@ use crate::study::validate::CaseErrors;
 use polars::prelude::PolarsError;
 use std::path::PathBuf;
 
-/// Bad input or failed I/O in a workflow (a failed check or case is `Ok(false)`, not this).
+/// Bad input or failed I/O in a workflow, or a run stopped by Ctrl-C (a failed check or
+/// case is `Ok(false)`, not this).
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// A file or folder that could not be read, written or created.
@@ -29,12 +30,28 @@ pub enum Error {
     /// The figures could not be drawn.
     #[error("figures")]
     Plot(#[from] FigureError),
+    /// The run was stopped by a signal; the summary holds what finished.
+    #[error(
+        "interrupted: {} case(s) unfinished ({}); `--resume --out {}` runs them",
+        unfinished.len(),
+        unfinished.join(", "),
+        out.display()
+    )]
+    Interrupted { out: PathBuf, unfinished: Vec<String> },
 }
 
 /// Result of a workflow.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 impl Error {
+    /// The process exit code: 130 for an interrupted run, else 2 (bad input or I/O).
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Error::Interrupted { .. } => crate::run::interrupt::EXIT_INTERRUPTED,
+            _ => 2,
+        }
+    }
+
     /// The error and its causes on one line: `outer: cause: cause`.
     pub fn chain(&self) -> Chain<'_> {
         Chain(self)

@@ -2,13 +2,15 @@
 //! and listing a study ([`study`]), running one case file ([`case`]), comparing two
 //! summaries ([`compare`]), the Terzaghi verification and the benchmarks. This module holds
 //! the conventions of a results folder (the study copy and profile that `check`, `collect`
-//! and `plot` reload), the calls into the loader and the table I/O they share, and
-//! [`say!`](crate::say), their stdout. Each workflow returns `Ok(true)` when all is well,
-//! `Ok(false)` when a check or a case failed, and an [`Error`] for bad input or I/O.
+//! and `plot` reload, and its [`provenance`]), the calls into the loader and the table I/O
+//! they share, and [`say!`](crate::say), their stdout. Each workflow returns `Ok(true)` when
+//! all is well, `Ok(false)` when a check or a case failed, and an [`Error`] for bad input or
+//! I/O or an interrupted run.
 
 pub mod case;
 pub mod compare;
 pub mod error;
+pub mod provenance;
 pub mod study;
 
 pub use case::run_case;
@@ -20,6 +22,7 @@ use crate::report::{read_csv, write_csv_atomic};
 use crate::run::{self as runner, LoadedStudy};
 use crate::solver::newton::LinearSolver;
 use polars::prelude::DataFrame;
+use provenance::{Provenance, PROVENANCE_FILE};
 use std::path::Path;
 
 /// `println!` that ends the program quietly when stdout is a closed pipe (as in
@@ -54,11 +57,52 @@ fn load_study(path: &Path, profile: Option<&str>) -> Result<LoadedStudy> {
     Ok(runner::load(path, profile)?)
 }
 
-/// Keeps a copy of the study file and the profile name in the results folder `out`.
-fn save_copy(path: &Path, profile: Option<&str>, out: &Path) -> Result<()> {
-    let text = std::fs::read(path).map_err(|e| io_err(path, e))?;
-    write_file(&out.join(STUDY_COPY), &text)?;
-    write_file(&out.join(PROFILE_FILE), profile.unwrap_or("").as_bytes())
+/// A run's study file as its results folder keeps it: the bytes, the profile and the
+/// provenance of the run.
+struct StudyCopy {
+    text: Vec<u8>,
+    profile: String,
+    provenance: Provenance,
+}
+
+impl StudyCopy {
+    fn read(path: &Path, profile: Option<&str>) -> Result<Self> {
+        let text = std::fs::read(path).map_err(|e| io_err(path, e))?;
+        Ok(Self {
+            provenance: Provenance::of_run(path, &text, profile),
+            profile: profile.unwrap_or("").to_string(),
+            text,
+        })
+    }
+
+    /// True when `out` already keeps this study file and profile.
+    fn is_in(&self, out: &Path) -> bool {
+        std::fs::read(out.join(STUDY_COPY)).is_ok_and(|t| t == self.text)
+            && std::fs::read_to_string(out.join(PROFILE_FILE)).is_ok_and(|p| p.trim() == self.profile)
+    }
+
+    /// Writes the study copy, the profile name and the provenance into `out`.
+    fn save(&self, out: &Path) -> Result<()> {
+        write_file(&out.join(STUDY_COPY), &self.text)?;
+        write_file(&out.join(PROFILE_FILE), self.profile.as_bytes())?;
+        let yaml = serde_yaml::to_string(&self.provenance).map_err(|source| Error::Yaml {
+            path: out.join(PROVENANCE_FILE),
+            source,
+        })?;
+        write_file(&out.join(PROVENANCE_FILE), yaml.as_bytes())
+    }
+}
+
+/// The provenance kept in the results folder `dir`, if it has one.
+fn read_provenance(dir: &Path) -> Result<Option<Provenance>> {
+    let path = dir.join(PROVENANCE_FILE);
+    match std::fs::read_to_string(&path) {
+        Ok(text) => serde_yaml::from_str(&text)
+            .map(Some)
+            .map_err(|source| Error::Yaml { path, source }),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(io_err(&path, e)),
+    }
 }
 
 /// Reloads the study of a results folder from the copy `run` left there, with its profile.

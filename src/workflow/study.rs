@@ -2,8 +2,13 @@
 //! (the same from the per-case results in a folder, after sharded runs), `check`, `plot`
 //! and `list`. These hold the one call each of [`runner::run`] and
 //! [`runner::collect_rows`].
+//!
+//! The folder's study copy (with its profile and provenance) always describes its
+//! summary: `run` replaces it right after writing the summary (a sharded run, which
+//! writes none, first removes a summary of another study), and writes it at the start
+//! only into a folder without one, so that `collect` works after a killed first run.
 
-use super::{create_dir, load_copy, load_study, read_table, save_copy, write_table, Error, Result};
+use super::{create_dir, load_copy, load_study, read_table, write_table, Error, Result, StudyCopy};
 use crate::report::checks;
 use crate::run::{self as runner, summary, LoadedStudy, RunOptions};
 use crate::say;
@@ -13,12 +18,22 @@ use std::path::Path;
 
 /// Runs the selected cases of the study at `path` into `opts.out` (default
 /// `results/<study>[-<profile>]`), keeping a copy of the study there; unless sharded,
-/// then writes the summary, evaluates the checks and draws the figures.
+/// then writes the summary, evaluates the checks and draws the figures. A run stopped by
+/// `opts.stop` writes the summary of what finished and returns [`Error::Interrupted`].
 pub fn run_study(path: &Path, profile: Option<&str>, opts: RunOptions) -> Result<bool> {
     let study = load_study(path, profile)?;
+    let copy = StudyCopy::read(path, profile)?;
     let out = opts.out.clone().unwrap_or_else(|| study.default_out());
     create_dir(&out)?;
-    save_copy(path, profile, &out)?;
+    let sharded = opts.shard.is_some();
+    if sharded && !copy.is_in(&out) {
+        for stale in ["summary.csv", "checks.csv"] {
+            remove_file(&out.join(stale))?;
+        }
+        copy.save(&out)?;
+    } else if !out.join(super::STUDY_COPY).exists() {
+        copy.save(&out)?;
+    }
     let n = study.selected(&opts).len();
     say!(
         "{}: {} of {} cases, {} jobs, results in {}",
@@ -28,7 +43,19 @@ pub fn run_study(path: &Path, profile: Option<&str>, opts: RunOptions) -> Result
         opts.jobs,
         out.display()
     );
-    let sharded = opts.shard.is_some();
+    let plan = runner::plan(&study, &opts, &out);
+    if opts.resume {
+        for id in &plan.changed {
+            say!("case {id}: changed since its result (its case.yaml differs from the study); running it again");
+        }
+        let ids: Vec<&str> = plan.todo.iter().map(|&i| study.cases[i].expanded.id.as_str()).collect();
+        say!(
+            "resume: {} finished, running {}: {}",
+            n - ids.len(),
+            ids.len(),
+            if ids.is_empty() { "none".into() } else { ids.join(", ") }
+        );
+    }
     let opts = RunOptions {
         out: Some(out.clone()),
         ..opts
@@ -41,34 +68,69 @@ pub fn run_study(path: &Path, profile: Option<&str>, opts: RunOptions) -> Result
         );
         return Ok(true);
     }
-    summarise_and_check(&study, &out)
+    let (rows, df) = write_summary(&study, &out)?;
+    copy.save(&out)?;
+    if opts.stop.is_set() {
+        let unfinished: Vec<String> = plan
+            .todo
+            .iter()
+            .map(|&i| study.cases[i].expanded.id.clone())
+            .filter(|id| !rows.iter().any(|r| r.case == *id && r.status != "interrupted"))
+            .collect();
+        if !unfinished.is_empty() {
+            say!("{}", summary::brief(&rows));
+            return Err(Error::Interrupted { out, unfinished });
+        }
+    }
+    report(&study, &out, &rows, &df)
 }
 
-/// Writes summary.csv from every case result in `out`, prints it, evaluates the checks
-/// and draws the figures; true when every case has a good result and every check passes.
-pub fn summarise_and_check(study: &LoadedStudy, out: &Path) -> Result<bool> {
+/// Removes `path` if it exists.
+fn remove_file(path: &Path) -> Result<()> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(super::io_err(path, e)),
+        _ => Ok(()),
+    }
+}
+
+/// Writes summary.csv from every current case result in `out`; returns its rows and table.
+fn write_summary(study: &LoadedStudy, out: &Path) -> Result<(Vec<summary::CaseRow>, DataFrame)> {
     let rows = runner::collect_rows(study, out);
-    let missing: Vec<&str> = study
-        .cases
-        .iter()
-        .map(|c| c.expanded.id.as_str())
-        .filter(|id| !rows.iter().any(|r| r.case == *id))
-        .collect();
     let path = out.join("summary.csv");
     let mut df = summary::frame(&rows).map_err(|source| Error::Polars {
         path: path.clone(),
         source,
     })?;
     write_table(&mut df, &path)?;
-    say!("{}", summary::brief(&rows));
+    Ok((rows, df))
+}
+
+/// Writes summary.csv from every current case result in `out`, prints it, evaluates the
+/// checks and draws the figures; true when every case has a good result and every check
+/// passes.
+pub fn summarise_and_check(study: &LoadedStudy, out: &Path) -> Result<bool> {
+    let (rows, df) = write_summary(study, out)?;
+    report(study, out, &rows, &df)
+}
+
+/// Prints the summary `rows`, evaluates the checks on `df` and draws the figures; true
+/// when every case has a good result and every check passes.
+fn report(study: &LoadedStudy, out: &Path, rows: &[summary::CaseRow], df: &DataFrame) -> Result<bool> {
+    let missing: Vec<&str> = study
+        .cases
+        .iter()
+        .map(|c| c.expanded.id.as_str())
+        .filter(|id| !rows.iter().any(|r| r.case == *id))
+        .collect();
+    say!("{}", summary::brief(rows));
     let failed: Vec<&summary::CaseRow> = rows.iter().filter(|r| r.status != "ok").collect();
     for r in &failed {
-        say!("case {} FAILED: {}", r.case, r.message);
+        say!("case {} {}: {}", r.case, r.status.to_uppercase(), r.message);
     }
     if !missing.is_empty() {
         say!("no result yet for: {}", missing.join(", "));
     }
-    let ok_checks = run_checks(study, out, &df)?;
+    let ok_checks = run_checks(study, out, df)?;
     plot(study, out)?;
     Ok(ok_checks && failed.is_empty() && missing.is_empty())
 }

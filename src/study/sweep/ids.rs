@@ -45,8 +45,10 @@ pub(super) fn sanitize_name(s: &str) -> String {
         .to_owned()
 }
 
-fn fnv1a(s: &str) -> u64 {
-    s.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+/// The 64-bit FNV-1a hash of `bytes`: stable across runs and platforms (for shortened ids
+/// and the study hash of a results folder's provenance; not for resisting forgery).
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
         (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
     })
 }
@@ -63,7 +65,7 @@ pub(super) fn make_id(pieces: &[String]) -> String {
         "base".into()
     } else if id.len() > MAX_ID_LEN {
         // All characters are ASCII, so any byte index is a char boundary.
-        format!("{}-{:016x}", &id[..MAX_ID_LEN - 17], fnv1a(&id))
+        format!("{}-{:016x}", &id[..MAX_ID_LEN - 17], fnv1a(id.as_bytes()))
     } else {
         id
     }

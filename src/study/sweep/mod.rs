@@ -14,7 +14,7 @@ mod paths;
 pub use expand::{
     expand, parse_study, CaseOverride, ExpandedCase, Study, Sweep, SweepError, SweepErrorKind, MAX_CASES,
 };
-pub use ids::MAX_ID_LEN;
+pub use ids::{fnv1a, MAX_ID_LEN};
 pub use paths::{all_paths, column_key, get_path, set_path, PathError};
 
 /// A base case and helpers to parse and expand sweeps over it, shared by the tests of the submodules.
