@@ -637,8 +637,8 @@ fn the_water_balance_closes_on_an_injection_case() {
     let log = std::fs::read_to_string(out.join(&study.cases[0].expanded.id).join("log.txt")).unwrap();
     let last = log
         .lines()
-        .filter(|l| l.contains("water, kg/m"))
-        .last()
+        .rev()
+        .find(|l| l.contains("water, kg/m"))
         .expect("water lines");
     let total = |what: &str| -> f64 {
         let tail = last.split("since t = 0:").nth(1).unwrap();
