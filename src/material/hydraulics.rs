@@ -1,7 +1,8 @@
 //! Hydraulic laws as pure functions: porosity from the volumetric strain, Kozeny–Carman
-//! matrix permeability (Eq. 56), the cubic-law fracture permeability (Eq. 57) and the
-//! matrix–fracture transition function Z(d) (Eqs. 54–55). Each returns the value and its
-//! derivative, for the consistent tangent of the flow equation.
+//! matrix permeability (Eq. 56), the cubic-law fracture permeability (Eq. 57), the
+//! matrix–fracture transition function Z(d) (Eq. 55) and the blend it drives (Eq. 54).
+//! Each returns the value and its derivative, for the consistent tangent of the flow
+//! equation.
 
 use super::elasticity::Sym2;
 
@@ -33,6 +34,12 @@ pub fn kozeny_carman(k0: f64, phi0: f64, phi: f64) -> (f64, f64) {
 /// Eq. 55: Z(d) = ½ {tanh[θ_t (d − d_cr)] − tanh(−d_cr θ_t)}, so Z(0) = 0.
 pub fn transition(d: f64, theta_t: f64, d_cr: f64) -> f64 {
     0.5 * ((theta_t * (d - d_cr)).tanh() - (-d_cr * theta_t).tanh())
+}
+
+/// Eq. 54: the transition value P = Z P_f + (1 − Z) P_p of a hydraulic property between
+/// its fracture value P_f and its matrix value P_p, for Z = Z(d) of [`transition`].
+pub fn blend(z: f64, fracture: f64, matrix: f64) -> f64 {
+    z * fracture + (1.0 - z) * matrix
 }
 
 /// Cubic-law fracture permeability (Eq. 57) k_f = (w² + w_r²)/12 (I − n⊗n) with the
@@ -112,6 +119,21 @@ mod tests {
         assert!(transition(0.5, 50.0, 0.9) < 1e-8);
         assert!((transition(0.9, 50.0, 0.9) - 0.5).abs() < 1e-15);
         assert!(transition(1.0, 50.0, 0.9) > 0.99);
+    }
+
+    #[test]
+    fn transition_matches_hand_computed_values() {
+        // θ_t = 50, d_cr = 0.9, so tanh(−d_cr θ_t) = −tanh 45 = −1 in double precision.
+        // Z(0) = ½(tanh(−45) + tanh 45) = 0 exactly (tanh is odd).
+        assert_eq!(transition(0.0, 50.0, 0.9), 0.0);
+        // Z(d_cr) = ½(tanh 0 + tanh 45) = ½.
+        assert_eq!(transition(0.9, 50.0, 0.9), 0.5);
+        // Z(1) = ½(tanh 5 + tanh 45) = ½(0.99990920426259513 + 1) = 0.99995460213129757.
+        assert!((transition(1.0, 50.0, 0.9) - 0.999_954_602_131_297_6).abs() < 1e-15);
+        // Z(0.85) = ½(tanh(−2.5) + 1) = ½(1 − 0.98661429815143028) = 0.0066928509242848554.
+        assert!((transition(0.85, 50.0, 0.9) / 0.006_692_850_924_284_855_4 - 1.0).abs() < 1e-12);
+        // Eq. 54 at Z = 0.25 between 10 (fracture) and 2 (matrix): 2.5 + 1.5 = 4.
+        assert_eq!(blend(0.25, 10.0, 2.0), 4.0);
     }
 
     #[test]
