@@ -3,4 +3,5 @@
 
 pub mod elasticity;
 pub mod hydraulics;
+pub mod retention;
 pub mod split;
