@@ -2,7 +2,8 @@
 //! matrix permeability (Eq. 56), the cubic-law fracture permeability (Eq. 57), the
 //! matrix–fracture transition function Z(d) (Eq. 55) and the blend it drives (Eq. 54).
 //! Each returns the value and its derivative, for the consistent tangent of the flow
-//! equation. Retention of the two-phase model is in [`super::retention`].
+//! equation. Retention and relative permeabilities of the two-phase model are in
+//! [`super::retention`] and [`super::relperm`].
 
 use super::elasticity::Sym2;
 

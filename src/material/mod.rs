@@ -3,5 +3,6 @@
 
 pub mod elasticity;
 pub mod hydraulics;
+pub mod relperm;
 pub mod retention;
 pub mod split;
