@@ -167,7 +167,9 @@ fn a_bad_check_is_rejected_before_any_case_runs() {
         Err(e) => Chain(&e).to_string(),
     };
     assert!(
-        e.contains("checks") && e.contains("bottom_pw_mpa_at_0p2s") && e.contains("bottom_pw_mpa_at_0p1s"),
+        e.contains("checks")
+            && e.contains("bottom_pw_mpa_at_0p2s")
+            && e.contains("did you mean `bottom_pw_mpa_at_0p1s`?"),
         "{e}"
     );
     // The command line stops there too: exit code 2, nothing run.

@@ -209,11 +209,16 @@ impl fmt::Display for CheckError {
                 column,
                 table,
                 available,
-            } => write!(
-                f,
-                "check '{check}': unknown column '{column}' in {table}; available columns: {}",
-                available.join(", ")
-            ),
+            } => {
+                let hint = crate::suggest::nearest(available.iter().map(String::as_str), column)
+                    .map(|c| format!(" (did you mean `{c}`?)"))
+                    .unwrap_or_default();
+                write!(
+                    f,
+                    "check '{check}': unknown column '{column}' in {table}{hint}; available columns: {}",
+                    available.join(", ")
+                )
+            }
             CheckError::NotNumeric { check, column, example } => {
                 write!(
                     f,
