@@ -1,6 +1,7 @@
 //! `bentofrac bench`: where the time goes, single-threaded — a u–p Newton iteration on
 //! square meshes of growing size, and staggered HM–phase-field steps on the paper's mesh.
-//! Prints tables; nothing here is a test.
+//! Prints tables and returns the same figures as [`BenchRow`]s, which `bentofrac bench`
+//! writes to a CSV; nothing here is a test.
 
 use crate::fem::SparseSystem;
 use crate::linsolve::{DirectSolver, Method};
@@ -13,6 +14,43 @@ use crate::solver::newton::{LinearSolver, NewtonSettings, NonlinearProblem};
 use crate::solver::staggered::{Simulation, StaggeredSettings};
 use crate::verify::terzaghi::Terzaghi;
 use std::time::Instant;
+
+/// One measured figure, for `bench.csv`: which table, which case, what, value, unit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BenchRow {
+    pub table: &'static str,
+    pub case: String,
+    pub quantity: String,
+    pub value: f64,
+    pub unit: &'static str,
+}
+
+impl BenchRow {
+    fn new(table: &'static str, case: &str, quantity: &str, value: f64, unit: &'static str) -> Self {
+        Self {
+            table,
+            case: case.to_string(),
+            quantity: quantity.to_string(),
+            value,
+            unit,
+        }
+    }
+}
+
+/// The machine the figures were measured on: usable cores and the CPU model.
+pub fn machine() -> Vec<BenchRow> {
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines().find_map(|l| {
+                l.strip_prefix("model name")
+                    .map(|r| r.trim_start_matches([' ', '\t', ':']).to_string())
+            })
+        })
+        .unwrap_or_else(|| "unknown".into());
+    vec![BenchRow::new("machine", &cpu, "cores", cores as f64, "")]
+}
 
 /// Timings of one mesh size, seconds (assembly and factorisation are per call).
 #[derive(Clone, Debug)]
@@ -66,13 +104,14 @@ pub fn biot(n: usize, repeats: usize) -> BiotBench {
 }
 
 /// Runs the u–p benchmark at about 10k, 40k and 160k DOFs and prints the table.
-pub fn run(repeats: usize) {
+pub fn run(repeats: usize) -> Vec<BenchRow> {
     faer::set_global_parallelism(faer::Par::Seq);
     println!("u–p (Q4P4 + PPP) Newton iteration, single-threaded, mean of {repeats} repeats");
     println!(
         "{:>9} {:>8} {:>10} {:>11} {:>12} {:>12} {:>12} {:>10}",
         "elements", "dofs", "nnz", "pattern_ms", "assembly_ms", "symbolic_ms", "numeric_ms", "solve_ms"
     );
+    let mut rows = Vec::new();
     for n in [57, 115, 230] {
         let b = biot(n, repeats);
         println!(
@@ -86,7 +125,18 @@ pub fn run(repeats: usize) {
             1e3 * b.numeric_s,
             1e3 * b.solve_s
         );
+        let case = format!("{} dofs", b.dofs);
+        rows.extend([
+            BenchRow::new("u-p", &case, "elements", b.elements as f64, ""),
+            BenchRow::new("u-p", &case, "nnz", b.nnz as f64, ""),
+            BenchRow::new("u-p", &case, "pattern", b.pattern_s, "s"),
+            BenchRow::new("u-p", &case, "assembly", b.assembly_s, "s"),
+            BenchRow::new("u-p", &case, "symbolic factorisation", b.symbolic_s, "s"),
+            BenchRow::new("u-p", &case, "numeric factorisation", b.numeric_s, "s"),
+            BenchRow::new("u-p", &case, "solve", b.solve_s, "s"),
+        ]);
     }
+    rows
 }
 
 /// The paper's Sect. 6.1 set-up (MODEL.md, "The paper's set-up"): half domain 25 × 50 mm,
@@ -160,7 +210,7 @@ pub fn paper_water_simulation(sigma_v: f64, sigma_h: f64, hydraulics: Hydraulics
 /// Times `steps` accepted staggered steps of the paper's set-up (σ0 = 5 MPa, MODEL.md
 /// hydraulics with the cubic law) with the given HM linear solver and prints where the
 /// time goes.
-pub fn staggered(steps: usize, linear: LinearSolver) {
+pub fn staggered(steps: usize, linear: LinearSolver) -> Vec<BenchRow> {
     faer::set_global_parallelism(faer::Par::Seq);
     let t0 = Instant::now();
     let mut sim = paper_water_simulation(5e6, 5e6, Hydraulics::DEFAULT, linear);
@@ -203,6 +253,22 @@ pub fn staggered(steps: usize, linear: LinearSolver) {
         "{:>28} {:>10} {:>14} {:>12}",
         "part", "total_s", "per_iter_ms", "per_step_ms"
     );
+    let case = format!("paper mesh, {} steps, {linear:?}", tm.accepted_steps);
+    let mut rows = vec![
+        BenchRow::new("staggered", &case, "accepted steps", tm.accepted_steps as f64, ""),
+        BenchRow::new("staggered", &case, "rejected steps", tm.rejected_steps as f64, ""),
+        BenchRow::new("staggered", &case, "end time", sim.state.t, "s"),
+        BenchRow::new(
+            "staggered",
+            &case,
+            "staggered iterations",
+            tm.staggered_iterations as f64,
+            "",
+        ),
+        BenchRow::new("staggered", &case, "HM factorisations", hs.n_numeric as f64, ""),
+        BenchRow::new("staggered", &case, "LU fallbacks", hs.n_fallback as f64, ""),
+        BenchRow::new("staggered", &case, "GMRES iterations", hs.krylov_iterations as f64, ""),
+    ];
     for (name, s) in [
         ("HM assembly (Newton)", hm_assembly),
         ("HM factorisations", hm_factor),
@@ -215,5 +281,7 @@ pub fn staggered(steps: usize, linear: LinearSolver) {
         ("total", wall),
     ] {
         println!("{name:>28} {s:>10.3} {:>14.2} {:>12.2}", 1e3 * s / it, 1e3 * s / acc);
+        rows.push(BenchRow::new("staggered", &case, name, s, "s"));
     }
+    rows
 }

@@ -95,6 +95,9 @@ enum Command {
         /// HM linear solver of the staggered steps: `ldlt-gmres` (the default) or `lu`.
         #[arg(long, value_enum, default_value_t = LinearArg::LdltGmres)]
         linear: LinearArg,
+        /// Folder of `bench.csv`.
+        #[arg(long, default_value = "results/bench")]
+        out: PathBuf,
     },
 }
 
@@ -176,16 +179,17 @@ fn main() -> ExitCode {
             out,
             elements,
         } => code(workflow::verify_terzaghi(&out, elements)),
-        Command::Bench { repeats, steps, linear } => {
-            workflow::bench(
-                repeats,
-                steps,
-                match linear {
-                    LinearArg::Lu => LinearSolver::Lu,
-                    LinearArg::LdltGmres => LinearSolver::LdltGmres,
-                },
-            );
-            ExitCode::SUCCESS
+        Command::Bench {
+            repeats,
+            steps,
+            linear,
+            out,
+        } => {
+            let linear = match linear {
+                LinearArg::Lu => LinearSolver::Lu,
+                LinearArg::LdltGmres => LinearSolver::LdltGmres,
+            };
+            code(workflow::bench(repeats, steps, linear, &out).map(|()| true))
         }
     }
 }

@@ -1015,3 +1015,28 @@ fn provenance_is_recorded_and_compare_warns_about_different_studies() {
         "{log}"
     );
 }
+
+/// `bench` writes its figures to `bench.csv`; with nothing to time, the machine's row alone.
+#[test]
+fn bench_writes_its_figures_to_a_csv() {
+    let dir = tmp("bench");
+    let out = dir.join("bench");
+    let (code, log) = cli(&[
+        "bench",
+        "--repeats",
+        "0",
+        "--steps",
+        "0",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(0), "{log}");
+    let text = std::fs::read_to_string(out.join("bench.csv")).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "table,case,quantity,value,unit", "{text}");
+    assert_eq!(lines.len(), 2, "{text}");
+    assert!(
+        lines[1].starts_with("machine,") && lines[1].contains(",cores,"),
+        "{text}"
+    );
+}

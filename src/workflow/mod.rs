@@ -146,12 +146,32 @@ pub fn verify_terzaghi(out: &Path, elements: usize) -> Result<bool> {
 }
 
 /// The benchmarks: `repeats` assemblies and factorisations per mesh, then `steps`
-/// staggered steps with the `linear` solver; either is skipped when zero.
-pub fn bench(repeats: usize, steps: usize, linear: LinearSolver) {
+/// staggered steps with the `linear` solver (either skipped when zero); the figures go to
+/// `out/bench.csv` as well as to stdout.
+pub fn bench(repeats: usize, steps: usize, linear: LinearSolver, out: &Path) -> Result<()> {
+    let mut rows = crate::bench::machine();
     if repeats > 0 {
-        crate::bench::run(repeats);
+        rows.extend(crate::bench::run(repeats));
     }
     if steps > 0 {
-        crate::bench::staggered(steps, linear);
+        rows.extend(crate::bench::staggered(steps, linear));
     }
+    create_dir(out)?;
+    let path = out.join("bench.csv");
+    let table: Vec<Vec<String>> = rows
+        .iter()
+        .map(|r| {
+            vec![
+                r.table.to_string(),
+                r.case.clone(),
+                r.quantity.clone(),
+                format!("{}", r.value),
+                r.unit.to_string(),
+            ]
+        })
+        .collect();
+    crate::output::write_csv(&path, &["table", "case", "quantity", "value", "unit"], &table)
+        .map_err(|e| io_err(&path, e))?;
+    say!("figures written to {}", path.display());
+    Ok(())
 }
