@@ -16,6 +16,13 @@ pub fn nearest<'a>(candidates: impl IntoIterator<Item = &'a str>, word: &str) ->
     best.map(|(_, c)| c)
 }
 
+/// " (did you mean `x`?)" for the [`nearest`] candidate, or nothing.
+pub fn hint<'a>(candidates: impl IntoIterator<Item = &'a str>, word: &str) -> String {
+    nearest(candidates, word)
+        .map(|c| format!(" (did you mean `{c}`?)"))
+        .unwrap_or_default()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -29,5 +36,7 @@ mod tests {
         assert_eq!(nearest(["ab"], "xy"), Some("ab"));
         assert_eq!(nearest(["abc"], "xyz"), None);
         assert_eq!(nearest([], "a"), None);
+        assert_eq!(hint(c, "fracture.zetta"), " (did you mean `fracture.zeta`?)");
+        assert_eq!(hint(c, "zeta"), "");
     }
 }

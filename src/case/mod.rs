@@ -251,25 +251,24 @@ pub fn run(
         steps,
         rejected_steps: rejected,
         wall_s,
-        mass_error_max_water: balance.steps.then_some(balance.max_relative_error),
+        mass_error_max_water: balance.max_relative_error,
     }
 }
 
 /// The water balance summed over a run's steps.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct MassTally {
-    /// Whether any step had a balance (the case has flow).
-    pub steps: bool,
     pub total: WaterBalance,
-    pub max_relative_error: f64,
+    /// The largest relative error of a step (None before a step with flow).
+    pub max_relative_error: Option<f64>,
 }
 
 impl MassTally {
     fn add(&mut self, b: &WaterBalance) {
-        self.steps = true;
         self.total.injected += b.injected;
         self.total.stored += b.stored;
         self.total.outflow += b.outflow;
-        self.max_relative_error = self.max_relative_error.max(b.relative_error());
+        let e = b.relative_error();
+        self.max_relative_error = Some(self.max_relative_error.map_or(e, |m| m.max(e)));
     }
 }

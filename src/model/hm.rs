@@ -415,21 +415,33 @@ pub struct HmStep<'a> {
     dt: f64,
 }
 
+/// Work buffers of one element (local dofs at the trial state and at the step's start,
+/// tangent, residual, reference magnitudes, stored volume), filled by [`HmStep::element`].
+struct ElementWork {
+    xe: [f64; 12],
+    xn: [f64; 12],
+    k: [f64; 144],
+    r: [f64; 12],
+    rref: [f64; 12],
+    stored: f64,
+}
+
+impl Default for ElementWork {
+    fn default() -> Self {
+        Self {
+            xe: [0.0; 12],
+            xn: [0.0; 12],
+            k: [0.0; 144],
+            r: [0.0; 12],
+            rref: [0.0; 12],
+            stored: 0.0,
+        }
+    }
+}
+
 impl HmStep<'_> {
-    /// Element `e`'s residual, tangent, reference magnitudes and stored volume at state
-    /// `x`; `xe` and `xn` are work buffers for its dofs at `x` and at the step's start.
-    #[allow(clippy::too_many_arguments)]
-    fn element(
-        &self,
-        e: usize,
-        x: &[f64],
-        xe: &mut [f64; 12],
-        xn: &mut [f64; 12],
-        k: &mut [f64; 144],
-        r: &mut [f64; 12],
-        rref: &mut [f64; 12],
-        stored: &mut f64,
-    ) {
+    /// Element `e`'s residual, tangent, reference magnitudes and stored volume at state `x`.
+    fn element(&self, e: usize, x: &[f64], w: &mut ElementWork) {
         let pb = self.problem;
         let s = &pb.setup;
         let ne = 4 * pb.nf;
@@ -450,21 +462,21 @@ impl HmStep<'_> {
             h_e: s.mesh.elem_size(e),
         };
         for i in 0..ne {
-            xe[i] = x[d[i]];
-            xn[i] = self.x_n[d[i]];
+            w.xe[i] = x[d[i]];
+            w.xn[i] = self.x_n[d[i]];
         }
         let de = [self.d[nodes[0]], self.d[nodes[1]], self.d[nodes[2]], self.d[nodes[3]]];
         hm_element(
             &pb.geometry.elems[e],
             &input,
             pb.nf,
-            &xe[..ne],
-            &xn[..ne],
+            &w.xe[..ne],
+            &w.xn[..ne],
             &de,
-            &mut k[..ne * ne],
-            &mut r[..ne],
-            &mut rref[..ne],
-            stored,
+            &mut w.k[..ne * ne],
+            &mut w.r[..ne],
+            &mut w.rref[..ne],
+            &mut w.stored,
         );
     }
 
@@ -477,37 +489,32 @@ impl HmStep<'_> {
         }
         let s = &pb.setup;
         let nf = pb.nf;
-        let (mut k, mut r, mut rref) = ([0.0; 144], [0.0; 12], [0.0; 12]);
-        let (mut xe, mut xn) = ([0.0; 12], [0.0; 12]);
-        // Mass-balance rows of the whole mesh, before any is replaced by a constraint.
+        let mut w = ElementWork::default();
+        // Mass-balance rows of the whole mesh (volumes), before any is replaced by a
+        // constraint; every material holds the same water, so one density converts them.
         let mut rows = vec![0.0; pb.dofs.n_dofs()];
-        let (mut injected, mut stored) = (0.0, 0.0);
         let density = s.materials[0].fluid_density;
+        let mut b = WaterBalance::default();
         for e in 0..s.mesh.n_elems() {
-            let mut stored_e = 0.0;
-            self.element(e, x, &mut xe, &mut xn, &mut k, &mut r, &mut rref, &mut stored_e);
-            stored += stored_e;
+            self.element(e, x, &mut w);
+            b.stored += density * w.stored;
             let area: f64 = pb.geometry.elems[e].wdet.iter().sum();
-            injected += self.dt * s.elem_source[e] / s.materials[s.elem_material[e]].fluid_density * area;
+            b.injected += self.dt * s.elem_source[e] * area;
             for (a, &dof) in pb.element_dofs(e).iter().enumerate() {
                 if a % nf == OFF_P {
-                    rows[dof] += r[a];
+                    rows[dof] += w.r[a];
                 }
             }
         }
         // The flux into a node held at a pressure is the reaction of its row: what the
         // row lacks to balance is what the condition supplies.
-        let outflow: f64 = -pb
-            .constraints
-            .iter()
-            .filter(|c| c.dof % nf == OFF_P)
-            .map(|c| rows[c.dof])
-            .sum::<f64>();
-        Some(WaterBalance {
-            injected: density * injected,
-            stored: density * stored,
-            outflow: density * outflow,
-        })
+        b.outflow = -density
+            * pb.constraints
+                .iter()
+                .filter(|c| c.dof % nf == OFF_P)
+                .map(|c| rows[c.dof])
+                .sum::<f64>();
+        Some(b)
     }
 }
 
@@ -562,16 +569,11 @@ impl NonlinearProblem for HmStep<'_> {
         let nf = pb.nf;
         let ne = 4 * nf;
         sys.clear();
-        let mut k = [0.0; 144];
-        let mut r = [0.0; 12];
-        let mut rref = [0.0; 12];
-        let mut xe = [0.0; 12];
-        let mut xn = [0.0; 12];
-        let mut stored = 0.0;
+        let mut w = ElementWork::default();
         for e in 0..s.mesh.n_elems() {
-            self.element(e, x, &mut xe, &mut xn, &mut k, &mut r, &mut rref, &mut stored);
+            self.element(e, x, &mut w);
             let d = pb.element_dofs(e);
-            sys.add_element(&pb.pattern, e, d, &k[..ne * ne], &r[..ne], &rref[..ne]);
+            sys.add_element(&pb.pattern, e, d, &w.k[..ne * ne], &w.r[..ne], &w.rref[..ne]);
         }
         let (mut re, mut ke) = ([0.0; 4], [0.0; 16]);
         for edge in &pb.edges {

@@ -64,9 +64,7 @@ fn resolve_check(
             for (name, fields) in per {
                 let name = name.as_str().unwrap_or_default();
                 if !known_profiles.iter().any(|p| p == name) {
-                    let hint = crate::suggest::nearest(known_profiles.iter().map(String::as_str), name)
-                        .map(|k| format!(" (did you mean `{k}`?)"))
-                        .unwrap_or_default();
+                    let hint = crate::suggest::hint(known_profiles.iter().map(String::as_str), name);
                     return Err(err(format!("profiles.{name}: the study has no such profile{hint}")));
                 }
                 if Some(name) != profile {
@@ -145,7 +143,7 @@ fn with_suggestion(msg: String) -> String {
         let (got, rest) = rest.split_once('`')?;
         let expected = rest.split_once("expected")?.1;
         let words: Vec<&str> = expected.split('`').skip(1).step_by(2).collect();
-        crate::suggest::nearest(words.iter().copied(), got).map(|k| format!(" (did you mean `{k}`?)"))
+        Some(crate::suggest::hint(words.iter().copied(), got))
     });
     format!("{msg}{}", suggestion.unwrap_or_default())
 }

@@ -383,9 +383,7 @@ fn material_index(ck: &mut Checker, key: &str, name: &str, names: &[&str]) -> us
     if let Some(i) = names.iter().position(|n| *n == name) {
         return i;
     }
-    let hint = crate::suggest::nearest(names.iter().copied(), name)
-        .map(|s| format!(" (did you mean `{s}`?)"))
-        .unwrap_or_default();
+    let hint = crate::suggest::hint(names.iter().copied(), name);
     ck.fail(
         key,
         format!("{name:?}"),

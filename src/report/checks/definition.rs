@@ -210,9 +210,7 @@ impl fmt::Display for CheckError {
                 table,
                 available,
             } => {
-                let hint = crate::suggest::nearest(available.iter().map(String::as_str), column)
-                    .map(|c| format!(" (did you mean `{c}`?)"))
-                    .unwrap_or_default();
+                let hint = crate::suggest::hint(available.iter().map(String::as_str), column);
                 write!(
                     f,
                     "check '{check}': unknown column '{column}' in {table}{hint}; available columns: {}",
