@@ -149,12 +149,18 @@ pub fn plan(study: &LoadedStudy, opts: &RunOptions, out: &Path) -> Plan {
 /// (this run's and, with `--resume` or earlier shards, previous ones).
 pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<Vec<CaseRow>, StudyError> {
     let out = opts.out.clone().unwrap_or_else(|| study.default_out());
+    run_planned(study, opts, &plan(study, opts, &out))
+}
+
+/// [`run`] with the plan already made (the command line prints it before running).
+pub fn run_planned(study: &LoadedStudy, opts: &RunOptions, plan: &Plan) -> Result<Vec<CaseRow>, StudyError> {
+    let out = opts.out.clone().unwrap_or_else(|| study.default_out());
     std::fs::create_dir_all(&out).map_err(|source| StudyError::Io {
         path: out.clone(),
         source,
     })?;
     faer::set_global_parallelism(faer::Par::Seq);
-    let todo = plan(study, opts, &out).todo;
+    let todo = &plan.todo;
     let multi = if opts.quiet {
         MultiProgress::with_draw_target(indicatif::ProgressDrawTarget::hidden())
     } else {

@@ -1,6 +1,6 @@
 //! A study's workflows: `run` (the cases, then the summary, checks and figures), `collect`
 //! (the same from the per-case results in a folder, after sharded runs), `check`, `plot`
-//! and `list`. These hold the one call each of [`runner::run`] and
+//! and `list`. These hold the one call each of [`runner::run_planned`] and
 //! [`runner::collect_rows`].
 //!
 //! The folder's study copy (with its profile and provenance) always describes its
@@ -60,7 +60,7 @@ pub fn run_study(path: &Path, profile: Option<&str>, opts: RunOptions) -> Result
         out: Some(out.clone()),
         ..opts
     };
-    runner::run(&study, &opts)?;
+    runner::run_planned(&study, &opts, &plan)?;
     if sharded {
         say!(
             "shard done; merge the shards with `bentofrac collect {}`",
