@@ -1,13 +1,13 @@
 version: 0.1.0
-commit: 16105af14912e77b188d5a9f79b0fc1c9a32eb38
+commit: 28504493a38c63fb78b1c77ef3038ec785a0473e
 study: studies/water_anisotropic_gfc.yaml
 study_hash: fnv1a64:45f942bd83a3b597
 profile: ci
 command:
-- /work/main/target/release/bentofrac
+- /tmp/bf-final
 - run
 - studies/water_anisotropic_gfc.yaml
 - --profile
 - ci
 - --out
-- target/ci-results/water_anisotropic_gfc
+- /tmp/cmp2/water_anisotropic_gfc
