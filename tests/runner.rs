@@ -69,8 +69,14 @@ impl Drop for TempDir {
     }
 }
 
+/// A fresh folder per call: tests run in parallel and some helpers (`load_err`) are shared.
 fn tmp(name: &str) -> TempDir {
-    let d = std::env::temp_dir().join(format!("bentofrac-runner-{name}-{}", std::process::id()));
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let d = std::env::temp_dir().join(format!(
+        "bentofrac-runner-{name}-{}-{n}",
+        std::process::id()
+    ));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     TempDir(d)
