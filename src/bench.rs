@@ -223,10 +223,31 @@ pub fn staggered(steps: usize, linear: LinearSolver) -> Vec<BenchRow> {
         sim.pf.pattern.n()
     );
     let t0 = Instant::now();
-    for _ in 0..steps {
-        if let Err(f) = sim.advance(f64::INFINITY) {
-            println!("stopped: {f}");
-            break;
+    println!(
+        "{:>4} {:>10} {:>9} {:>9} {:>7} {:>9} {:>9}",
+        "step", "t_s", "dt_s", "stagg", "newton", "max_dd", "rejected"
+    );
+    for k in 0..steps {
+        match sim.advance(f64::INFINITY) {
+            Ok(s) => {
+                for r in &s.rejections {
+                    println!("     rejected dt = {:.3} s: {}", r.dt, r.reason);
+                }
+                println!(
+                    "{:>4} {:>10.3} {:>9.3} {:>9} {:>7} {:>9.2e} {:>9}",
+                    k + 1,
+                    s.t,
+                    s.dt,
+                    s.staggered_iterations,
+                    s.newton_iterations,
+                    s.max_dd,
+                    s.rejections.len()
+                )
+            }
+            Err(f) => {
+                println!("stopped: {f}");
+                break;
+            }
         }
     }
     let wall = t0.elapsed().as_secs_f64();

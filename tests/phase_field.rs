@@ -41,6 +41,7 @@ fn settings(dt: f64) -> StaggeredSettings {
             cut: 0.5,
             easy_iterations: 5,
             max_dd: 1.0,
+            max_pressure_turn: f64::INFINITY,
         },
     }
 }
@@ -255,7 +256,11 @@ fn adaptive_stepping_cuts_retries_and_fails_cleanly() {
     // cap is MIN_STEP_CAP_FACTOR times larger and the step (two iterations) passes.
     sim.settings.max_iterations = 1;
     let log = sim.advance(10.0).unwrap();
-    assert!(log.rejections.len() >= 2 && log.rejections.iter().all(|r| r.reason.contains("cap of 1 ")));
+    assert!(
+        log.rejections.len() >= 2 && log.rejections.iter().all(|r| r.reason.contains("cap of 1 ")),
+        "{:#?}",
+        log.rejections
+    );
     assert!((log.dt - sim.settings.time.dt_min).abs() < 1e-15);
     assert!(log.staggered_iterations > 1 && log.staggered_iterations <= MIN_STEP_CAP_FACTOR);
     // A Newton solve that cannot converge: cut back to the minimum, then a failure.
@@ -441,4 +446,92 @@ fn viscous_phase_field_step_matches_backward_euler() {
         let dev = d.iter().map(|v| (v - exact).abs()).fold(0.0, f64::max);
         assert!(dev < 1e-12, "η = {eta}: {d:?} vs {exact}");
     }
+}
+
+/// Water injected into the left column of a drained, confined square: the highest
+/// pressure rises towards its steady state along a curve that bends most at the start.
+/// With `max_pressure_turn`, every accepted step's highest pressure lies within the limit
+/// of its linear extrapolation over the step before (checked here from the states), the
+/// steps that bend too much are retried, and the steps grow once the curve flattens;
+/// without the limit the same case breaks it.
+#[test]
+fn pressure_turn_limit_shrinks_the_steps_where_the_pressure_bends() {
+    let run = |limit: f64| {
+        let mesh = Mesh::uniform(1.0, 1.0, 4, 4);
+        let drained = SideBc::new(MechanicalBc::Symmetry, FlowBc::Pressure(0.0));
+        let bcs = Boundaries {
+            left: side(MechanicalBc::Symmetry),
+            right: drained,
+            bottom: side(MechanicalBc::Symmetry),
+            top: side(MechanicalBc::Symmetry),
+            points: vec![],
+        };
+        let clay = PoroMaterial::with_water(Elastic::from_young_poisson(300e6, 0.3), 0.3, 1e-15);
+        let mut setup = HmSetup::uniform(mesh.clone(), Flow::Water, clay, Sym2::default(), bcs);
+        setup.elem_source = (0..mesh.n_elems())
+            .map(|e| if e % 4 == 0 { 1e-2 } else { 0.0 })
+            .collect();
+        let hm = HmProblem::new(setup);
+        let pf = PhaseFieldProblem::new(
+            &mesh,
+            PhaseFieldSetup {
+                length: 0.5,
+                criterion: Criterion::Rankine {
+                    sigma_cr: 1e12,
+                    zeta: 1.0,
+                    stress: RankineStress::Undegraded,
+                },
+                initial_damage: vec![],
+                mass: ReactionMass::Lumped,
+                viscosity: 0.0,
+            },
+        )
+        .unwrap();
+        let mut s = settings(100.0);
+        s.time.dt_min = 1e-3;
+        s.time.dt_max = 1e4;
+        s.time.growth = 1.5;
+        s.time.max_pressure_turn = limit;
+        let mut sim = Simulation::new(hm, pf, s, 0.0);
+        // (t, dt, highest pressure) per accepted step, and the rejections' reasons.
+        let mut samples = vec![(0.0, 0.0, sim.hm.max_pressure(&sim.state.x).unwrap())];
+        let mut reasons = Vec::new();
+        while sim.state.t < 2e4 {
+            let log = sim.advance(2e4).unwrap();
+            assert!(log.note.is_none(), "{:?}", log.note);
+            reasons.extend(log.rejections.into_iter().map(|r| r.reason));
+            samples.push((log.t, log.dt, sim.hm.max_pressure(&sim.state.x).unwrap()));
+        }
+        let worst = samples
+            .windows(3)
+            .map(|w| {
+                let rate = (w[1].2 - w[0].2) / w[1].1;
+                (w[2].2 - (w[1].2 + rate * w[2].1)).abs()
+            })
+            .fold(0.0, f64::max);
+        (samples, reasons, worst)
+    };
+    let limit = 1e4;
+    let (free, _, free_worst) = run(f64::INFINITY);
+    let (samples, reasons, worst) = run(limit);
+    println!(
+        "free: {} steps, worst {free_worst:.0} Pa; limited: {} steps, worst {worst:.0} Pa",
+        free.len(),
+        samples.len()
+    );
+    assert!(free_worst > 3.0 * limit, "the case must need the limit: {free_worst}");
+    assert!(worst <= limit * (1.0 + 1e-9), "{worst} Pa");
+    assert!(reasons.iter().any(|r| r.contains("deviates")), "{reasons:?}");
+    let dts: Vec<f64> = samples.iter().skip(1).map(|s| s.1).collect();
+    assert!(
+        samples.len() > free.len(),
+        "{} steps against {}",
+        samples.len(),
+        free.len()
+    );
+    let shortest = dts.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(
+        dts.last().unwrap() > &(10.0 * shortest),
+        "steps grow as the curve flattens: {dts:?}"
+    );
 }

@@ -73,10 +73,7 @@ impl Drop for TempDir {
 fn tmp(name: &str) -> TempDir {
     static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
     let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let d = std::env::temp_dir().join(format!(
-        "bentofrac-runner-{name}-{}-{n}",
-        std::process::id()
-    ));
+    let d = std::env::temp_dir().join(format!("bentofrac-runner-{name}-{}-{n}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     TempDir(d)

@@ -18,9 +18,9 @@ use faer::{Conj, MatMut, Side};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::Instant;
 
-/// Relative residual (of the scaled system) at which GMRES stops: far below Newton's
-/// tolerances, so the Newton iteration is that of a direct solve.
-const KRYLOV_TOL: f64 = 1e-10;
+/// Strictest relative residual (of the scaled system) GMRES is asked for: far below
+/// Newton's tolerances, so that the Newton iteration is that of a direct solve.
+pub(super) const KRYLOV_TOL: f64 = 1e-10;
 const KRYLOV_RESTART: usize = 40;
 /// GMRES iterations allowed with a fresh LDLᵀ before LU takes over.
 const FRESH_LDLT_ITERATIONS: usize = 30;
@@ -79,6 +79,8 @@ pub(super) struct KeptSolver {
     rhs: Vec<f64>,
     y: Vec<f64>,
     gmres: Gmres,
+    /// Relative residual at which GMRES stops (`DirectSolver::set_accuracy`).
+    pub(super) tol: f64,
 }
 
 impl KeptSolver {
@@ -101,6 +103,7 @@ impl KeptSolver {
             rhs: Vec::new(),
             y: Vec::new(),
             gmres: Gmres::default(),
+            tol: KRYLOV_TOL,
         }
     }
 
@@ -321,7 +324,7 @@ impl KeptSolver {
                     &mut precond,
                     &self.rhs,
                     &mut self.y,
-                    KRYLOV_TOL,
+                    self.tol,
                     max_iterations,
                 )
             }
@@ -333,7 +336,7 @@ impl KeptSolver {
                     &mut precond,
                     &self.rhs,
                     &mut self.y,
-                    KRYLOV_TOL,
+                    self.tol,
                     max_iterations,
                 )
             }

@@ -151,6 +151,15 @@ impl DirectSolver {
         }
     }
 
+    /// The relative residual the next solves need: GMRES (`QuasiDefinite`) stops there,
+    /// but never asks for less than 1e-2 or more than `kept::KRYLOV_TOL`; direct solves
+    /// are exact whatever is asked.
+    pub fn set_accuracy(&mut self, relative: f64) {
+        if let Some(k) = self.kept.as_mut() {
+            k.tol = relative.clamp(kept::KRYLOV_TOL, 1e-2);
+        }
+    }
+
     /// Whether `solve_reusing` can run for pattern `p`.
     pub fn has_factor(&self, p: &SparsePattern) -> bool {
         self.has_factor

@@ -318,6 +318,16 @@ impl HmProblem {
             .collect()
     }
 
+    /// The largest nodal water pressure of a state (the injection pressure of an
+    /// injection case); `None` without flow.
+    pub fn max_pressure(&self, x: &[f64]) -> Option<f64> {
+        self.has_flow().then(|| {
+            (0..self.dofs.n_nodes())
+                .map(|n| x[self.dofs.dof(n, OFF_P)])
+                .fold(f64::NEG_INFINITY, f64::max)
+        })
+    }
+
     /// Initial state at t = 0: u = 0, p = p0, with the Dirichlet values imposed.
     pub fn initial_state(&self, p0: f64) -> Vec<f64> {
         let mut x = vec![0.0; self.dofs.n_dofs()];

@@ -57,6 +57,15 @@ pub const LINE_SEARCH_AFTER: usize = 5;
 /// once the fracture is long, through 25 fresh corrections, and the step was cut to no end.
 pub const ROUND_OFF_FACTOR: f64 = 10.0;
 
+/// An iterative linear solve is asked for the accuracy that would bring the residual to
+/// this fraction of `rtol` if the problem were linear (an inexact Newton method)...
+pub const FORCING: f64 = 0.1;
+/// ...except within this factor of `rtol`, where it is asked for its best. Without this
+/// exception the σ0 = 5 MPa case of `water_isotropic_rfc`'s ci profile accepted 461 Newton
+/// solves at the round-off floor (`ROUND_OFF_FACTOR`), and its water balance closed to
+/// 8e-7 instead of 3e-10.
+pub const EXACT_BELOW: f64 = 100.0;
+
 impl Default for NewtonSettings {
     fn default() -> Self {
         Self {
@@ -203,6 +212,15 @@ pub fn solve(
             if report.factorisations == settings.max_iterations {
                 return Err(NewtonError::NotConverged(report));
             }
+            // Near the tolerance the solve is as accurate as the solver allows, so that a
+            // correction that fails to contract there is the residual's round-off floor
+            // and not the linear solve's slack.
+            let accuracy = if worst <= EXACT_BELOW * settings.rtol {
+                0.0
+            } else {
+                FORCING * settings.rtol / worst
+            };
+            solver.set_accuracy(accuracy);
             if let Err(e) = solver.solve(problem.pattern(), sys, dx) {
                 return Err(NewtonError::Linear(e, report));
             }

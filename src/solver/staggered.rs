@@ -15,6 +15,20 @@
 //! cannot fall back between iterations. Without that, the fracture of
 //! `studies/drafts/breakthrough_rfc3.yaml` did not converge through its last ligament to
 //! the drained side in 300 iterations (max|Δd| stayed about 0.1).
+//!
+//! The first HM iterate of a step extrapolates the last accepted step's rate (from the
+//! accepted state when Newton fails from there), and Newton asks GMRES only for the
+//! accuracy its next correction needs (`newton::FORCING`); both shorten the path to the
+//! same accepted state. Two further shortcuts were measured and dropped, because they
+//! changed the path and the results of `water_isotropic_rfc`'s ci profile:
+//! - a single Newton correction per staggered iteration far from the fixed point (40 %
+//!   fewer HM factorisations through crack onset on the paper's mesh) left the HM state far
+//!   enough from equilibrium that converged solves after it failed (σ0 = 3 MPa: two Newton
+//!   failures, 38 steps against 31, p_inj at 1000 s 4.410 against 4.414 MPa);
+//! - ending a first attempt as soon as d had changed by more than `max_dd` (a third fewer
+//!   staggered iterations there) loses the converged Δd that recognises a crack jump, and
+//!   σ0 = 5 MPa then crawled through its onset at `dt_min` (125 steps against 30, peak1
+//!   6.78 against 6.61 MPa).
 
 use crate::fem::SparseSystem;
 use crate::linsolve::{DirectSolver, Method, SolveStats};
@@ -44,6 +58,14 @@ pub struct TimeStepping {
     /// nearly as large (above `JUMP_RATIO` of the previous attempt's), and at the minimum
     /// step.
     pub max_dd: f64,
+    /// Largest deviation of the highest water pressure at the step's end from its linear
+    /// extrapolation over the last accepted step, Pa (∞: no limit). The deviation grows
+    /// as dt² times the pressure's curvature, so this shrinks the steps where the
+    /// injection pressure turns (at its peaks) and leaves them long where it climbs or
+    /// falls steadily; a reported peak then lies within about this much of the sampled
+    /// curve's. A deviation that a cut step leaves above `JUMP_RATIO` of the previous
+    /// attempt's is a jump (a pressure drop as a crack breaks through) and is accepted.
+    pub max_pressure_turn: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -90,6 +112,7 @@ impl Default for StaggeredSettings {
                 cut: 0.5,
                 easy_iterations: 4,
                 max_dd: 0.5,
+                max_pressure_turn: f64::INFINITY,
             },
         }
     }
@@ -117,6 +140,21 @@ pub const CRAWL_CUTS: usize = 3;
 /// through the last ligament to a drained boundary) advances about one element per
 /// staggered iteration, so it needs more iterations than a rate-limited step.
 pub const MIN_STEP_CAP_FACTOR: usize = 6;
+
+/// Largest difference between two nodal fields.
+fn max_change(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+}
+
+/// Steps are sized to this fraction of the one whose pressure deviation would meet
+/// `TimeStepping::max_pressure_turn` exactly (the deviation goes as dt²).
+pub const TURN_SAFETY: f64 = 0.9;
+
+/// The factor a step is cut by when its pressure deviation `turn` exceeded `limit`: to
+/// the step that would have met it, but between 0.2 and 0.9 of it.
+fn turn_cut(limit: f64, turn: f64) -> f64 {
+    (TURN_SAFETY * (limit / turn).sqrt()).clamp(0.2, 0.9)
+}
 
 /// A rejected attempt and why.
 #[derive(Clone, Debug, PartialEq)]
@@ -193,6 +231,14 @@ pub struct Simulation {
     dx: Vec<f64>,
     x_trial: Vec<f64>,
     d_trial: Vec<f64>,
+    /// Rate of change of x over the last accepted step, if any: the first HM iterate of
+    /// a step extrapolates it (the predictor). Extrapolating d as well was tried: on the
+    /// paper's mesh it more than tripled the LU fallbacks (47 against 13 in 20 steps).
+    x_rate: Vec<f64>,
+    have_rate: bool,
+    /// Highest water pressure of the accepted state and its rate over the last accepted
+    /// step (`TimeStepping::max_pressure_turn`).
+    pressure_trend: Option<(f64, f64)>,
     d_new: Vec<f64>,
     d_mixed: Vec<f64>,
     anderson: Anderson,
@@ -268,6 +314,9 @@ impl Simulation {
             },
             pf_solver: DirectSolver::new(Method::Cholesky),
             dx: vec![0.0; x.len()],
+            x_rate: vec![0.0; x.len()],
+            have_rate: false,
+            pressure_trend: None,
             x_trial: x,
             d_trial: d.clone(),
             d_new: d.clone(),
@@ -307,8 +356,10 @@ impl Simulation {
         let ts = self.settings.time;
         let mut rejections = Vec::new();
         let mut rejected_dd: Option<f64> = None;
+        let mut rejected_turn: Option<f64> = None;
         let mut capped_crawls = 0;
         loop {
+            let mut cut = ts.cut;
             let remaining = t_stop - self.state.t;
             let dt = self.dt.min(remaining);
             let at_min = dt <= ts.dt_min * (1.0 + 1e-12);
@@ -321,8 +372,22 @@ impl Simulation {
                 Ok(a) => {
                     let max_dd = self.trial_change();
                     let jump = rejected_dd.is_some_and(|prev| max_dd > JUMP_RATIO * prev);
-                    if max_dd <= ts.max_dd || at_min || jump {
-                        let note = (max_dd > ts.max_dd).then(|| {
+                    let turn = self.pressure_turn(dt);
+                    let turn_jump = rejected_turn.is_some_and(|prev| turn > JUMP_RATIO * prev);
+                    let turn_ok = turn <= ts.max_pressure_turn || at_min || turn_jump;
+                    if !(max_dd <= ts.max_dd || at_min || jump) {
+                        rejected_dd = Some(max_dd);
+                        format!("max|Δd| = {max_dd:.3} over the step exceeds {}", ts.max_dd)
+                    } else if !turn_ok {
+                        rejected_turn = Some(turn);
+                        cut = turn_cut(ts.max_pressure_turn, turn);
+                        format!(
+                            "the highest water pressure deviates by {:.4} MPa from its trend over the step (limit {:.4} MPa)",
+                            1e-6 * turn,
+                            1e-6 * ts.max_pressure_turn
+                        )
+                    } else {
+                        let dd_note = (max_dd > ts.max_dd).then(|| {
                             let why = if jump {
                                 "a crack jump (a smaller step did not make it smaller)"
                             } else {
@@ -330,6 +395,22 @@ impl Simulation {
                             };
                             format!("accepted with max|Δd| = {max_dd:.3} > {}: {why}", ts.max_dd)
                         });
+                        let turn_note = (turn > ts.max_pressure_turn).then(|| {
+                            let why = if turn_jump {
+                                "a pressure jump (a smaller step did not make it smaller)"
+                            } else {
+                                "the minimum step"
+                            };
+                            format!(
+                                "accepted with a pressure deviation of {:.4} MPa > {:.4} MPa: {why}",
+                                1e-6 * turn,
+                                1e-6 * ts.max_pressure_turn
+                            )
+                        });
+                        let note = match (dd_note, turn_note) {
+                            (Some(a), Some(b)) => Some(format!("{a}; {b}")),
+                            (a, b) => a.or(b),
+                        };
                         // Easy: few iterations, or a moderate count with little change of d
                         // (slow stable growth, where the count does not fall with the step).
                         let easy = a.iterations <= ts.easy_iterations
@@ -337,10 +418,12 @@ impl Simulation {
                         if easy && dt >= self.dt * (1.0 - 1e-12) {
                             self.dt = (self.dt * ts.growth).min(ts.dt_max);
                         }
+                        if turn > 0.0 && !turn_jump {
+                            let bound = dt * TURN_SAFETY * (ts.max_pressure_turn / turn).sqrt();
+                            self.dt = self.dt.min(bound.max(ts.dt_min));
+                        }
                         return Ok(self.accept(dt, a, rejections, note));
                     }
-                    rejected_dd = Some(max_dd);
-                    format!("max|Δd| = {max_dd:.3} over the step exceeds {}", ts.max_dd)
                 }
                 Err(e) => {
                     let crawl = e
@@ -379,17 +462,22 @@ impl Simulation {
                     rejections,
                 });
             }
-            self.dt = (dt * ts.cut).max(ts.dt_min);
+            self.dt = (dt * cut).max(ts.dt_min);
+        }
+    }
+
+    /// Deviation of the trial state's highest water pressure from its linear trend over
+    /// the last accepted step, Pa (0 without flow or before the first step).
+    fn pressure_turn(&self, dt: f64) -> f64 {
+        match (self.pressure_trend, self.hm.max_pressure(&self.x_trial)) {
+            (Some((p, rate)), Some(now)) => (now - (p + rate * dt)).abs(),
+            _ => 0.0,
         }
     }
 
     /// Largest change of d between the last accepted state and the trial state.
     fn trial_change(&self) -> f64 {
-        self.d_trial
-            .iter()
-            .zip(&self.state.d)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max)
+        max_change(&self.d_trial, &self.state.d)
     }
 
     /// Commits the trial state as an accepted step of size `dt`.
@@ -409,6 +497,13 @@ impl Simulation {
     }
 
     fn commit(&mut self, dt: f64) {
+        for ((r, a), b) in self.x_rate.iter_mut().zip(&self.x_trial).zip(&self.state.x) {
+            *r = (a - b) / dt;
+        }
+        self.have_rate = true;
+        if let (Some(p1), Some(p0)) = (self.hm.max_pressure(&self.x_trial), self.hm.max_pressure(&self.state.x)) {
+            self.pressure_trend = Some((p1, (p1 - p0) / dt));
+        }
         self.state.t += dt;
         self.state.x.copy_from_slice(&self.x_trial);
         self.state.d.copy_from_slice(&self.d_trial);
@@ -423,6 +518,12 @@ impl Simulation {
         let t1 = self.state.t + dt;
         self.x_trial.copy_from_slice(&self.state.x);
         self.d_trial.copy_from_slice(&self.state.d);
+        let predicted = self.have_rate;
+        if predicted {
+            for ((x, r), x0) in self.x_trial.iter_mut().zip(&self.x_rate).zip(&self.state.x) {
+                *x = x0 + dt * r;
+            }
+        }
         self.h_trial.copy_from_slice(&self.state.history);
         self.anderson.reset();
         let mut newton_iterations = 0;
@@ -433,7 +534,7 @@ impl Simulation {
             it += 1;
             let step = self.hm.step(&self.state.x, &self.d_trial, t1, dt);
             let t = Instant::now();
-            let report = newton::solve(
+            let mut report = newton::solve(
                 &step,
                 &mut self.x_trial,
                 &mut self.hm_solver,
@@ -441,6 +542,19 @@ impl Simulation {
                 &mut self.dx,
                 &s.newton,
             );
+            if report.is_err() && it == 1 && predicted {
+                // The extrapolated start can lie where Newton does not converge (an opening
+                // fracture's cubic law); the accepted state is the safe start.
+                self.x_trial.copy_from_slice(&self.state.x);
+                report = newton::solve(
+                    &step,
+                    &mut self.x_trial,
+                    &mut self.hm_solver,
+                    &mut self.hm_sys,
+                    &mut self.dx,
+                    &s.newton,
+                );
+            }
             self.times.hm_newton_s += t.elapsed().as_secs_f64();
             let report = report.map_err(|e| format!("staggered iteration {it}: {e}"))?;
             newton_iterations += report.iterations;
@@ -473,12 +587,7 @@ impl Simulation {
                 .map_err(|e| format!("staggered iteration {it}: {e}"))?;
             self.times.pf_total_s += t.elapsed().as_secs_f64();
             prev_dd = last_dd;
-            last_dd = self
-                .d_new
-                .iter()
-                .zip(&self.d_trial)
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max);
+            last_dd = max_change(&self.d_new, &self.d_trial);
             // The accelerated iterate may leave [0, 1] between passes; the converged one is a
             // phase-field solution, which lies inside by construction.
             self.anderson.next(&self.d_trial, &self.d_new, &mut self.d_mixed);

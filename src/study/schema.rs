@@ -295,6 +295,9 @@ pub struct TimeConfig {
     pub easy_iterations: usize,
     #[serde(default = "max_dd")]
     pub max_dd: f64,
+    /// A pressure, or absent for no limit (`TimeStepping::max_pressure_turn`).
+    #[serde(default)]
+    pub max_pressure_turn: Option<RawQuantity>,
 }
 
 fn dt0() -> RawQuantity {

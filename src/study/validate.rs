@@ -629,6 +629,9 @@ fn solver_settings(ck: &mut Checker, t: &TimeConfig, s: &SolverConfig) -> (Stagg
             cut: ck.number_in("time.cut", t.cut, 0.0, 1.0, "in (0, 1)"),
             easy_iterations: t.easy_iterations,
             max_dd: ck.number_in("time.max_dd", t.max_dd, 0.0, 1.0 + 1e-12, "in (0, 1]"),
+            max_pressure_turn: t.max_pressure_turn.as_ref().map_or(f64::INFINITY, |q| {
+                ck.positive("time.max_pressure_turn", q, Dimension::Pressure)
+            }),
         },
     };
     (settings, end)
