@@ -306,3 +306,145 @@ pub fn staggered(steps: usize, linear: LinearSolver) -> Vec<BenchRow> {
     }
     rows
 }
+
+/// A whole case of a study file to time: `STUDY.yaml[#CASE][@PROFILE]`, CASE a text the
+/// case's id contains (the first case when absent).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CaseSelector {
+    pub study: std::path::PathBuf,
+    pub case: Option<String>,
+    pub profile: Option<String>,
+}
+
+impl std::str::FromStr for CaseSelector {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let (rest, profile) = match s.rsplit_once('@') {
+            Some((r, p)) if !p.is_empty() => (r, Some(p.to_string())),
+            _ => (s, None),
+        };
+        let (study, case) = match rest.split_once('#') {
+            Some((st, c)) if !c.is_empty() => (st, Some(c.to_string())),
+            _ => (rest, None),
+        };
+        if study.is_empty() {
+            return Err(format!("`{s}`: expected STUDY.yaml[#CASE][@PROFILE]"));
+        }
+        Ok(Self {
+            study: study.into(),
+            case,
+            profile,
+        })
+    }
+}
+
+/// Peak resident memory of this process so far, MiB (Linux; `None` elsewhere).
+fn peak_memory_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib / 1024.0)
+}
+
+/// Runs one whole case single-threaded (its files go to a scratch folder that is removed)
+/// and reports wall time, steps, iterations per step, factorisations, the split of the
+/// time and the cost of a step in units of one HM factorisation plus one solve.
+pub fn whole_case(sel: &CaseSelector) -> Result<Vec<BenchRow>, String> {
+    faer::set_global_parallelism(faer::Par::Seq);
+    let study =
+        crate::run::load(&sel.study, sel.profile.as_deref()).map_err(|e| crate::chain::Chain(&e).to_string())?;
+    let case = study
+        .cases
+        .iter()
+        .find(|c| sel.case.as_deref().is_none_or(|t| c.expanded.id.contains(t)))
+        .ok_or_else(|| {
+            format!(
+                "{}: no case id contains `{}`",
+                sel.study.display(),
+                sel.case.as_deref().unwrap_or("")
+            )
+        })?;
+    let dir = std::env::temp_dir().join(format!("bentofrac-bench-case-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let name = format!(
+        "{} {}{}",
+        study.name,
+        case.expanded.id,
+        sel.profile.as_deref().map(|p| format!(" @{p}")).unwrap_or_default()
+    );
+    println!("\nWhole case {name}:");
+    let mut last = std::time::Instant::now();
+    let o = crate::case::run(
+        &case.spec,
+        &dir,
+        &study.metric_times,
+        |p| {
+            if last.elapsed().as_secs_f64() > 30.0 {
+                last = std::time::Instant::now();
+                println!("  t = {:.4e} of {:.4e} s", p.t, p.end);
+            }
+        },
+        &|| false,
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    if let crate::case::Status::Failed(m) = &o.status {
+        return Err(format!("{name}: {m}"));
+    }
+    let tm = o.timings;
+    let hs = tm.hm_solver;
+    let steps = o.steps.max(1) as f64;
+    let hm_factor = hs.symbolic_s + hs.numeric_s;
+    let factorisations = (hs.n_numeric + hs.n_fallback).max(1) as f64;
+    let solves = (hs.n_numeric + hs.n_fallback + hs.n_reused).max(1) as f64;
+    let unit = hs.numeric_s / factorisations + hs.solve_s / solves;
+    let mut rows = vec![];
+    let mut add = |q: &str, v: f64, u: &'static str| {
+        println!("{q:>40} {v:>12.4} {u}");
+        rows.push(BenchRow::new("case", &name, q, v, u));
+    };
+    add("wall time", o.wall_s, "s");
+    add("accepted steps", o.steps as f64, "");
+    add("rejected steps", o.rejected_steps as f64, "");
+    add(
+        "staggered iterations per step",
+        tm.staggered_iterations as f64 / steps,
+        "",
+    );
+    add("Newton iterations per step", tm.newton_iterations as f64 / steps, "");
+    add("LDLT factorisations", hs.n_numeric as f64, "");
+    add("LU factorisations", hs.n_fallback as f64, "");
+    add("GMRES iterations", hs.krylov_iterations as f64, "");
+    add("HM assembly (Newton)", tm.hm_newton_s - hm_factor - hs.solve_s, "s");
+    add("HM factorisations", hm_factor, "s");
+    add("HM solves (substitution, GMRES)", hs.solve_s, "s");
+    add("phase field and driving force", tm.pf_total_s + tm.driving_force_s, "s");
+    add(
+        "per step / (one factorisation + one solve)",
+        o.wall_s / steps / unit,
+        "",
+    );
+    if let Some(m) = peak_memory_mib() {
+        add("peak resident memory of the process", m, "MiB");
+    }
+    Ok(rows)
+}
+
+#[cfg(test)]
+mod case_selector_tests {
+    use super::CaseSelector;
+
+    #[test]
+    fn a_case_selector_names_study_case_and_profile() {
+        let s: CaseSelector = "studies/a.yaml#sigma_v=5@ci".parse().unwrap();
+        assert_eq!(s.study, std::path::Path::new("studies/a.yaml"));
+        assert_eq!(
+            (s.case.as_deref(), s.profile.as_deref()),
+            (Some("sigma_v=5"), Some("ci"))
+        );
+        let s: CaseSelector = "b.yaml".parse().unwrap();
+        assert_eq!((s.case, s.profile), (None, None));
+        let s: CaseSelector = "b.yaml@paper".parse().unwrap();
+        assert_eq!((s.case, s.profile.as_deref()), (None, Some("paper")));
+        assert!("#x@ci".parse::<CaseSelector>().is_err());
+    }
+}

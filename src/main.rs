@@ -95,6 +95,10 @@ enum Command {
         /// HM linear solver of the staggered steps: `ldlt-gmres` (the default) or `lu`.
         #[arg(long, value_enum, default_value_t = LinearArg::LdltGmres)]
         linear: LinearArg,
+        /// A whole case to time, `STUDY.yaml[#CASE][@PROFILE]` (CASE: text its id contains);
+        /// repeatable.
+        #[arg(long = "case")]
+        cases: Vec<bentofrac::bench::CaseSelector>,
         /// Folder of `bench.csv`.
         #[arg(long, default_value = "results/bench")]
         out: PathBuf,
@@ -183,13 +187,14 @@ fn main() -> ExitCode {
             repeats,
             steps,
             linear,
+            cases,
             out,
         } => {
             let linear = match linear {
                 LinearArg::Lu => LinearSolver::Lu,
                 LinearArg::LdltGmres => LinearSolver::LdltGmres,
             };
-            code(workflow::bench(repeats, steps, linear, &out).map(|()| true))
+            code(workflow::bench(repeats, steps, linear, &cases, &out).map(|()| true))
         }
     }
 }

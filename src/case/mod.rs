@@ -18,6 +18,7 @@ pub use series::{read_timeseries, time_label, MonitorValue, Sample, SERIES_COLUM
 
 use crate::model::hm::WaterBalance;
 use crate::output::fields::FieldWriter;
+use crate::solver::staggered::Timings;
 use crate::spec::CaseSpec;
 use log::CaseLog;
 use metrics::{fracture_shape, sample, touches_outer_side};
@@ -67,6 +68,8 @@ pub struct CaseOutcome {
     /// Largest relative error of the water balance over the steps (None without flow or
     /// before the first step).
     pub mass_error_max_water: Option<f64>,
+    /// Where the solver's time went (zero for a case read back from its files).
+    pub timings: Timings,
 }
 
 impl CaseOutcome {
@@ -84,6 +87,7 @@ impl CaseOutcome {
             rejected_steps: 0,
             wall_s,
             mass_error_max_water: None,
+            timings: Timings::default(),
         }
     }
 }
@@ -252,6 +256,7 @@ pub fn run(
         rejected_steps: rejected,
         wall_s,
         mass_error_max_water: balance.max_relative_error,
+        timings: sim.timings(),
     }
 }
 

@@ -227,6 +227,7 @@ pub fn refresh(
         rejected_steps: num("rejected_steps").unwrap_or(0.0) as usize,
         wall_s: num("wall_s").unwrap_or(f64::NAN),
         mass_error_max_water: num("mass_error_max_water"),
+        timings: Default::default(),
     };
     row(case, &outcome, metrics)
 }

@@ -211,6 +211,8 @@ pub struct Timings {
     pub hm_solver: SolveStats,
     pub pf_solver: SolveStats,
     pub staggered_iterations: usize,
+    /// Newton corrections of the HM unknowns (chord steps included).
+    pub newton_iterations: usize,
     /// Newton solves accepted at the residual's round-off floor (`newton::ROUND_OFF_FACTOR`).
     pub newton_at_floor: usize,
     pub accepted_steps: usize,
@@ -558,6 +560,7 @@ impl Simulation {
             self.times.hm_newton_s += t.elapsed().as_secs_f64();
             let report = report.map_err(|e| format!("staggered iteration {it}: {e}"))?;
             newton_iterations += report.iterations;
+            self.times.newton_iterations += report.iterations;
             self.times.staggered_iterations += 1;
             self.times.newton_at_floor += usize::from(report.at_floor);
             if fixed_point_converged(last_dd, prev_dd, s.d_tol) {

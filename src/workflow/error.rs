@@ -30,6 +30,9 @@ pub enum Error {
     /// The figures could not be drawn.
     #[error("figures")]
     Plot(#[from] FigureError),
+    /// A benchmarked case that could not be loaded or did not finish.
+    #[error("bench: {0}")]
+    Bench(String),
     /// The run was stopped by a signal; the summary holds what finished.
     #[error(
         "interrupted: {} case(s) unfinished ({}); `--resume --out {}` runs them",

@@ -146,15 +146,24 @@ pub fn verify_terzaghi(out: &Path, elements: usize) -> Result<bool> {
 }
 
 /// The benchmarks: `repeats` assemblies and factorisations per mesh, then `steps`
-/// staggered steps with the `linear` solver (either skipped when zero); the figures go to
-/// `out/bench.csv` as well as to stdout.
-pub fn bench(repeats: usize, steps: usize, linear: LinearSolver, out: &Path) -> Result<()> {
+/// staggered steps with the `linear` solver (either skipped when zero), then each whole
+/// case of `cases`; the figures go to `out/bench.csv` as well as to stdout.
+pub fn bench(
+    repeats: usize,
+    steps: usize,
+    linear: LinearSolver,
+    cases: &[crate::bench::CaseSelector],
+    out: &Path,
+) -> Result<()> {
     let mut rows = crate::bench::machine();
     if repeats > 0 {
         rows.extend(crate::bench::run(repeats));
     }
     if steps > 0 {
         rows.extend(crate::bench::staggered(steps, linear));
+    }
+    for c in cases {
+        rows.extend(crate::bench::whole_case(c).map_err(Error::Bench)?);
     }
     create_dir(out)?;
     let path = out.join("bench.csv");
