@@ -7,6 +7,7 @@ use crate::fem::{SparsePattern, SparseSystem};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::solvers::Solve;
 mod kept;
+pub mod multifrontal;
 
 use faer::sparse::linalg::lu::{factorize_symbolic_lu, NumericLu, SymbolicLu};
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
