@@ -1,19 +1,20 @@
-//! Sparse direct solves with faer. The symbolic factorisation (ordering and elimination
-//! structure) depends only on the pattern, so it is computed once per pattern and reused
-//! by every numeric factorisation; each solve is checked for a finite, small residual
-//! because faer reports no error for a zero numeric pivot.
+//! Sparse direct solves: faer's Cholesky and LDLᵀ, and the multifrontal LU of
+//! [`multifrontal`] (faer's own sparse LU orders columns by COLAMD only, 5× slower on the
+//! HM Jacobian). The symbolic factorisation (ordering and elimination structure) depends
+//! only on the pattern, so it is computed once per pattern and reused by every numeric
+//! factorisation; each solve is checked for a finite, small residual because faer
+//! reports no error for a zero numeric pivot and a small pivot goes unnoticed.
 
 use crate::fem::{SparsePattern, SparseSystem};
-use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::solvers::Solve;
 mod kept;
 pub mod multifrontal;
 
-use faer::sparse::linalg::lu::{factorize_symbolic_lu, NumericLu, SymbolicLu};
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
 use faer::sparse::SparseColMatRef;
-use faer::{ColMut, Conj, MatMut, Side};
+use faer::{ColMut, Side};
 use kept::KeptSolver;
+use multifrontal::{MultifrontalError, MultifrontalLu};
 use std::fmt;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::Instant;
@@ -63,7 +64,8 @@ impl std::error::Error for SolveError {}
 /// Which factorisation a solver uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Method {
-    /// General sparse LU (the coupled HM system).
+    /// General sparse LU with threshold partial pivoting (the coupled HM system):
+    /// [`multifrontal::MultifrontalLu`].
     Lu,
     /// Sparse Cholesky for symmetric positive definite systems (the phase field).
     Cholesky,
@@ -74,35 +76,10 @@ pub enum Method {
 }
 
 enum Symbolic {
-    /// LU keeps its numeric storage and workspace between factorisations, so repeated
+    /// The multifrontal LU keeps its numeric storage between factorisations, so repeated
     /// factorisations of one pattern do not reallocate (and page-fault) every time.
-    Lu {
-        symbolic: Box<SymbolicLu<usize>>,
-        numeric: Box<NumericLu<usize, f64>>,
-        work: MemBuffer,
-    },
+    Lu(Box<MultifrontalLu>),
     Llt(SymbolicLlt<usize>),
-}
-
-/// Overwrites `rhs` with the solution of L U x = rhs.
-///
-/// # Safety
-/// `numeric` must have been produced by `symbolic`.
-unsafe fn lu_substitute(
-    symbolic: &SymbolicLu<usize>,
-    numeric: &NumericLu<usize, f64>,
-    work: &mut MemBuffer,
-    rhs: &mut [f64],
-) {
-    let n = rhs.len();
-    // SAFETY: the caller's guarantee.
-    let lu = unsafe { faer::sparse::linalg::lu::LuRef::new_unchecked(symbolic, numeric) };
-    lu.solve_in_place_with_conj(
-        Conj::No,
-        MatMut::from_column_major_slice_mut(rhs, n, 1),
-        faer::get_global_parallelism(),
-        MemStack::new(work),
-    );
 }
 
 /// A direct solver bound to whatever pattern it last saw.
@@ -158,7 +135,7 @@ impl DirectSolver {
             && self
                 .symbolic
                 .as_ref()
-                .is_some_and(|(id, s)| *id == p.id() && matches!(s, Symbolic::Lu { .. }))
+                .is_some_and(|(id, s)| *id == p.id() && matches!(s, Symbolic::Lu(_)))
     }
 
     /// Solves Ã x = b with the LU of the last factorised matrix Ã (and its scales), not of
@@ -174,17 +151,8 @@ impl DirectSolver {
         let rhs = &mut self.scaled_rhs;
         rhs.clear();
         rhs.extend(sys.rhs.iter().zip(&self.row_scale).map(|(b, r)| b * r));
-        if let Some((
-            _,
-            Symbolic::Lu {
-                symbolic,
-                numeric,
-                work,
-            },
-        )) = self.symbolic.as_mut()
-        {
-            // SAFETY: `has_factor` holds only after `numeric` was produced by `symbolic`.
-            unsafe { lu_substitute(symbolic, numeric, work, rhs) };
+        if let Some((_, Symbolic::Lu(lu))) = self.symbolic.as_mut() {
+            lu.solve_in_place(rhs);
         } else {
             return Err(SolveError::Factorisation("factorisation reuse needs LU".into()));
         }
@@ -206,17 +174,8 @@ impl DirectSolver {
     /// the preconditioner of GMRES on R A (with R the kept row scales).
     fn precondition(&mut self, v: &mut [f64]) {
         assert!(self.has_factor, "no LU to precondition with");
-        if let Some((
-            _,
-            Symbolic::Lu {
-                symbolic,
-                numeric,
-                work,
-            },
-        )) = self.symbolic.as_mut()
-        {
-            // SAFETY: `has_factor` holds only after `numeric` was produced by `symbolic`.
-            unsafe { lu_substitute(symbolic, numeric, work, v) };
+        if let Some((_, Symbolic::Lu(lu))) = self.symbolic.as_mut() {
+            lu.solve_in_place(v);
         }
         for (vi, c) in v.iter_mut().zip(&self.col_scale) {
             *vi *= c;
@@ -239,22 +198,9 @@ impl DirectSolver {
             let a = sys.matrix(p);
             let factorisation_error = |e: faer::sparse::FaerError| SolveError::Factorisation(format!("{e:?}"));
             let sym = match self.method {
-                Method::Lu => {
-                    let symbolic =
-                        factorize_symbolic_lu(a.symbolic(), Default::default()).map_err(factorisation_error)?;
-                    let par = faer::get_global_parallelism();
-                    let req = StackReq::any_of(&[
-                        symbolic.factorize_numeric_lu_scratch::<f64>(par, Default::default()),
-                        symbolic.solve_in_place_scratch::<f64>(1, par),
-                    ]);
-                    let work =
-                        MemBuffer::try_new(req).map_err(|_| SolveError::Factorisation("out of memory".into()))?;
-                    Symbolic::Lu {
-                        symbolic: Box::new(symbolic),
-                        numeric: Box::new(NumericLu::new()),
-                        work,
-                    }
-                }
+                Method::Lu => Symbolic::Lu(Box::new(
+                    MultifrontalLu::new(a.symbolic()).map_err(SolveError::Factorisation)?,
+                )),
                 Method::Cholesky => {
                     Symbolic::Llt(SymbolicLlt::try_new(a.symbolic(), Side::Lower).map_err(factorisation_error)?)
                 }
@@ -273,25 +219,17 @@ impl DirectSolver {
         rhs.extend(sys.rhs.iter().zip(&self.row_scale).map(|(b, r)| b * r));
         let sym = &mut self.symbolic.as_mut().expect("symbolic factorisation").1;
         match sym {
-            Symbolic::Lu {
-                symbolic,
-                numeric,
-                work,
-            } => {
-                let par = faer::get_global_parallelism();
-                // faer panics on an exactly zero pivot instead of returning an error.
-                let lu = catch_unwind(AssertUnwindSafe(|| {
-                    symbolic
-                        .factorize_numeric_lu(numeric, a, par, MemStack::new(work), Default::default())
-                        .map(|_| ())
-                }))
-                .map_err(|_| SolveError::Factorisation("zero pivot (singular matrix)".into()))?;
-                lu.map_err(|e| SolveError::Factorisation(format!("{e:?}")))?;
+            Symbolic::Lu(lu) => {
+                lu.factorise(a, faer::get_global_parallelism()).map_err(|e| match e {
+                    MultifrontalError::Singular { column } => {
+                        SolveError::Factorisation(format!("zero pivot (singular matrix) at column {column}"))
+                    }
+                    MultifrontalError::Pattern => SolveError::Factorisation("matrix of another pattern".into()),
+                })?;
                 self.has_factor = true;
                 self.stats.numeric_s += t.elapsed().as_secs_f64();
                 let t = Instant::now();
-                // SAFETY: `numeric` was just produced by `symbolic` for this matrix.
-                unsafe { lu_substitute(symbolic, numeric, work, rhs) };
+                lu.solve_in_place(rhs);
                 self.stats.solve_s += t.elapsed().as_secs_f64();
             }
             Symbolic::Llt(s) => {
@@ -427,6 +365,64 @@ mod tests {
             }
             assert!(x.iter().all(|v| v.is_finite()));
         }
+    }
+
+    /// A u–p-like system (9-point grid, interleaved fields, tiny diagonal in the second
+    /// and third fields, random skew couplings) with rows of very different magnitude: the
+    /// LU must pivot away from the diagonal and still solve it to round-off.
+    #[test]
+    fn lu_solves_a_nonsymmetric_saddle_point_system() {
+        use multifrontal::tests::{saddle, Rng};
+        let a = saddle(20, 3, 11);
+        let n = a.nrows();
+        let pairs: Vec<[usize; 2]> = (0..n)
+            .flat_map(|j| a.symbolic().row_idx_of_col(j).map(move |i| [i, j]))
+            .collect();
+        let p = SparsePattern::new(n, pairs.iter().map(|e| e.as_slice()));
+        assert_eq!(p.nnz(), a.compute_nnz());
+        let mut s = SparseSystem::new(&p);
+        let mut rng = Rng(5);
+        let row_scale: Vec<f64> = (0..n).map(|i| if i % 3 == 0 { 1e8 } else { 1e-4 }).collect();
+        for j in 0..n {
+            for (i, v) in a.symbolic().row_idx_of_col(j).zip(a.val_of_col(j)) {
+                s.values[p.slot(i, j).unwrap()] = row_scale[i] * v;
+            }
+        }
+        let x0: Vec<f64> = (0..n).map(|_| rng.next() - 0.5).collect();
+        let mut b = vec![0.0; n];
+        s.mul(&p, &x0, &mut b);
+        s.rhs.copy_from_slice(&b);
+        let mut solver = DirectSolver::new(Method::Lu);
+        let mut x = vec![0.0; n];
+        for _ in 0..2 {
+            solver.solve(&p, &s, &mut x).unwrap();
+        }
+        assert_eq!((solver.stats.n_symbolic, solver.stats.n_numeric), (1, 2));
+        let err = x.iter().zip(&x0).map(|(x, x0)| (x - x0).abs()).fold(0.0, f64::max);
+        assert!(err < 1e-8, "max error {err:e}");
+        let mut r = vec![0.0; n];
+        s.mul(&p, &x, &mut r);
+        let rel = r
+            .iter()
+            .zip(&b)
+            .zip(&row_scale)
+            .map(|((r, b), w)| ((r - b) / w).powi(2))
+            .sum::<f64>()
+            .sqrt()
+            / b.iter()
+                .zip(&row_scale)
+                .map(|(b, w)| (b / w).powi(2))
+                .sum::<f64>()
+                .sqrt();
+        assert!(rel < 1e-13, "scaled residual {rel:e}");
+        let Some((_, Symbolic::Lu(lu))) = solver.symbolic.as_ref() else {
+            panic!("LU expected")
+        };
+        assert!(
+            lu.counts.delayed > 0,
+            "the tiny diagonal must delay pivots: {:?}",
+            lu.counts
+        );
     }
 
     #[test]
