@@ -103,7 +103,8 @@ pub fn biot(n: usize, repeats: usize) -> BiotBench {
     }
 }
 
-/// Runs the u–p benchmark at about 10k, 40k and 160k DOFs and prints the table.
+/// Runs the u–p benchmark at about 10k, 40k and 160k DOFs and prints the table, then the
+/// factorisations of the paper mesh's HM Jacobian ([`hm_factorisations`]).
 pub fn run(repeats: usize) -> Vec<BenchRow> {
     faer::set_global_parallelism(faer::Par::Seq);
     println!("u–p (Q4P4 + PPP) Newton iteration, single-threaded, mean of {repeats} repeats");
@@ -136,6 +137,7 @@ pub fn run(repeats: usize) -> Vec<BenchRow> {
             BenchRow::new("u-p", &case, "solve", b.solve_s, "s"),
         ]);
     }
+    rows.extend(hm_factorisations(0.0, repeats));
     rows
 }
 
@@ -284,4 +286,94 @@ pub fn staggered(steps: usize, linear: LinearSolver) -> Vec<BenchRow> {
         rows.push(BenchRow::new("staggered", &case, name, s, "s"));
     }
     rows
+}
+
+/// The HM Jacobian of the paper's set-up (σ0 = 5 MPa) after the staggered steps that
+/// reach `t` (0: the first Newton matrix), with the simulation.
+pub fn paper_jacobian(t: f64) -> (Simulation, SparseSystem) {
+    let mut sim = paper_water_simulation(5e6, 5e6, Hydraulics::DEFAULT, LinearSolver::LdltGmres);
+    while sim.state.t < t {
+        if let Err(f) = sim.advance(t) {
+            println!("stopped at t = {:.1} s: {f}", sim.state.t);
+            break;
+        }
+    }
+    let mut sys = SparseSystem::new(&sim.hm.pattern);
+    let dt = sim.next_dt();
+    let (x, d) = (sim.state.x.clone(), sim.state.d.clone());
+    sim.hm.step(&x, &d, sim.state.t + dt, dt).assemble(&x, &mut sys);
+    (sim, sys)
+}
+
+/// Factorisations of the paper mesh's HM Jacobian at time `t`: the LDLᵀ of its symmetric
+/// part (`Method::QuasiDefinite`) against faer's LU and the multifrontal LU of
+/// `Method::Lu` (fastest of `repeats`). Fill depends on the pattern and the pivots only,
+/// so the first Jacobian (t = 0) answers the ordering question; a cracked one (t ≈ 400 s)
+/// costs minutes of simulation first.
+pub fn hm_factorisations(t: f64, repeats: usize) -> Vec<BenchRow> {
+    faer::set_global_parallelism(faer::Par::Seq);
+    let (sim, sys) = paper_jacobian(t);
+    let p = &sim.hm.pattern;
+    let max_d = sim.state.d.iter().fold(0.0f64, |m, d| m.max(*d));
+    println!(
+        "\nHM Jacobian factorisations, paper mesh at t = {:.0} s (max d = {max_d:.2}): {} dofs, {} nnz, best of {repeats}",
+        sim.state.t,
+        p.n(),
+        p.nnz()
+    );
+    println!(
+        "{:>28} {:>12} {:>11} {:>9} {:>11} {:>8} {:>10}",
+        "factorisation", "symbolic_ms", "numeric_ms", "solve_ms", "factor_nnz", "delayed", "residual"
+    );
+    let case = format!("paper mesh HM Jacobian, t = {:.0} s", sim.state.t);
+    let mut rows = Vec::new();
+    let timings = crate::linsolve::compare::factorisations(p, &sys, &sim.hm.symmetrising_signs(), repeats);
+    let opt = |v: Option<usize>| v.map_or("-".to_string(), |v| v.to_string());
+    for f in &timings {
+        println!(
+            "{:>28} {:>12.1} {:>11.1} {:>9.2} {:>11} {:>8} {:>10.1e}",
+            f.name,
+            1e3 * f.symbolic_s,
+            1e3 * f.numeric_s,
+            1e3 * f.solve_s,
+            opt(f.factor_nnz),
+            opt(f.delayed),
+            f.relative_residual
+        );
+        let row = |q: &str, v: f64, unit| BenchRow::new("factorisation", &case, &format!("{} {q}", f.name), v, unit);
+        rows.extend([
+            row("symbolic", f.symbolic_s, "s"),
+            row("numeric", f.numeric_s, "s"),
+            row("solve", f.solve_s, "s"),
+            row("relative residual", f.relative_residual, ""),
+        ]);
+        if let Some(v) = f.factor_nnz {
+            rows.push(row("factor nnz", v as f64, ""));
+        }
+        if let Some(v) = f.delayed {
+            rows.push(row("delayed pivots", v as f64, ""));
+        }
+    }
+    if let [ldlt, _, lu] = &timings[..] {
+        let ratio = lu.numeric_s / ldlt.numeric_s;
+        println!("LU / LDLT numeric factorisation: {ratio:.2}");
+        rows.push(BenchRow::new("factorisation", &case, "LU / LDLT numeric", ratio, ""));
+    }
+    rows
+}
+
+#[cfg(test)]
+mod tests {
+    /// `BENCH_T=400 cargo test --release --lib hm_factorisations -- --ignored --nocapture`
+    /// measures the Jacobian at t = 400 s (cracked; minutes of simulation first), without
+    /// `BENCH_T` the first one.
+    #[test]
+    #[ignore = "a measurement, not a test"]
+    fn hm_factorisations() {
+        let t = std::env::var("BENCH_T")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(0.0);
+        super::hm_factorisations(t, 3);
+    }
 }

@@ -7,6 +7,7 @@
 
 use crate::fem::{SparsePattern, SparseSystem};
 use faer::linalg::solvers::Solve;
+pub mod compare;
 mod kept;
 pub mod multifrontal;
 
