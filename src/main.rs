@@ -92,8 +92,8 @@ enum Command {
         /// Accepted staggered steps timed on the paper's mesh (0 skips them).
         #[arg(long, default_value_t = 20)]
         steps: usize,
-        /// HM linear solver of the staggered steps: `ldlt-gmres` (the default) or `lu`.
-        #[arg(long, value_enum, default_value_t = LinearArg::LdltGmres)]
+        /// HM linear solver of the staggered steps: `lu` (the default) or `ldlt-gmres`.
+        #[arg(long, value_enum, default_value_t = LinearArg::Lu)]
         linear: LinearArg,
         /// A whole case to time, `STUDY.yaml[#CASE][@PROFILE]` (CASE: text its id contains);
         /// repeatable.

@@ -27,12 +27,14 @@ pub struct NewtonSettings {
 /// How each Newton correction is solved.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LinearSolver {
-    /// Pivoting sparse LU of the Jacobian.
+    /// Pivoting sparse LU of the Jacobian (`linsolve::multifrontal`): on the paper's mesh
+    /// 1.5× the LDLᵀ of the same pattern, and the default since it is exact.
     Lu,
     /// GMRES preconditioned by the LDLᵀ of the Jacobian's symmetric part after the flow
     /// rows change sign (`linsolve::Method::QuasiDefinite`), a factorisation kept while it
-    /// serves; LU where GMRES does not converge. On the paper's mesh its factorisation is
-    /// 6–10× cheaper than the LU's.
+    /// serves; LU where GMRES does not converge. It was the default while the LU was faer's
+    /// COLAMD-ordered one (5–8× the LDLᵀ); with the multifrontal LU the 20 steps of
+    /// `bentofrac bench` take 26 % longer with it than with `Lu`.
     LdltGmres,
 }
 
@@ -72,7 +74,7 @@ impl Default for NewtonSettings {
             rtol: 1e-8,
             max_iterations: 25,
             reuse_factorisation: false,
-            linear: LinearSolver::LdltGmres,
+            linear: LinearSolver::Lu,
         }
     }
 }
