@@ -34,7 +34,8 @@ pub enum LinearSolver {
     /// rows change sign (`linsolve::Method::QuasiDefinite`), a factorisation kept while it
     /// serves; LU where GMRES does not converge. It was the default while the LU was faer's
     /// COLAMD-ordered one (5–8× the LDLᵀ); with the multifrontal LU the 20 steps of
-    /// `bentofrac bench` take 26 % longer with it than with `Lu`.
+    /// `bentofrac bench` took as long with it as with `Lu` (92 s against 95 s, one run on
+    /// a shared machine), and the ci cases of `water_isotropic_rfc` 20–30 % longer.
     LdltGmres,
 }
 
