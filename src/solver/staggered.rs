@@ -536,19 +536,12 @@ impl Simulation {
             it += 1;
             let step = self.hm.step(&self.state.x, &self.d_trial, t1, dt);
             let t = Instant::now();
-            let mut report = newton::solve(
-                &step,
-                &mut self.x_trial,
-                &mut self.hm_solver,
-                &mut self.hm_sys,
-                &mut self.dx,
-                &s.newton,
-            );
-            if report.is_err() && it == 1 && predicted {
-                // The extrapolated start can lie where Newton does not converge (an opening
-                // fracture's cubic law); the accepted state is the safe start.
-                self.x_trial.copy_from_slice(&self.state.x);
-                report = newton::solve(
+            // The extrapolated start of a step's first iteration can lie where Newton does
+            // not converge (an opening fracture's cubic law); the accepted state is the
+            // safe start.
+            let mut safe_start = !(it == 1 && predicted);
+            let report = loop {
+                let r = newton::solve(
                     &step,
                     &mut self.x_trial,
                     &mut self.hm_solver,
@@ -556,7 +549,12 @@ impl Simulation {
                     &mut self.dx,
                     &s.newton,
                 );
-            }
+                if r.is_ok() || safe_start {
+                    break r;
+                }
+                self.x_trial.copy_from_slice(&self.state.x);
+                safe_start = true;
+            };
             self.times.hm_newton_s += t.elapsed().as_secs_f64();
             let report = report.map_err(|e| format!("staggered iteration {it}: {e}"))?;
             newton_iterations += report.iterations;
