@@ -1,13 +1,15 @@
 version: 0.1.0
-commit: 28504493a38c63fb78b1c77ef3038ec785a0473e
+commit: 05a809059f424318da6bff87527643f666854308
 study: studies/verify_kregime.yaml
 study_hash: fnv1a64:5e285b70f42484df
 profile: ci
 command:
-- /tmp/bf-final
+- /tmp/bf-new
 - run
 - studies/verify_kregime.yaml
 - --profile
 - ci
+- --jobs
+- '2'
 - --out
-- /tmp/cmp2/verify_kregime
+- /tmp/ci-new/verify_kregime

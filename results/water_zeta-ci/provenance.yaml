@@ -1,13 +1,15 @@
 version: 0.1.0
-commit: 28504493a38c63fb78b1c77ef3038ec785a0473e
+commit: 05a809059f424318da6bff87527643f666854308
 study: studies/water_zeta.yaml
 study_hash: fnv1a64:9ddc59463ca01d69
 profile: ci
 command:
-- /tmp/bf-final
+- /tmp/bf-new
 - run
 - studies/water_zeta.yaml
 - --profile
 - ci
+- --jobs
+- '2'
 - --out
-- /tmp/cmp2/water_zeta
+- /tmp/ci-new/water_zeta
