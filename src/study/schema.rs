@@ -620,8 +620,9 @@ pub enum FractureFlow {
 pub enum LinearWord {
     /// GMRES preconditioned by a kept LDLᵀ of the Jacobian's symmetric part, LU where it
     /// does not converge.
-    #[default]
     LdltGmres,
+    /// The multifrontal LU every Newton iteration (`solver::newton::LinearSolver::Lu`).
+    #[default]
     Lu,
 }
 
