@@ -413,8 +413,10 @@ pub fn whole_case(sel: &CaseSelector) -> Result<Vec<BenchRow>, String> {
         "",
     );
     add("Newton iterations per step", tm.newton_iterations as f64 / steps, "");
-    add("LDLT factorisations", hs.n_numeric as f64, "");
-    add("LU factorisations", hs.n_fallback as f64, "");
+    // With `lu` every numeric factorisation is an LU; with `ldlt_gmres` an LDLT, and the
+    // LU fallbacks are counted apart.
+    add("HM numeric factorisations", hs.n_numeric as f64, "");
+    add("LU fallbacks (ldlt_gmres)", hs.n_fallback as f64, "");
     add("GMRES iterations", hs.krylov_iterations as f64, "");
     add("HM assembly (Newton)", tm.hm_newton_s - hm_factor - hs.solve_s, "s");
     add("HM factorisations", hm_factor, "s");
