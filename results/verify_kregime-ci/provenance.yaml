@@ -1,15 +1,13 @@
 version: 0.1.0
-commit: 05a809059f424318da6bff87527643f666854308
+commit: 72a1ff5835f55bc4c200ed10e007e7c783f2fcab
 study: studies/verify_kregime.yaml
 study_hash: fnv1a64:5e285b70f42484df
 profile: ci
 command:
-- /tmp/bf-new
+- /work/main/target/release/bentofrac
 - run
 - studies/verify_kregime.yaml
 - --profile
 - ci
-- --jobs
-- '2'
 - --out
-- /tmp/ci-new/verify_kregime
+- target/ci-results/verify_kregime
