@@ -150,10 +150,10 @@ fn max_change(a: &[f64], b: &[f64]) -> f64 {
 /// `TimeStepping::max_pressure_turn` exactly (the deviation goes as dt²).
 pub const TURN_SAFETY: f64 = 0.9;
 
-/// The factor a step is cut by when its pressure deviation `turn` exceeded `limit`: to
-/// the step that would have met it, but between 0.2 and 0.9 of it.
-fn turn_cut(limit: f64, turn: f64) -> f64 {
-    (TURN_SAFETY * (limit / turn).sqrt()).clamp(0.2, 0.9)
+/// The factor on a step whose highest water pressure deviated by `turn` from its trend
+/// that gives the next step a deviation of `TURN_SAFETY²` times `limit`.
+fn turn_factor(limit: f64, turn: f64) -> f64 {
+    TURN_SAFETY * (limit / turn).sqrt()
 }
 
 /// A rejected attempt and why.
@@ -382,7 +382,8 @@ impl Simulation {
                         format!("max|Δd| = {max_dd:.3} over the step exceeds {}", ts.max_dd)
                     } else if !turn_ok {
                         rejected_turn = Some(turn);
-                        cut = turn_cut(ts.max_pressure_turn, turn);
+                        // To the step that would have met the limit, but 0.2 to 0.9 of it.
+                        cut = turn_factor(ts.max_pressure_turn, turn).clamp(0.2, 0.9);
                         format!(
                             "the highest water pressure deviates by {:.4} MPa from its trend over the step (limit {:.4} MPa)",
                             1e-6 * turn,
@@ -421,7 +422,7 @@ impl Simulation {
                             self.dt = (self.dt * ts.growth).min(ts.dt_max);
                         }
                         if turn > 0.0 && !turn_jump {
-                            let bound = dt * TURN_SAFETY * (ts.max_pressure_turn / turn).sqrt();
+                            let bound = dt * turn_factor(ts.max_pressure_turn, turn);
                             self.dt = self.dt.min(bound.max(ts.dt_min));
                         }
                         return Ok(self.accept(dt, a, rejections, note));
@@ -503,7 +504,12 @@ impl Simulation {
             *r = (a - b) / dt;
         }
         self.have_rate = true;
-        if let (Some(p1), Some(p0)) = (self.hm.max_pressure(&self.x_trial), self.hm.max_pressure(&self.state.x)) {
+        if let Some(p1) = self.hm.max_pressure(&self.x_trial) {
+            // The accepted state's highest pressure is the trend's, once there is one.
+            let p0 = match self.pressure_trend {
+                Some((p, _)) => p,
+                None => self.hm.max_pressure(&self.state.x).unwrap_or(p1),
+            };
             self.pressure_trend = Some((p1, (p1 - p0) / dt));
         }
         self.state.t += dt;
