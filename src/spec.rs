@@ -9,9 +9,10 @@
 use crate::material::elasticity::Sym2;
 use crate::material::split::EnergySplit;
 use crate::mesh::{Mesh, MeshError, MeshSpec, Rect};
-use crate::model::boundary::Boundaries;
+use crate::model::boundary::{Boundaries, Fluid as FluidKind};
 use crate::model::hm::{Flow, Hydraulics, Stabilisation};
 use crate::model::phase_field::{Criterion, ReactionMass};
+use crate::model::two_phase::TwoPhaseParams;
 use crate::solver::staggered::StaggeredSettings;
 
 /// A validated case.
@@ -25,6 +26,8 @@ pub struct CaseSpec {
     /// Index into `materials` of the elements outside material zones.
     pub default_material: usize,
     pub flow: Flow,
+    /// Gas and hydraulic laws of `Flow::TwoPhase` (defaults otherwise).
+    pub two_phase: TwoPhaseParams,
     /// In the order of the case file's `zones` (sorted by name); `mesh.zones[i]` is
     /// `zones[i].rect`.
     pub zones: Vec<Zone>,
@@ -59,6 +62,8 @@ pub struct Material {
     pub permeability: f64,
     /// Biot coefficient of the intact material (blended to 1 through Z(d)).
     pub biot_intact: f64,
+    /// Gas entry value of Eq. 58, Pa.
+    pub entry_value: f64,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -70,8 +75,8 @@ pub struct Zone {
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ZoneKind {
-    /// Water mass source, kg/(m³ s).
-    Injection { rate: f64 },
+    /// Mass source of one fluid, kg/(m³ s).
+    Injection { rate: f64, fluid: FluidKind },
     /// Index into `CaseSpec::materials`.
     Material(usize),
     /// Initial damage d = 1 on the zone's nodes.
@@ -84,6 +89,8 @@ pub enum ZoneKind {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Initial {
     pub pw: f64,
+    /// Initial gas pressure (two-phase runs; 0 otherwise), Pa.
+    pub pg: f64,
     pub sigma_v: f64,
     pub sigma_h: f64,
     pub shear: f64,

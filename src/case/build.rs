@@ -4,6 +4,7 @@
 use crate::material::elasticity::Elastic;
 use crate::material::split::EnergySplit;
 use crate::mesh::{Mesh, MeshError};
+use crate::model::boundary::Fluid;
 use crate::model::hm::{HmProblem, HmSetup, PoroMaterial};
 use crate::model::phase_field::{Criterion, PhaseFieldProblem, PhaseFieldSetup, RankineStress, ReactionMass};
 use crate::solver::staggered::Simulation;
@@ -41,18 +42,24 @@ pub fn build(spec: &CaseSpec) -> Result<Built, MeshError> {
             fluid_bulk: spec.fluid.bulk_modulus,
             fluid_density: spec.fluid.density,
             biot_intact: m.biot_intact,
+            entry_value: m.entry_value,
         })
         .collect();
     let mut elem_material = vec![spec.default_material; mesh.n_elems()];
     let mut elem_source = vec![0.0; mesh.n_elems()];
+    let mut elem_gas_source = vec![0.0; mesh.n_elems()];
     let (mut fixed_pressure, mut damage) = (Vec::new(), Vec::new());
     let (mut injection_elems, mut source_elems) = (Vec::new(), Vec::new());
     for z in &spec.zones {
         let elems = mesh.elems_in(&z.rect)?;
         match z.kind {
-            ZoneKind::Injection { rate } => {
+            ZoneKind::Injection { rate, fluid } => {
+                let source = match fluid {
+                    Fluid::Water => &mut elem_source,
+                    Fluid::Gas => &mut elem_gas_source,
+                };
                 for &e in &elems {
-                    elem_source[e] += rate;
+                    source[e] += rate;
                 }
                 injection_elems.extend(&elems);
                 source_elems.extend(&elems);
@@ -113,6 +120,9 @@ pub fn build(spec: &CaseSpec) -> Result<Built, MeshError> {
         flow: spec.flow,
         elem_material,
         elem_source,
+        elem_gas_source,
+        initial_gas_pressure: spec.initial.pg,
+        two_phase: spec.two_phase,
         materials,
         sigma0: spec.initial.sigma0(),
         boundaries: spec.boundaries.clone(),

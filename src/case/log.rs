@@ -2,7 +2,7 @@
 //! step with its reason, and where the time went. A failed write is kept and reported,
 //! so that a case whose log could not be written does not pass as complete.
 
-use crate::model::hm::WaterBalance;
+use crate::model::hm::FluidBalance;
 use crate::solver::staggered::{Simulation, StepLog};
 use crate::spec::CaseSpec;
 use std::fmt;
@@ -56,11 +56,11 @@ impl CaseLog {
         ));
     }
 
-    /// The water balance of a step and of the run so far, kg/m.
-    pub fn water(&mut self, step: &WaterBalance, run: &super::MassTally) {
+    /// The balance of one fluid (`name`) over a step and over the run so far, kg/m.
+    pub fn balance(&mut self, name: &str, step: &FluidBalance, run: &super::MassTally) {
         let t = &run.total;
         self.line(format_args!(
-            "  water, kg/m: injected {:.6e}, stored {:.6e}, outflow {:.6e}, relative error {:.2e}; \
+            "  {name}, kg/m: injected {:.6e}, stored {:.6e}, outflow {:.6e}, relative error {:.2e}; \
              since t = 0: injected {:.6e}, stored {:.6e}, outflow {:.6e}",
             step.injected,
             step.stored,

@@ -16,7 +16,7 @@ pub use build::{build, Built, Probes};
 pub use metrics::{orientation, FractureShape, CRACKED};
 pub use series::{read_timeseries, time_label, MonitorValue, Sample, SERIES_COLUMNS};
 
-use crate::model::hm::WaterBalance;
+use crate::model::hm::FluidBalance;
 use crate::output::fields::FieldWriter;
 use crate::solver::staggered::Timings;
 use crate::spec::CaseSpec;
@@ -68,6 +68,8 @@ pub struct CaseOutcome {
     /// Largest relative error of the water balance over the steps (None without flow or
     /// before the first step).
     pub mass_error_max_water: Option<f64>,
+    /// The same for the gas (None unless two-phase).
+    pub mass_error_max_gas: Option<f64>,
     /// Where the solver's time went (zero for a case read back from its files).
     pub timings: Timings,
 }
@@ -87,6 +89,7 @@ impl CaseOutcome {
             rejected_steps: 0,
             wall_s,
             mass_error_max_water: None,
+            mass_error_max_gas: None,
             timings: Timings::default(),
         }
     }
@@ -133,8 +136,9 @@ pub fn run(
     let mut next_field = 0;
     let mut status = Status::Ok;
     let (mut steps, mut rejected) = (0, 0);
-    let mut balance = MassTally::default();
+    let (mut water_tally, mut gas_tally) = (MassTally::default(), MassTally::default());
     let mut x_start = sim.state.x.clone();
+    let mut d_start = sim.state.d.clone();
     if let Err(e) = fields.write(&sim.hm, &sim.state.x, &sim.state.d, 0.0) {
         fail(&mut status, format!("cannot write fields: {e}"));
     }
@@ -158,15 +162,24 @@ pub fn run(
             .find(|&tl| tl > sim.state.t * (1.0 + 1e-12))
             .unwrap_or(spec.end);
         x_start.clone_from(&sim.state.x);
+        d_start.clone_from(&sim.state.d);
         match sim.advance(stop) {
             Ok(step) => {
                 steps += 1;
                 rejected += step.rejections.len();
                 log.step(&step);
-                let hm_step = sim.hm.step(&x_start, &sim.state.d, sim.state.t, step.dt);
-                if let Some(b) = hm_step.water_balance(&sim.state.x) {
-                    balance.add(&b);
-                    log.water(&b, &balance);
+                let hm_step = sim
+                    .hm
+                    .step(&x_start, &sim.state.d, sim.state.t, step.dt)
+                    .with_start_damage(&d_start);
+                let b = hm_step.balances(&sim.state.x);
+                if let Some(b) = b.water {
+                    water_tally.add(&b);
+                    log.balance("water", &b, &water_tally);
+                }
+                if let Some(b) = b.gas {
+                    gas_tally.add(&b);
+                    log.balance("gas", &b, &gas_tally);
                 }
                 if let Some(e) = log.take_error() {
                     fail(&mut status, format!("cannot write log.txt: {e}"));
@@ -255,21 +268,22 @@ pub fn run(
         steps,
         rejected_steps: rejected,
         wall_s,
-        mass_error_max_water: balance.max_relative_error,
+        mass_error_max_water: water_tally.max_relative_error,
+        mass_error_max_gas: gas_tally.max_relative_error,
         timings: sim.timings(),
     }
 }
 
-/// The water balance summed over a run's steps.
+/// A fluid's balance summed over a run's steps.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct MassTally {
-    pub total: WaterBalance,
+    pub total: FluidBalance,
     /// The largest relative error of a step (None before a step with flow).
     pub max_relative_error: Option<f64>,
 }
 
 impl MassTally {
-    fn add(&mut self, b: &WaterBalance) {
+    fn add(&mut self, b: &FluidBalance) {
         self.total.injected += b.injected;
         self.total.stored += b.stored;
         self.total.outflow += b.outflow;

@@ -31,18 +31,51 @@ pub enum FlowBc {
     NoFlow,
     /// Fixed pressure (Dirichlet), Pa.
     Pressure(f64),
+    /// Eq. 69: the fluid leaves at q = ρ k k_r/(μ l_q) ⟨p − p_cr⟩₊ per unit boundary length.
+    Outflow(Outflow),
 }
 
+/// Parameters of the outflow condition of Eq. 69.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Outflow {
+    /// Critical pressure p_cr above which the fluid leaves, Pa.
+    pub critical: f64,
+    /// Characteristic length l_q, m (1 mm in Sect. 6.2).
+    pub length: f64,
+}
+
+/// Conditions on one side: mechanical, water, and gas (two-phase runs only).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SideBc {
     pub mechanical: MechanicalBc,
     pub flow: FlowBc,
+    pub gas: FlowBc,
 }
 
 impl SideBc {
+    /// A side with a water condition and no gas flow.
     pub fn new(mechanical: MechanicalBc, flow: FlowBc) -> Self {
-        Self { mechanical, flow }
+        Self {
+            mechanical,
+            flow,
+            gas: FlowBc::NoFlow,
+        }
     }
+
+    /// The condition of one fluid on this side.
+    pub fn fluid(&self, f: Fluid) -> FlowBc {
+        match f {
+            Fluid::Water => self.flow,
+            Fluid::Gas => self.gas,
+        }
+    }
+}
+
+/// The two pore fluids of the two-phase model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fluid {
+    Water,
+    Gas,
 }
 
 /// A displacement component held at a corner (e.g. to remove a rigid-body mode).

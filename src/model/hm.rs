@@ -18,11 +18,15 @@
 use crate::fem::nonlinear::{GroupNorm, NonlinearProblem};
 use crate::fem::{DofMap, ElementGeometry, Field, MeshGeometry, SparsePattern, SparseSystem};
 use crate::material::elasticity::{Elastic, Sym2};
-use crate::material::hydraulics::{crack_normal, cubic_law, kozeny_carman, porosity, transition};
+use crate::material::hydraulics::{blend, crack_normal, cubic_law, kozeny_carman, porosity, transition};
+use crate::material::retention::PE_MATRIX;
 use crate::material::split::{degradation, split_stress, DegradedStress, EnergySplit};
 use crate::mesh::{Mesh, Rect, Side};
-use crate::model::boundary::{normal_component, spring_edge, Boundaries, FlowBc, MechanicalBc, Stiffness};
-use nalgebra::Vector3;
+use crate::model::boundary::{
+    normal_component, spring_edge, Boundaries, FlowBc, Fluid, MechanicalBc, Outflow, Stiffness,
+};
+use crate::model::two_phase::{self, two_phase_element, Stored, TwoPhaseParams, OFF_PG};
+use nalgebra::{Matrix3, Vector3};
 
 /// Pressure stabilisation of the equal-order Q4P4 element.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -39,6 +43,8 @@ pub enum Flow {
     None,
     /// Single-phase water (Sect. 6.1): S_w = 1, unknown p_w.
     Water,
+    /// Water and gas (Sects. 4, 6.2): unknowns p_w and p_g ([`super::two_phase`]).
+    TwoPhase,
 }
 
 /// Material of a zone (SI units).
@@ -64,6 +70,8 @@ pub struct PoroMaterial {
     /// still follows ε_v (incompressible grains, MODEL.md), which is exact only at α = 1;
     /// the K-regime study, the one user of α_m < 1, holds the porosity fixed.
     pub biot_intact: f64,
+    /// Gas entry value P_e of the intact material, Pa (two-phase runs; Eq. 58).
+    pub entry_value: f64,
 }
 
 impl PoroMaterial {
@@ -78,6 +86,7 @@ impl PoroMaterial {
             fluid_bulk: 2.2e9,
             fluid_density: 1000.0,
             biot_intact: 1.0,
+            entry_value: PE_MATRIX,
         }
     }
 
@@ -111,6 +120,11 @@ pub struct HmSetup {
     pub sigma0: Sym2,
     /// Water mass source per element, kg/(m³ s).
     pub elem_source: Vec<f64>,
+    /// Gas mass source per element, kg/(m³ s) (two-phase runs).
+    pub elem_gas_source: Vec<f64>,
+    /// Initial gas pressure p_g0, Pa (two-phase runs).
+    pub initial_gas_pressure: f64,
+    pub two_phase: TwoPhaseParams,
     pub boundaries: Boundaries,
     /// Rectangles whose nodes hold a fixed pore pressure, Pa.
     pub fixed_pressure: Vec<(Rect, f64)>,
@@ -135,6 +149,9 @@ impl HmSetup {
             flow,
             elem_material: vec![0; mesh.n_elems()],
             elem_source: vec![0.0; mesh.n_elems()],
+            elem_gas_source: vec![0.0; mesh.n_elems()],
+            initial_gas_pressure: 0.0,
+            two_phase: TwoPhaseParams::default(),
             mesh,
             materials: vec![material],
             sigma0,
@@ -170,6 +187,19 @@ pub struct HmProblem {
     eps0: Vec<Sym2>,
     constraints: Vec<Constraint>,
     edges: Vec<LoadedEdge>,
+    outflow: Vec<OutflowNode>,
+}
+
+/// A boundary node of an Eq. 69 outflow side, with its share of the side's length.
+#[derive(Clone, Copy, Debug)]
+struct OutflowNode {
+    node: usize,
+    fluid: Fluid,
+    /// Length of boundary the node represents (half of each adjacent edge), m.
+    weight: f64,
+    condition: Outflow,
+    /// Material of an element at the node (its permeability and entry value).
+    material: usize,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -190,9 +220,11 @@ impl HmProblem {
         let mesh = &setup.mesh;
         assert_eq!(setup.elem_material.len(), mesh.n_elems());
         assert_eq!(setup.elem_source.len(), mesh.n_elems());
+        assert_eq!(setup.elem_gas_source.len(), mesh.n_elems());
         let fields: &[Field] = match setup.flow {
             Flow::None => &[Field::Ux, Field::Uy],
             Flow::Water => &[Field::Ux, Field::Uy, Field::Pw],
+            Flow::TwoPhase => &[Field::Ux, Field::Uy, Field::Pw, Field::Pg],
         };
         let nf = fields.len();
         let geometry = MeshGeometry::new(mesh);
@@ -212,6 +244,15 @@ impl HmProblem {
         let fixed = |dof, value| Constraint { dof, value, rate: 0.0 };
         let mut constraints = Vec::new();
         let mut edges = Vec::new();
+        let mut outflow: Vec<OutflowNode> = Vec::new();
+        let mut node_elem = vec![usize::MAX; mesh.n_nodes()];
+        for (e, nodes) in mesh.elems().iter().enumerate() {
+            for &n in nodes {
+                if node_elem[n] == usize::MAX {
+                    node_elem[n] = e;
+                }
+            }
+        }
         for side in Side::ALL {
             let bc = setup.boundaries.side(side);
             let nodes = mesh.side_nodes(side);
@@ -253,13 +294,39 @@ impl HmProblem {
                     kn,
                 }));
             }
-            if let FlowBc::Pressure(p) = bc.flow {
-                assert!(
-                    setup.flow != Flow::None,
-                    "{} side: a pressure condition needs a flow model",
-                    side.name()
-                );
-                constraints.extend(nodes.iter().map(|&n| fixed(dofs.dof(n, OFF_P), p)));
+            let fluids: &[(Fluid, usize)] = match setup.flow {
+                Flow::None => &[],
+                Flow::Water => &[(Fluid::Water, OFF_P)],
+                Flow::TwoPhase => &[(Fluid::Water, OFF_P), (Fluid::Gas, OFF_PG)],
+            };
+            for fluid in [Fluid::Water, Fluid::Gas] {
+                let off = fluids.iter().find(|f| f.0 == fluid).map(|f| f.1);
+                match (bc.fluid(fluid), off) {
+                    (FlowBc::NoFlow, _) => {}
+                    (FlowBc::Pressure(p), Some(off)) => {
+                        constraints.extend(nodes.iter().map(|&n| fixed(dofs.dof(n, off), p)));
+                    }
+                    (FlowBc::Outflow(condition), Some(_)) => {
+                        for e in mesh.side_edges(side) {
+                            for node in e.nodes {
+                                match outflow.iter_mut().find(|o| o.node == node && o.fluid == fluid) {
+                                    Some(o) => o.weight += 0.5 * e.length,
+                                    None => outflow.push(OutflowNode {
+                                        node,
+                                        fluid,
+                                        weight: 0.5 * e.length,
+                                        condition,
+                                        material: setup.elem_material[node_elem[node]],
+                                    }),
+                                }
+                            }
+                        }
+                    }
+                    (_, None) => panic!(
+                        "{} side: a {fluid:?} condition needs that fluid's flow model",
+                        side.name()
+                    ),
+                }
             }
         }
         for fp in &setup.boundaries.points {
@@ -295,11 +362,16 @@ impl HmProblem {
             eps0,
             constraints,
             edges,
+            outflow,
         }
     }
 
     pub fn has_flow(&self) -> bool {
-        self.nf == 3
+        self.nf >= 3
+    }
+
+    pub fn is_two_phase(&self) -> bool {
+        self.nf == 4
     }
 
     /// Row signs S that make the Jacobian's Biot coupling symmetric: the mass-balance rows
@@ -309,7 +381,7 @@ impl HmProblem {
     pub fn symmetrising_signs(&self) -> Vec<f64> {
         (0..self.dofs.n_dofs())
             .map(|i| {
-                if self.has_flow() && i % self.nf == OFF_P {
+                if self.has_flow() && i % self.nf >= OFF_P {
                     -1.0
                 } else {
                     1.0
@@ -328,12 +400,31 @@ impl HmProblem {
         })
     }
 
-    /// Initial state at t = 0: u = 0, p = p0, with the Dirichlet values imposed.
+    /// The largest nodal gas pressure of a state; `None` unless two-phase.
+    pub fn max_gas_pressure(&self, x: &[f64]) -> Option<f64> {
+        self.is_two_phase().then(|| {
+            (0..self.dofs.n_nodes())
+                .map(|n| x[self.dofs.dof(n, OFF_PG)])
+                .fold(f64::NEG_INFINITY, f64::max)
+        })
+    }
+
+    /// Nodal gas pressures of a state; `None` unless two-phase.
+    pub fn gas_pressure(&self, x: &[f64]) -> Option<Vec<f64>> {
+        self.is_two_phase()
+            .then(|| (0..self.dofs.n_nodes()).map(|n| x[self.dofs.dof(n, OFF_PG)]).collect())
+    }
+
+    /// Initial state at t = 0: u = 0, p_w = p0, p_g = the setup's p_g0, with the
+    /// Dirichlet values imposed.
     pub fn initial_state(&self, p0: f64) -> Vec<f64> {
         let mut x = vec![0.0; self.dofs.n_dofs()];
         if self.has_flow() {
             for n in 0..self.dofs.n_nodes() {
                 x[self.dofs.dof(n, OFF_P)] = p0;
+                if self.is_two_phase() {
+                    x[self.dofs.dof(n, OFF_PG)] = self.setup.initial_gas_pressure;
+                }
             }
         }
         self.impose(&mut x, 0.0);
@@ -350,7 +441,7 @@ impl HmProblem {
     pub fn split_state(&self, x: &[f64]) -> (Vec<[f64; 2]>, Vec<f64>) {
         let (n, nf) = (self.dofs.n_nodes(), self.nf);
         let u = (0..n).map(|i| [x[nf * i], x[nf * i + 1]]).collect();
-        let p = (0..n).map(|i| if nf == 3 { x[nf * i + OFF_P] } else { 0.0 }).collect();
+        let p = (0..n).map(|i| if nf >= 3 { x[nf * i + OFF_P] } else { 0.0 }).collect();
         (u, p)
     }
 
@@ -398,6 +489,7 @@ impl HmProblem {
             problem: self,
             x_n,
             d,
+            d_n: d,
             t,
             dt,
         }
@@ -405,7 +497,7 @@ impl HmProblem {
 }
 
 /// ε̃ = ε(u) + ε0 at a Gauss point, from a dof accessor over the element's local dofs.
-fn modified_strain(grad: &[[f64; 2]; 4], nf: usize, u: impl Fn(usize) -> f64, e0: &Sym2) -> Vector3<f64> {
+pub(super) fn modified_strain(grad: &[[f64; 2]; 4], nf: usize, u: impl Fn(usize) -> f64, e0: &Sym2) -> Vector3<f64> {
     let mut e = Vector3::new(e0.xx, e0.yy, 2.0 * e0.xy);
     for a in 0..4 {
         let (ux, uy) = (u(nf * a), u(nf * a + 1));
@@ -416,35 +508,98 @@ fn modified_strain(grad: &[[f64; 2]; 4], nf: usize, u: impl Fn(usize) -> f64, e0
     e
 }
 
+/// Adds one Gauss point's momentum terms (Eq. 64) to an element with `nf` fields per node
+/// and `ne` local dofs: the residual ∫ Bᵀσ' − π ∇·η + p_c N ∇d (weight `w`), its
+/// magnitudes, and the displacement tangent ∫ Bᵀ D B. The pore pressure's own derivative
+/// is the caller's (it differs between the flow models).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn add_momentum(
+    w: f64,
+    n: &[f64; 4],
+    dn: &[[f64; 2]; 4],
+    nf: usize,
+    sig: &Vector3<f64>,
+    dmat: &Matrix3<f64>,
+    pi: f64,
+    crack_pressure: f64,
+    grad_d: [f64; 2],
+    ne: usize,
+    k: &mut [f64],
+    r: &mut [f64],
+    rref: &mut [f64],
+) {
+    let [ddx, ddy] = grad_d;
+    for a in 0..4 {
+        let (ax, ay) = (dn[a][0], dn[a][1]);
+        let (ia, ja) = (nf * a, nf * a + 1);
+        // Bᵀσ with B_a = [[ax, 0], [0, ay], [ay, ax]].
+        let pcn = crack_pressure * n[a];
+        r[ia] += w * (ax * sig[0] + ay * sig[2] - pi * ax + pcn * ddx);
+        r[ja] += w * (ay * sig[1] + ax * sig[2] - pi * ay + pcn * ddy);
+        rref[ia] += w * ((ax * sig[0]).abs() + (ay * sig[2]).abs() + (pi * ax).abs() + (pcn * ddx).abs());
+        rref[ja] += w * ((ay * sig[1]).abs() + (ax * sig[2]).abs() + (pi * ay).abs() + (pcn * ddy).abs());
+        for b in 0..4 {
+            let (bx, by) = (dn[b][0], dn[b][1]);
+            let (ib, jb) = (nf * b, nf * b + 1);
+            // D B_b, columns for u_x and u_y of node b.
+            let cx = [
+                dmat[(0, 0)] * bx + dmat[(0, 2)] * by,
+                dmat[(1, 0)] * bx + dmat[(1, 2)] * by,
+                dmat[(2, 0)] * bx + dmat[(2, 2)] * by,
+            ];
+            let cy = [
+                dmat[(0, 1)] * by + dmat[(0, 2)] * bx,
+                dmat[(1, 1)] * by + dmat[(1, 2)] * bx,
+                dmat[(2, 1)] * by + dmat[(2, 2)] * bx,
+            ];
+            k[ia * ne + ib] += w * (ax * cx[0] + ay * cx[2]);
+            k[ia * ne + jb] += w * (ax * cy[0] + ay * cy[2]);
+            k[ja * ne + ib] += w * (ay * cx[1] + ax * cx[2]);
+            k[ja * ne + jb] += w * (ay * cy[1] + ax * cy[2]);
+        }
+    }
+}
+
 /// A time step of an [`HmProblem`]: the residual and tangent at any trial state.
 pub struct HmStep<'a> {
     problem: &'a HmProblem,
     x_n: &'a [f64],
     d: &'a [f64],
+    /// Phase field at the step's start (the old saturation of a two-phase step).
+    d_n: &'a [f64],
     t: f64,
     dt: f64,
+}
+
+impl<'a> HmStep<'a> {
+    /// The same step with the phase field at its start given (it is `d` otherwise). Only
+    /// the two-phase storage uses it.
+    pub fn with_start_damage(mut self, d_n: &'a [f64]) -> Self {
+        self.d_n = d_n;
+        self
+    }
 }
 
 /// Work buffers of one element (local dofs at the trial state and at the step's start,
 /// tangent, residual, reference magnitudes, stored volume), filled by [`HmStep::element`].
 struct ElementWork {
-    xe: [f64; 12],
-    xn: [f64; 12],
-    k: [f64; 144],
-    r: [f64; 12],
-    rref: [f64; 12],
-    stored: f64,
+    xe: [f64; 16],
+    xn: [f64; 16],
+    k: [f64; 256],
+    r: [f64; 16],
+    rref: [f64; 16],
+    stored: Stored,
 }
 
 impl Default for ElementWork {
     fn default() -> Self {
         Self {
-            xe: [0.0; 12],
-            xn: [0.0; 12],
-            k: [0.0; 144],
-            r: [0.0; 12],
-            rref: [0.0; 12],
-            stored: 0.0,
+            xe: [0.0; 16],
+            xn: [0.0; 16],
+            k: [0.0; 256],
+            r: [0.0; 16],
+            rref: [0.0; 16],
+            stored: Stored::default(),
         }
     }
 }
@@ -463,6 +618,7 @@ impl HmStep<'_> {
             mat: m,
             eps0: pb.eps0[mi],
             source: s.elem_source[e] / m.fluid_density,
+            gas_source: s.elem_gas_source[e],
             dt: self.dt,
             stabilisation: s.stabilisation,
             degradation_k: s.degradation_k,
@@ -475,72 +631,191 @@ impl HmStep<'_> {
             w.xe[i] = x[d[i]];
             w.xn[i] = self.x_n[d[i]];
         }
-        let de = [self.d[nodes[0]], self.d[nodes[1]], self.d[nodes[2]], self.d[nodes[3]]];
-        hm_element(
-            &pb.geometry.elems[e],
-            &input,
-            pb.nf,
-            &w.xe[..ne],
-            &w.xn[..ne],
-            &de,
-            &mut w.k[..ne * ne],
-            &mut w.r[..ne],
-            &mut w.rref[..ne],
-            &mut w.stored,
-        );
+        let de = nodes.map(|n| self.d[n]);
+        let g = &pb.geometry.elems[e];
+        if pb.is_two_phase() {
+            let dn = nodes.map(|n| self.d_n[n]);
+            w.stored = two_phase_element(
+                g,
+                &input,
+                &s.two_phase,
+                &w.xe,
+                &w.xn,
+                &de,
+                &dn,
+                &mut w.k,
+                &mut w.r,
+                &mut w.rref,
+            );
+        } else {
+            hm_element(
+                g,
+                &input,
+                pb.nf,
+                &w.xe[..ne],
+                &w.xn[..ne],
+                &de,
+                &mut w.k[..ne * ne],
+                &mut w.r[..ne],
+                &mut w.rref[..ne],
+                &mut w.stored.water,
+            );
+        }
     }
 
-    /// The water balance of the step ending at state `x` (see [`WaterBalance`]); None
-    /// without flow.
-    pub fn water_balance(&self, x: &[f64]) -> Option<WaterBalance> {
+    /// Eq. 69 at one outflow node at state `x`: the dofs of its pressures, the rows'
+    /// residual (the mass or, for water, volume leaving over the step) and tangent.
+    /// Lumped at the node: k is the material's intrinsic permeability, times the fracture
+    /// multiplier blended through Z(d) of the nodal phase field where the fracture
+    /// permeability is a multiplier (the cubic law needs a strain, which a node lacks);
+    /// k_r and ρ_g are taken at the nodal pressures.
+    fn outflow_node(&self, o: &OutflowNode, x: &[f64]) -> OutflowTerm {
         let pb = self.problem;
+        let s = &pb.setup;
+        let m = &s.materials[o.material];
+        let h = &s.hydraulics;
+        let z = transition(self.d[o.node], h.theta_t, h.d_cr);
+        let k_in = match h.fracture {
+            FracturePermeability::Multiplier(f) => blend(z, f * m.permeability, m.permeability),
+            _ => m.permeability,
+        };
+        let pw_dof = pb.dofs.dof(o.node, OFF_P);
+        let pw = x[pw_dof];
+        let (pc, pg_dof) = if pb.is_two_phase() {
+            let dof = pb.dofs.dof(o.node, OFF_PG);
+            (x[dof] - pw, Some(dof))
+        } else {
+            (0.0, None)
+        };
+        let pp = two_phase::pore_point(&s.two_phase, m.entry_value, m.viscosity, pc, z);
+        let c = o.condition;
+        let dt_w = self.dt * o.weight;
+        let p = match o.fluid {
+            Fluid::Water => pw,
+            Fluid::Gas => pw + pc,
+        };
+        let excess = (p - c.critical).max(0.0);
+        let open = if excess > 0.0 { 1.0 } else { 0.0 };
+        let mut t = OutflowTerm {
+            dofs: [pw_dof, pg_dof.unwrap_or(pw_dof)],
+            n: if pg_dof.is_some() { 2 } else { 1 },
+            ..OutflowTerm::default()
+        };
+        // q and its derivatives in p (the fluid's own pressure, direct) and p_c.
+        let (q, dq_dp, dq_dpc) = match o.fluid {
+            Fluid::Water => {
+                let a = k_in / (m.viscosity * c.length);
+                (a * pp.krw * excess, a * pp.krw * open, a * pp.dkrw_dpc * excess)
+            }
+            Fluid::Gas => {
+                let a = k_in / (s.two_phase.gas.viscosity * c.length);
+                let cg = s.two_phase.gas.density_slope();
+                let rho = cg * p;
+                (
+                    a * rho * pp.krg * excess,
+                    a * pp.krg * (cg * excess + rho * open),
+                    a * rho * pp.dkrg_dpc * excess,
+                )
+            }
+        };
+        let row = usize::from(o.fluid == Fluid::Gas);
+        t.r[row] = dt_w * q;
+        // Columns: p_w, p_g; p_c = p_g − p_w.
+        let (dpw, dpg) = match o.fluid {
+            Fluid::Water => (dq_dp - dq_dpc, dq_dpc),
+            Fluid::Gas => (-dq_dpc, dq_dp + dq_dpc),
+        };
+        t.k[row * t.n] = dt_w * dpw;
+        if t.n == 2 {
+            t.k[row * 2 + 1] = dt_w * dpg;
+        }
+        t
+    }
+
+    /// The mass balance of each fluid over the step ending at state `x` (see
+    /// [`FluidBalance`]): water without a gas, both in a two-phase run, none without flow.
+    pub fn balances(&self, x: &[f64]) -> Balances {
+        let pb = self.problem;
+        let mut out = Balances::default();
         if !pb.has_flow() {
-            return None;
+            return out;
         }
         let s = &pb.setup;
         let nf = pb.nf;
         let mut w = ElementWork::default();
-        // Mass-balance rows of the whole mesh (volumes), before any is replaced by a
-        // constraint; every material holds the same water, so one density converts them.
+        // Mass-balance rows of the whole mesh, before any is replaced by a constraint;
+        // every material holds the same water, so one density turns volumes into mass.
         let mut rows = vec![0.0; pb.dofs.n_dofs()];
         let density = s.materials[0].fluid_density;
-        let mut b = WaterBalance::default();
+        let (mut water, mut gas) = (FluidBalance::default(), FluidBalance::default());
         for e in 0..s.mesh.n_elems() {
             self.element(e, x, &mut w);
-            b.stored += density * w.stored;
+            water.stored += density * w.stored.water;
+            gas.stored += w.stored.gas;
             let area: f64 = pb.geometry.elems[e].wdet.iter().sum();
-            b.injected += self.dt * s.elem_source[e] * area;
+            water.injected += self.dt * s.elem_source[e] * area;
+            gas.injected += self.dt * s.elem_gas_source[e] * area;
             for (a, &dof) in pb.element_dofs(e).iter().enumerate() {
-                if a % nf == OFF_P {
+                if a % nf >= OFF_P {
                     rows[dof] += w.r[a];
                 }
             }
         }
+        for o in &pb.outflow {
+            let t = self.outflow_node(o, x);
+            match o.fluid {
+                Fluid::Water => water.outflow += density * t.r[0],
+                Fluid::Gas => gas.outflow += t.r[1],
+            }
+        }
         // The flux into a node held at a pressure is the reaction of its row: what the
         // row lacks to balance is what the condition supplies.
-        b.outflow = -density
-            * pb.constraints
-                .iter()
-                .filter(|c| c.dof % nf == OFF_P)
-                .map(|c| rows[c.dof])
-                .sum::<f64>();
-        Some(b)
+        for c in &pb.constraints {
+            match c.dof % nf {
+                OFF_P => water.outflow -= density * rows[c.dof],
+                OFF_PG => gas.outflow -= rows[c.dof],
+                _ => {}
+            }
+        }
+        out.water = Some(water);
+        out.gas = pb.is_two_phase().then_some(gas);
+        out
     }
 }
 
-/// Water mass over one step, kg per metre of thickness, as the discretised mass balance
-/// counts it: injected by the sources, stored in the pores (α Δε_v + S Δp), and leaving
-/// through the nodes held at a pressure (drained sides, fixed-pressure zones), taken as
-/// the reactions of their mass-balance rows. The residual of the converged free rows is
-/// what remains, `injected − stored − outflow`.
+/// The balances of the fluids a run solves for.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct WaterBalance {
+pub struct Balances {
+    pub water: Option<FluidBalance>,
+    pub gas: Option<FluidBalance>,
+}
+
+/// One Eq. 69 node's contribution: its pressure dofs (p_w, and p_g in a two-phase run),
+/// the rows' residual (the water volume or gas mass leaving over the step) and the n × n
+/// row-major tangent.
+#[derive(Clone, Copy, Debug, Default)]
+struct OutflowTerm {
+    dofs: [usize; 2],
+    n: usize,
+    r: [f64; 2],
+    k: [f64; 4],
+}
+
+/// The mass of one fluid over one step, kg per metre of thickness, as the discretised
+/// mass balance counts it: injected by the sources, stored in the pores (water:
+/// α Δε_v + S Δp single-phase, the terms of Eq. 65 two-phase; gas: the terms of Eq. 66 in
+/// mass form), and leaving through the nodes held at a pressure (drained sides,
+/// fixed-pressure zones), taken as the reactions of their mass-balance rows, and through
+/// Eq. 69 outflow sides. The residual of the converged free rows is what remains,
+/// `injected − stored − outflow`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FluidBalance {
     pub injected: f64,
     pub stored: f64,
     pub outflow: f64,
 }
 
-impl WaterBalance {
+impl FluidBalance {
     pub fn error(&self) -> f64 {
         self.injected - self.stored - self.outflow
     }
@@ -562,10 +837,10 @@ impl NonlinearProblem for HmStep<'_> {
     }
 
     fn group_names(&self) -> &'static [&'static str] {
-        if self.problem.has_flow() {
-            &["u", "pw"]
-        } else {
-            &["u"]
+        match self.problem.nf {
+            4 => &["u", "pw", "pg"],
+            3 => &["u", "pw"],
+            _ => &["u"],
         }
     }
 
@@ -593,15 +868,20 @@ impl NonlinearProblem for HmStep<'_> {
             spring_edge(edge.length, edge.normal, edge.pressure, edge.kn, &u, &mut re, &mut ke);
             sys.add_dense(&pb.pattern, &dofs, &ke, &re);
         }
+        for o in &pb.outflow {
+            let t = self.outflow_node(o, x);
+            let n = t.n;
+            sys.add_dense(&pb.pattern, &t.dofs[..n], &t.k[..n * n], &t.r[..n]);
+        }
         // Residual norms per field group before the constrained rows are replaced.
-        let mut norms = vec![GroupNorm::default(); if pb.has_flow() { 2 } else { 1 }];
+        let mut norms = vec![GroupNorm::default(); nf - 1];
         let mut constrained = pb.constraints.iter().peekable();
         for (i, (rv, sv)) in sys.rhs.iter().zip(&sys.scale).enumerate() {
             if constrained.peek().is_some_and(|c| c.dof == i) {
                 constrained.next();
                 continue;
             }
-            let g = usize::from(i % nf == OFF_P);
+            let g = (i % nf).saturating_sub(1);
             norms[g].residual += rv * rv;
             norms[g].scale += sv * sv;
         }
@@ -665,16 +945,23 @@ pub enum FracturePermeability {
 }
 
 /// Storage and permeability at a Gauss point, with their strain derivatives.
-struct HydraulicPoint {
-    storage: f64,
-    dstorage_dev: f64,
+pub(super) struct HydraulicPoint {
+    pub porosity: f64,
+    pub dporosity_dev: f64,
+    pub storage: f64,
+    pub dstorage_dev: f64,
     /// Permeability tensor (xx, yy, xy), m².
-    k: [f64; 3],
+    pub k: [f64; 3],
     /// ∂k_i/∂ε_j (Voigt, engineering shear).
-    dk: [[f64; 3]; 3],
+    pub dk: [[f64; 3]; 3],
 }
 
-fn hydraulic_point(inp: &ElementInput, eps_tilde: &Vector3<f64>, d: f64, grad_d: [f64; 2]) -> HydraulicPoint {
+pub(super) fn hydraulic_point(
+    inp: &ElementInput,
+    eps_tilde: &Vector3<f64>,
+    d: f64,
+    grad_d: [f64; 2],
+) -> HydraulicPoint {
     let m = inp.mat;
     let h = &inp.hydraulics;
     // The real strain: porosity and aperture follow deformation, not the fictitious ε0.
@@ -729,6 +1016,8 @@ fn hydraulic_point(inp: &ElementInput, eps_tilde: &Vector3<f64>, d: f64, grad_d:
         }
     }
     HydraulicPoint {
+        porosity: phi,
+        dporosity_dev: dphi,
         storage: phi / m.fluid_bulk,
         dstorage_dev: dphi / m.fluid_bulk,
         k,
@@ -740,8 +1029,10 @@ fn hydraulic_point(inp: &ElementInput, eps_tilde: &Vector3<f64>, d: f64, grad_d:
 pub struct ElementInput<'a> {
     pub mat: &'a PoroMaterial,
     pub eps0: Sym2,
-    /// Volumetric source s/ρ_w, 1/s.
+    /// Volumetric water source s_w/ρ_w, 1/s.
     pub source: f64,
+    /// Gas mass source s_g, kg/(m³ s) (two-phase only).
+    pub gas_source: f64,
     pub dt: f64,
     pub stabilisation: Stabilisation,
     pub degradation_k: f64,
@@ -811,36 +1102,21 @@ pub fn hm_element(
                 gpy += dn[a][1] * pa;
             }
         }
-        let pc = inp.crack_pressure;
-        for a in 0..4 {
-            let (ax, ay) = (dn[a][0], dn[a][1]);
-            let (ia, ja) = (nf * a, nf * a + 1);
-            // Bᵀσ with B_a = [[ax, 0], [0, ay], [ay, ax]].
-            let (ap, pcn) = (alpha * p, pc * n[a]);
-            r[ia] += w * (ax * sig[0] + ay * sig[2] - ap * ax + pcn * ddx);
-            r[ja] += w * (ay * sig[1] + ax * sig[2] - ap * ay + pcn * ddy);
-            rref[ia] += w * ((ax * sig[0]).abs() + (ay * sig[2]).abs() + (ap * ax).abs() + (pcn * ddx).abs());
-            rref[ja] += w * ((ay * sig[1]).abs() + (ax * sig[2]).abs() + (ap * ay).abs() + (pcn * ddy).abs());
-            for b in 0..4 {
-                let (bx, by) = (dn[b][0], dn[b][1]);
-                let (ib, jb) = (nf * b, nf * b + 1);
-                // D B_b, columns for u_x and u_y of node b.
-                let cx = [
-                    dmat[(0, 0)] * bx + dmat[(0, 2)] * by,
-                    dmat[(1, 0)] * bx + dmat[(1, 2)] * by,
-                    dmat[(2, 0)] * bx + dmat[(2, 2)] * by,
-                ];
-                let cy = [
-                    dmat[(0, 1)] * by + dmat[(0, 2)] * bx,
-                    dmat[(1, 1)] * by + dmat[(1, 2)] * bx,
-                    dmat[(2, 1)] * by + dmat[(2, 2)] * bx,
-                ];
-                k[ia * ne + ib] += w * (ax * cx[0] + ay * cx[2]);
-                k[ia * ne + jb] += w * (ax * cy[0] + ay * cy[2]);
-                k[ja * ne + ib] += w * (ay * cx[1] + ax * cx[2]);
-                k[ja * ne + jb] += w * (ay * cy[1] + ax * cy[2]);
-            }
-        }
+        add_momentum(
+            w,
+            n,
+            dn,
+            nf,
+            &sig,
+            &dmat,
+            alpha * p,
+            inp.crack_pressure,
+            [ddx, ddy],
+            ne,
+            k,
+            r,
+            rref,
+        );
         if !flow {
             continue;
         }
@@ -919,6 +1195,7 @@ mod tests {
                 mat: &mat,
                 eps0: Sym2::new(-1e-2, 2e-3, 3e-3),
                 source: 3e-4,
+                gas_source: 0.0,
                 dt: 10.0,
                 stabilisation: Stabilisation::Ppp,
                 degradation_k: 1e-6,

@@ -4,3 +4,4 @@
 pub mod boundary;
 pub mod hm;
 pub mod phase_field;
+pub mod two_phase;

@@ -151,6 +151,9 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
         }
     }
     m.push(("mass_error_max_water".into(), opt(o.mass_error_max_water)));
+    if o.mass_error_max_gas.is_some() {
+        m.push(("mass_error_max_gas".into(), opt(o.mass_error_max_gas)));
+    }
     m.push(("steps".into(), Cell::Num(o.steps as f64)));
     m.push(("rejected_steps".into(), Cell::Num(o.rejected_steps as f64)));
     m.push(("wall_s".into(), Cell::Num(o.wall_s)));
@@ -227,6 +230,7 @@ pub fn refresh(
         rejected_steps: num("rejected_steps").unwrap_or(0.0) as usize,
         wall_s: num("wall_s").unwrap_or(f64::NAN),
         mass_error_max_water: num("mass_error_max_water"),
+        mass_error_max_gas: num("mass_error_max_gas"),
         timings: Default::default(),
     };
     row(case, &outcome, metrics)

@@ -540,7 +540,10 @@ impl Simulation {
         let mut it = 0;
         while it < cap {
             it += 1;
-            let step = self.hm.step(&self.state.x, &self.d_trial, t1, dt);
+            let step = self
+                .hm
+                .step(&self.state.x, &self.d_trial, t1, dt)
+                .with_start_damage(&self.state.d);
             let t = Instant::now();
             // The extrapolated start of a step's first iteration can lie where Newton does
             // not converge (an opening fracture's cubic law); the accepted state is the

@@ -24,6 +24,9 @@ pub struct CaseConfig {
     #[serde(default)]
     pub fluid: FluidConfig,
     pub flow: FlowModel,
+    /// Gas, retention and relative permeabilities of `flow: two_phase`.
+    #[serde(default)]
+    pub two_phase: Option<TwoPhaseConfig>,
     #[serde(default)]
     pub zones: BTreeMap<String, ZoneConfig>,
     pub initial: InitialConfig,
@@ -76,6 +79,98 @@ pub struct MaterialConfig {
     /// fractured material's is 1, blended through Z(d).
     #[serde(default = "one")]
     pub biot_intact: f64,
+    /// Gas entry value P_e of Eq. 58 (`flow: two_phase`; default 18 MPa).
+    #[serde(default)]
+    pub entry_value: Option<RawQuantity>,
+}
+
+/// The two-phase model's gas and hydraulic laws (Sect. 4.2); every key has a default.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TwoPhaseConfig {
+    /// Ideal gas molar mass (default helium, 4e-3 kg/mol).
+    #[serde(default = "molar_mass")]
+    pub molar_mass: RawQuantity,
+    #[serde(default = "gas_viscosity")]
+    pub gas_viscosity: RawQuantity,
+    #[serde(default = "temperature")]
+    pub temperature: RawQuantity,
+    /// van Genuchten m (default 0.45).
+    #[serde(default = "vg_m")]
+    pub m: f64,
+    /// Entry value of a developed fracture (default 5 Pa).
+    #[serde(default = "fracture_entry")]
+    pub fracture_entry_value: RawQuantity,
+    #[serde(default)]
+    pub retention_blend: RetentionBlendWord,
+    #[serde(default)]
+    pub gas_relperm: GasRelPermWord,
+    /// n_r of the power law, Eq. 61 (default 3).
+    #[serde(default = "gas_exponent")]
+    pub gas_relperm_exponent: f64,
+    /// Floor added to the power law (default 1e-4).
+    #[serde(default = "gas_floor")]
+    pub gas_relperm_floor: f64,
+}
+
+fn molar_mass() -> RawQuantity {
+    RawQuantity::Text("4e-3 kg/mol".into())
+}
+fn gas_viscosity() -> RawQuantity {
+    RawQuantity::Text("1.96e-5 Pa s".into())
+}
+fn temperature() -> RawQuantity {
+    RawQuantity::Text("293.15 K".into())
+}
+fn vg_m() -> f64 {
+    crate::material::retention::VG_M
+}
+fn fracture_entry() -> RawQuantity {
+    RawQuantity::Text("5 Pa".into())
+}
+fn gas_exponent() -> f64 {
+    crate::material::relperm::GAS_POWER_EXPONENT
+}
+fn gas_floor() -> f64 {
+    crate::material::relperm::GAS_POWER_FLOOR
+}
+
+impl Default for TwoPhaseConfig {
+    fn default() -> Self {
+        Self {
+            molar_mass: molar_mass(),
+            gas_viscosity: gas_viscosity(),
+            temperature: temperature(),
+            m: vg_m(),
+            fracture_entry_value: fracture_entry(),
+            retention_blend: RetentionBlendWord::default(),
+            gas_relperm: GasRelPermWord::default(),
+            gas_relperm_exponent: gas_exponent(),
+            gas_relperm_floor: gas_floor(),
+        }
+    }
+}
+
+/// How the transition zone gets its retention curve.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RetentionBlendWord {
+    /// One curve with the blended entry value.
+    #[default]
+    EntryValue,
+    /// The matrix and fracture saturations blended.
+    Saturation,
+}
+
+/// The matrix gas relative permeability.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GasRelPermWord {
+    /// Eq. 61 with a floor.
+    #[default]
+    PowerLaw,
+    /// Eq. 60.
+    Mualem,
 }
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
@@ -118,9 +213,12 @@ pub struct ZoneConfig {
     pub x: [RawQuantity; 2],
     /// [y0, y1].
     pub y: [RawQuantity; 2],
-    /// Water mass source of an injection zone, kg/(m³ s).
+    /// Mass source of an injection zone, kg/(m³ s).
     #[serde(default)]
     pub rate: Option<RawQuantity>,
+    /// The fluid an injection zone injects (default water).
+    #[serde(default)]
+    pub fluid: Option<FluidName>,
     /// Material of a material zone.
     #[serde(default)]
     pub material: Option<String>,
@@ -135,6 +233,9 @@ pub struct ZoneConfig {
 pub struct InitialConfig {
     #[serde(default = "zero")]
     pub pw: RawQuantity,
+    /// Initial gas pressure (`flow: two_phase` only, where it is required).
+    #[serde(default)]
+    pub pg: Option<RawQuantity>,
     pub sigma_v: RawQuantity,
     pub sigma_h: RawQuantity,
     #[serde(default = "zero")]
@@ -163,6 +264,17 @@ pub struct SideConfig {
     /// `no_flow`, `drained` (p = pw0), or `{ kind: pressure, pressure: "1 MPa" }`.
     #[serde(default = "no_flow")]
     pub flow: FlowConfig,
+    /// The gas condition (`flow: two_phase`): the same forms, `drained` meaning p_g = p_g0.
+    #[serde(default = "no_flow")]
+    pub gas: FlowConfig,
+}
+
+/// A pore fluid by name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FluidName {
+    Water,
+    Gas,
 }
 
 fn no_flow() -> FlowConfig {
@@ -213,8 +325,10 @@ pub type FlowConfig = WordOr<FlowWord, FlowFull>;
 #[serde(rename_all = "snake_case")]
 pub enum FlowWord {
     NoFlow,
-    /// p = pw0.
+    /// p = the fluid's initial pressure.
     Drained,
+    /// Eq. 69 with p_cr = initial pressure + 1 kPa and l_q = 1 mm.
+    Outflow,
 }
 
 /// The kinds of the long form of a side's flow condition.
@@ -222,13 +336,22 @@ pub enum FlowWord {
 #[serde(rename_all = "snake_case")]
 pub enum FlowKind {
     Pressure,
+    Outflow,
 }
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct FlowFull {
     pub kind: FlowKind,
-    pub pressure: RawQuantity,
+    /// The held pressure (kind `pressure`).
+    #[serde(default)]
+    pub pressure: Option<RawQuantity>,
+    /// p_cr of kind `outflow` (default the initial pressure + 1 kPa).
+    #[serde(default)]
+    pub critical: Option<RawQuantity>,
+    /// l_q of kind `outflow` (default 1 mm).
+    #[serde(default)]
+    pub length: Option<RawQuantity>,
 }
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
@@ -521,6 +644,8 @@ impl<W: Serialize, F: Serialize> Serialize for WordOr<W, F> {
 pub enum FlowModel {
     /// Single-phase water (Sect. 6.1).
     Water,
+    /// Water and gas (Sects. 4, 6.2).
+    TwoPhase,
     /// Pure mechanics.
     None,
 }

@@ -5,11 +5,16 @@
 //! have already been rejected by serde when the file was read (see `schema`).
 
 use super::schema::{self, *};
+use crate::material::relperm::MatrixGasRelPerm;
+use crate::material::retention::{van_genuchten, RetentionBlend, PE_MATRIX};
 use crate::material::split::EnergySplit;
 use crate::mesh::{AxisSegment, Corner, Mesh, MeshSpec, Rect, Side};
-use crate::model::boundary::{Boundaries, FixedPoint, FlowBc, MechanicalBc, SideBc, Stiffness};
+use crate::model::boundary::{
+    Boundaries, FixedPoint, FlowBc, Fluid as FluidKind, MechanicalBc, Outflow, SideBc, Stiffness,
+};
 use crate::model::hm::{Flow, FracturePermeability, Hydraulics, Stabilisation};
 use crate::model::phase_field::{Criterion, RankineStress, ReactionMass};
+use crate::model::two_phase::{Gas, TwoPhaseParams};
 use crate::solver::newton::{LinearSolver, NewtonSettings};
 use crate::solver::staggered::{StaggeredSettings, TimeStepping};
 use crate::spec::{self, CaseSpec, Fluid, Fracture, Initial, Outputs, Zone};
@@ -209,10 +214,43 @@ pub fn validate(c: &CaseConfig) -> Result<CaseSpec, CaseErrors> {
     let default_material = material_index(&mut ck, "default_material", &c.default_material, &names);
     let flow = match c.flow {
         FlowModel::Water => Flow::Water,
+        FlowModel::TwoPhase => Flow::TwoPhase,
         FlowModel::None => Flow::None,
     };
+    let two_phase = two_phase(&mut ck, c.two_phase.as_ref(), flow);
+    if flow == Flow::TwoPhase {
+        for (name, m) in &c.materials {
+            if m.biot_intact != 1.0 {
+                ck.fail(
+                    &format!("materials.{name}.biot_intact"),
+                    m.biot_intact,
+                    "must be 1 with `flow: two_phase` (the two-phase model has Biot coefficient 1)",
+                );
+            }
+        }
+    } else {
+        for (name, m) in &c.materials {
+            ck.unused(
+                &format!("materials.{name}.entry_value"),
+                m.entry_value.is_some(),
+                "a single-phase run (`flow: two_phase` only)",
+            );
+        }
+    }
 
+    let pg = match (flow, &c.initial.pg) {
+        (Flow::TwoPhase, Some(q)) => ck.si("initial.pg", q, Dimension::Pressure),
+        (Flow::TwoPhase, None) => {
+            ck.fail("initial.pg", "", "`flow: two_phase` needs the initial gas pressure");
+            f64::NAN
+        }
+        (_, q) => {
+            ck.unused("initial.pg", q.is_some(), "a single-phase run (`flow: two_phase` only)");
+            0.0
+        }
+    };
     let initial = Initial {
+        pg,
         pw: ck.si("initial.pw", &c.initial.pw, Dimension::Pressure),
         sigma_v: ck.non_negative("initial.sigma_v", &c.initial.sigma_v, Dimension::Pressure),
         sigma_h: ck.non_negative("initial.sigma_h", &c.initial.sigma_h, Dimension::Pressure),
@@ -238,7 +276,17 @@ pub fn validate(c: &CaseConfig) -> Result<CaseSpec, CaseErrors> {
     }
 
     let b = &c.boundaries;
-    let mut side = |side: Side, s: &SideConfig| side_bc(&mut ck, side, s, &initial, flow);
+    // The average pore pressure π0 that the confining pressures add to σ0 (Sect. 6.2):
+    // S_w(p_g0 − p_w0) of the default material's entry value.
+    let pi0 = match flow {
+        Flow::TwoPhase => {
+            let pe = materials.get(default_material).map_or(f64::NAN, |m| m.entry_value);
+            let s = van_genuchten(initial.pg - initial.pw, pe, two_phase.m).s_w;
+            s * initial.pw + (1.0 - s) * initial.pg
+        }
+        _ => initial.pw,
+    };
+    let mut side = |side: Side, s: &SideConfig| side_bc(&mut ck, side, s, &initial, pi0, flow);
     let (left, right, bottom, top) = (
         side(Side::Left, &b.left),
         side(Side::Right, &b.right),
@@ -286,6 +334,7 @@ pub fn validate(c: &CaseConfig) -> Result<CaseSpec, CaseErrors> {
             materials,
             default_material,
             flow,
+            two_phase,
             zones,
             initial,
             boundaries,
@@ -375,6 +424,63 @@ fn material(ck: &mut Checker, name: &str, m: &MaterialConfig) -> spec::Material 
         porosity: ck.number_in(&format!("{k}.porosity"), m.porosity, 0.0, 1.0, "in (0, 1)"),
         permeability: ck.positive(&format!("{k}.permeability"), &m.permeability, Dimension::Permeability),
         biot_intact,
+        entry_value: m.entry_value.as_ref().map_or(PE_MATRIX, |q| {
+            ck.positive(&format!("{k}.entry_value"), q, Dimension::Pressure)
+        }),
+    }
+}
+
+/// The two-phase laws; a `two_phase` section without `flow: two_phase` is an error.
+fn two_phase(ck: &mut Checker, c: Option<&TwoPhaseConfig>, flow: Flow) -> TwoPhaseParams {
+    if flow != Flow::TwoPhase {
+        ck.unused("two_phase", c.is_some(), "a single-phase run (`flow: two_phase` only)");
+        return TwoPhaseParams::default();
+    }
+    let d = TwoPhaseConfig::default();
+    let c = c.unwrap_or(&d);
+    let k = |f: &str| format!("two_phase.{f}");
+    let gas = Gas {
+        molar_mass: ck.positive(&k("molar_mass"), &c.molar_mass, Dimension::MolarMass),
+        viscosity: ck.positive(&k("gas_viscosity"), &c.gas_viscosity, Dimension::Viscosity),
+        temperature: ck.positive(&k("temperature"), &c.temperature, Dimension::Temperature),
+    };
+    let matrix_gas = match c.gas_relperm {
+        GasRelPermWord::PowerLaw => MatrixGasRelPerm::PowerLaw {
+            exponent: ck.number_in(
+                &k("gas_relperm_exponent"),
+                c.gas_relperm_exponent,
+                1.0,
+                f64::INFINITY,
+                "above 1 (a slope that vanishes at full saturation)",
+            ),
+            floor: if c.gas_relperm_floor >= 0.0 && c.gas_relperm_floor.is_finite() {
+                c.gas_relperm_floor
+            } else {
+                ck.fail(&k("gas_relperm_floor"), c.gas_relperm_floor, "must be ≥ 0");
+                f64::NAN
+            },
+        },
+        GasRelPermWord::Mualem => {
+            for (key, given, default) in [
+                ("gas_relperm_exponent", c.gas_relperm_exponent, d.gas_relperm_exponent),
+                ("gas_relperm_floor", c.gas_relperm_floor, d.gas_relperm_floor),
+            ] {
+                if given != default {
+                    ck.fail(&k(key), given, "applies only to `gas_relperm: power_law`");
+                }
+            }
+            MatrixGasRelPerm::Mualem
+        }
+    };
+    TwoPhaseParams {
+        gas,
+        m: ck.number_in(&k("m"), c.m, 0.0, 1.0, "in (0, 1)"),
+        fracture_entry_value: ck.positive(&k("fracture_entry_value"), &c.fracture_entry_value, Dimension::Pressure),
+        blend: match c.retention_blend {
+            RetentionBlendWord::EntryValue => RetentionBlend::EntryValue,
+            RetentionBlendWord::Saturation => RetentionBlend::Saturation,
+        },
+        matrix_gas,
     }
 }
 
@@ -402,6 +508,7 @@ fn zone_kind(ck: &mut Checker, key: &str, z: &ZoneConfig, flow: Flow, names: &[&
     let field = |f: &str| format!("{key}.{f}");
     if z.kind != ZoneKind::Injection {
         ck.unused(&field("rate"), z.rate.is_some(), what);
+        ck.unused(&field("fluid"), z.fluid.is_some(), what);
     }
     if z.kind != ZoneKind::Material {
         ck.unused(&field("material"), z.material.is_some(), what);
@@ -417,7 +524,16 @@ fn zone_kind(ck: &mut Checker, key: &str, z: &ZoneConfig, flow: Flow, names: &[&
             let rate = ck
                 .needed(&field("rate"), z.rate.as_ref(), "an injection zone needs a rate")
                 .map_or(f64::NAN, |r| ck.positive(&field("rate"), r, Dimension::MassSourceRate));
-            spec::ZoneKind::Injection { rate }
+            let fluid = match z.fluid {
+                None | Some(FluidName::Water) => FluidKind::Water,
+                Some(FluidName::Gas) => {
+                    if flow != Flow::TwoPhase {
+                        ck.fail(&field("fluid"), "\"gas\"", "gas injection needs `flow: two_phase`");
+                    }
+                    FluidKind::Gas
+                }
+            };
+            spec::ZoneKind::Injection { rate, fluid }
         }
         ZoneKind::Material => {
             let m = ck.needed(
@@ -441,13 +557,13 @@ fn zone_kind(ck: &mut Checker, key: &str, z: &ZoneConfig, flow: Flow, names: &[&
     }
 }
 
-fn side_bc(ck: &mut Checker, side: Side, s: &SideConfig, initial: &Initial, flow: Flow) -> SideBc {
+fn side_bc(ck: &mut Checker, side: Side, s: &SideConfig, initial: &Initial, pi0: f64, flow: Flow) -> SideBc {
     let key = format!("boundaries.{}", side.name());
     let normal_stress = match side {
         Side::Left | Side::Right => initial.sigma_h,
         Side::Bottom | Side::Top => initial.sigma_v,
     };
-    let confining = normal_stress + initial.pw;
+    let confining = normal_stress + pi0;
     let mk = format!("{key}.mechanical");
     let mechanical = match &s.mechanical {
         WordOr::Word(MechanicalWord::Symmetry) => MechanicalBc::Symmetry,
@@ -456,18 +572,62 @@ fn side_bc(ck: &mut Checker, side: Side, s: &SideConfig, initial: &Initial, flow
         WordOr::Full(f) => mechanical_full(ck, &mk, f, confining),
     };
     let fk = format!("{key}.flow");
-    let flow_bc = match &s.flow {
-        WordOr::Word(FlowWord::NoFlow) => FlowBc::NoFlow,
-        WordOr::Word(FlowWord::Drained) => FlowBc::Pressure(initial.pw),
-        WordOr::Full(f) => match f.kind {
-            FlowKind::Pressure => FlowBc::Pressure(ck.si(&format!("{fk}.pressure"), &f.pressure, Dimension::Pressure)),
-        },
-    };
+    let flow_bc = flow_condition(ck, &fk, &s.flow, initial.pw);
     if flow == Flow::None && flow_bc != FlowBc::NoFlow {
         ck.fail(&fk, "", "must be `no_flow` with `flow: none`");
     }
-    SideBc::new(mechanical, flow_bc)
+    let gk = format!("{key}.gas");
+    let gas = flow_condition(ck, &gk, &s.gas, initial.pg);
+    if flow != Flow::TwoPhase && gas != FlowBc::NoFlow {
+        ck.fail(&gk, "", "a gas condition needs `flow: two_phase`");
+    }
+    SideBc {
+        mechanical,
+        flow: flow_bc,
+        gas,
+    }
 }
+
+/// One fluid's condition on a side at `key`; `p0` is that fluid's initial pressure.
+fn flow_condition(ck: &mut Checker, key: &str, c: &FlowConfig, p0: f64) -> FlowBc {
+    let field = |f: &str| format!("{key}.{f}");
+    let outflow_defaults = Outflow {
+        critical: p0 + OUTFLOW_MARGIN,
+        length: OUTFLOW_LENGTH,
+    };
+    match c {
+        WordOr::Word(FlowWord::NoFlow) => FlowBc::NoFlow,
+        WordOr::Word(FlowWord::Drained) => FlowBc::Pressure(p0),
+        WordOr::Word(FlowWord::Outflow) => FlowBc::Outflow(outflow_defaults),
+        WordOr::Full(f) => match f.kind {
+            FlowKind::Pressure => {
+                ck.unused(&field("critical"), f.critical.is_some(), "kind `pressure`");
+                ck.unused(&field("length"), f.length.is_some(), "kind `pressure`");
+                let p = ck
+                    .needed(&field("pressure"), f.pressure.as_ref(), "kind `pressure` needs it")
+                    .map_or(f64::NAN, |q| ck.si(&field("pressure"), q, Dimension::Pressure));
+                FlowBc::Pressure(p)
+            }
+            FlowKind::Outflow => {
+                ck.unused(&field("pressure"), f.pressure.is_some(), "kind `outflow`");
+                FlowBc::Outflow(Outflow {
+                    critical: f.critical.as_ref().map_or(outflow_defaults.critical, |q| {
+                        ck.si(&field("critical"), q, Dimension::Pressure)
+                    }),
+                    length: f.length.as_ref().map_or(outflow_defaults.length, |q| {
+                        ck.positive(&field("length"), q, Dimension::Length)
+                    }),
+                })
+            }
+        },
+    }
+}
+
+/// Default margin of the outflow's critical pressure over the initial pressure (MODEL.md:
+/// "just higher than the initial pressure", 1 kPa), Pa.
+pub const OUTFLOW_MARGIN: f64 = 1e3;
+/// Default characteristic length l_q of Eq. 69 (1 mm in Sect. 6.2), m.
+pub const OUTFLOW_LENGTH: f64 = 1e-3;
 
 fn mechanical_full(ck: &mut Checker, mk: &str, f: &MechanicalFull, confining: f64) -> MechanicalBc {
     let field = |name: &str| format!("{mk}.{name}");

@@ -1,0 +1,486 @@
+//! The two-phase (water + gas) element of the HM half of the staggered scheme (Sects. 4
+//! and 5): unknowns u, p_w, p_g per node, the phase field d frozen.
+//!
+//! Momentum (Eq. 64): ∫ ∇ˢη : σ' − ∫ π ∇·η = ∫ η·t̄, with the average pore pressure
+//! π = S_w p_w + (1 − S_w) p_g = p_g − S_w p_c (MODEL.md "Mechanics").
+//!
+//! Water (Eq. 65, volume form, times Δt):
+//! ∫ θ [S_w Δε_v + φ S_w Δp_w/K_w + φ (S_w − S_wₙ) − Δt s_w/ρ_w] + Δt ∫ ∇θ·(k k_rw/μ_w)∇p_w
+//! + Eq. 68 on p_w.
+//!
+//! Gas (Eq. 66 in mass form with the ideal gas ρ_g = p_g M/(R T), MODEL.md "Flow"):
+//! ∫ θ [ρ_g S_g Δε_v + φ (ρ_g S_g − ρ_gₙ S_gₙ) − Δt s_g] + Δt ∫ ∇θ·ρ_g (k k_rg/μ_g)∇p_g
+//! + ρ̄_g × Eq. 68 on p_g (ρ̄_g of the element-mean gas pressure).
+//!
+//! The saturation changes enter as differences S − Sₙ, not as (∂S/∂p_c) Δp_c (the
+//! mass-conservative form of Celia et al. 1990), so the stored masses are exact whatever
+//! the step; the old saturation is evaluated with the phase field at the step's start.
+//! S_g = 1 − S_w; the derivative of the storage with respect to p_c appears only in the
+//! tangent. Near full saturation dS_w/dp_c → 0 (`retention::van_genuchten`), so the gas
+//! equation of a water-filled matrix keeps only its small gas capacity φ S_g ρ_g/p_g, its
+//! flux with the gas relative-permeability floor (Eq. 61) and the stabilisation: it stays
+//! a well-posed diffusion problem for p_g, and the tangent stays continuous across
+//! p_c = 0 (S_w = 1, zero slope on both sides).
+
+use super::hm::{add_momentum, hydraulic_point, modified_strain, ElementInput, Stabilisation};
+use crate::fem::ElementGeometry;
+use crate::material::hydraulics::transition;
+use crate::material::relperm::{
+    fourar_lenormand_gas, fourar_lenormand_water, matrix_gas, mualem_water, MatrixGasRelPerm,
+};
+use crate::material::retention::{van_genuchten, RetentionBlend, PE_FRACTURE, VG_M};
+use crate::material::split::{degradation, split_stress, DegradedStress};
+
+/// Molar gas constant, J/(mol K).
+pub const GAS_CONSTANT: f64 = 8.314_462_618;
+
+/// Local offsets of the water and gas pressures among a node's four unknowns.
+pub const OFF_PW: usize = 2;
+pub const OFF_PG: usize = 3;
+
+/// An ideal gas (MODEL.md "Flow" **[choice]**).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gas {
+    /// Molar mass, kg/mol.
+    pub molar_mass: f64,
+    /// Dynamic viscosity, Pa s.
+    pub viscosity: f64,
+    /// Temperature, K.
+    pub temperature: f64,
+}
+
+impl Gas {
+    /// Helium at 20 °C, the gas of the tests the paper's parameters come from.
+    pub const HELIUM: Gas = Gas {
+        molar_mass: 4.0e-3,
+        viscosity: 1.96e-5,
+        temperature: 293.15,
+    };
+
+    /// dρ_g/dp_g = M/(R T), s²/m²; ρ_g = this × p_g.
+    pub fn density_slope(&self) -> f64 {
+        self.molar_mass / (GAS_CONSTANT * self.temperature)
+    }
+}
+
+/// Retention and relative-permeability choices of a two-phase run (Sect. 4.2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TwoPhaseParams {
+    pub gas: Gas,
+    /// van Genuchten shape parameter m of matrix and fracture, Eq. 58.
+    pub m: f64,
+    /// Entry value of a developed fracture, Pa (the matrix value is the material's).
+    pub fracture_entry_value: f64,
+    pub blend: RetentionBlend,
+    pub matrix_gas: MatrixGasRelPerm,
+}
+
+impl Default for TwoPhaseParams {
+    /// MODEL.md: helium, m = 0.45, fracture entry value 5 Pa, entry value blended, gas
+    /// power law with the 1e-4 floor.
+    fn default() -> Self {
+        Self {
+            gas: Gas::HELIUM,
+            m: VG_M,
+            fracture_entry_value: PE_FRACTURE,
+            blend: RetentionBlend::EntryValue,
+            matrix_gas: MatrixGasRelPerm::default(),
+        }
+    }
+}
+
+/// Saturation and relative permeabilities at a point, with their derivatives with
+/// respect to the capillary pressure p_c = p_g − p_w.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PorePoint {
+    pub s_w: f64,
+    pub ds_dpc: f64,
+    pub krw: f64,
+    pub dkrw_dpc: f64,
+    pub krg: f64,
+    pub dkrg_dpc: f64,
+}
+
+/// Retention (Eq. 58) and relative permeabilities (Eqs. 59–63) at capillary pressure
+/// `pc` where the transition function is `z` = Z(d) (Eq. 55) and the matrix entry value
+/// is `pe_matrix` (`water_viscosity` enters the viscosity ratio of Eq. 63). Each property is blended between its matrix and fracture value by
+/// Eq. 54: the relative permeabilities always, the retention by `params.blend`: with
+/// [`RetentionBlend::EntryValue`] one curve of the blended entry value gives one S_w for
+/// both relative-permeability laws; with [`RetentionBlend::Saturation`] each law takes the
+/// saturation of its own curve.
+pub fn pore_point(params: &TwoPhaseParams, pe_matrix: f64, water_viscosity: f64, pc: f64, z: f64) -> PorePoint {
+    let m = params.m;
+    let (sp, sf) = match params.blend {
+        RetentionBlend::EntryValue => {
+            let pe = z * params.fracture_entry_value + (1.0 - z) * pe_matrix;
+            let s = van_genuchten(pc, pe, m);
+            (s, s)
+        }
+        RetentionBlend::Saturation => (
+            van_genuchten(pc, pe_matrix, m),
+            van_genuchten(pc, params.fracture_entry_value, m),
+        ),
+    };
+    let (wp, wf) = (mualem_water(sp.s_w, m), fourar_lenormand_water(sf.s_w));
+    let (gp, gf) = (
+        matrix_gas(params.matrix_gas, sp.s_w, m),
+        fourar_lenormand_gas(sf.s_w, params.gas.viscosity, water_viscosity),
+    );
+    let mix = |p: f64, f: f64| z * f + (1.0 - z) * p;
+    PorePoint {
+        s_w: mix(sp.s_w, sf.s_w),
+        ds_dpc: mix(sp.ds_dpc, sf.ds_dpc),
+        krw: mix(wp.kr, wf.kr),
+        dkrw_dpc: mix(wp.dkr_ds * sp.ds_dpc, wf.dkr_ds * sf.ds_dpc),
+        krg: mix(gp.kr, gf.kr),
+        dkrg_dpc: mix(gp.dkr_ds * sp.ds_dpc, gf.dkr_ds * sf.ds_dpc),
+    }
+}
+
+/// Water volume and gas mass an element stores over a step (per metre of thickness).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Stored {
+    pub water: f64,
+    pub gas: f64,
+}
+
+/// Residual `r` and row-major tangent `k` (16 × 16) of one two-phase element; local dofs
+/// per node (u_x, u_y, p_w, p_g). `d` is the frozen nodal phase field and `d_n` the one at
+/// the step's start (for the old saturation). `rref` receives per row the sum of the
+/// magnitudes of the residual's terms, with the fluid present (φ S_w p_w/K_w for water,
+/// φ ρ_g S_g for gas) among them, as for the single-phase element.
+#[allow(clippy::too_many_arguments)]
+pub fn two_phase_element(
+    g: &ElementGeometry,
+    inp: &ElementInput,
+    tp: &TwoPhaseParams,
+    x: &[f64],
+    xn: &[f64],
+    d: &[f64; 4],
+    d_n: &[f64; 4],
+    k: &mut [f64],
+    r: &mut [f64],
+    rref: &mut [f64],
+) -> Stored {
+    const NF: usize = 4;
+    const NE: usize = 16;
+    k[..NE * NE].fill(0.0);
+    r[..NE].fill(0.0);
+    rref[..NE].fill(0.0);
+    let mut stored = Stored::default();
+    let m = inp.mat;
+    let (lam, mu) = (m.elastic.lambda, m.elastic.mu);
+    let (dt, kw, muw, mug) = (inp.dt, m.fluid_bulk, m.viscosity, tp.gas.viscosity);
+    let c = tp.gas.density_slope();
+    let hy = &inp.hydraulics;
+    let mut mass = [[0.0; 4]; 4];
+    let mut mvec = [0.0; 4];
+    for q in 0..4 {
+        let w = g.wdet[q];
+        let n = &g.n[q];
+        let dn = &g.grad[q];
+        let eps = modified_strain(dn, NF, |i| x[i], &inp.eps0);
+        let at = |v: &[f64; 4]| (0..4).map(|a| n[a] * v[a]).sum::<f64>();
+        let (dq, dq_n) = (at(d), at(d_n));
+        let grad_d = (0..4).fold([0.0, 0.0], |acc, a| {
+            [acc[0] + dn[a][0] * d[a], acc[1] + dn[a][1] * d[a]]
+        });
+        let DegradedStress {
+            stress: sig,
+            tangent: dmat,
+            ..
+        } = split_stress(inp.split, lam, mu, &eps, degradation(dq, inp.degradation_k));
+        let (mut div_inc, mut pw, mut pg, mut pw_n, mut pg_n) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        let (mut gw, mut gg) = ([0.0; 2], [0.0; 2]);
+        for a in 0..4 {
+            let (pwa, pga) = (x[NF * a + OFF_PW], x[NF * a + OFF_PG]);
+            div_inc += dn[a][0] * (x[NF * a] - xn[NF * a]) + dn[a][1] * (x[NF * a + 1] - xn[NF * a + 1]);
+            pw += n[a] * pwa;
+            pg += n[a] * pga;
+            pw_n += n[a] * xn[NF * a + OFF_PW];
+            pg_n += n[a] * xn[NF * a + OFF_PG];
+            for i in 0..2 {
+                gw[i] += dn[a][i] * pwa;
+                gg[i] += dn[a][i] * pga;
+            }
+        }
+        let (z, z_n) = (
+            transition(dq, hy.theta_t, hy.d_cr),
+            transition(dq_n, hy.theta_t, hy.d_cr),
+        );
+        let (pc, pc_n) = (pg - pw, pg_n - pw_n);
+        let pp = pore_point(tp, m.entry_value, muw, pc, z);
+        let s_n = pore_point(tp, m.entry_value, muw, pc_n, z_n).s_w;
+        let (s, sp) = (pp.s_w, pp.ds_dpc);
+        // Average pore pressure π = p_g − S_w p_c and its derivatives.
+        let pi = pg - s * pc;
+        let (dpi_dpw, dpi_dpg) = (s + sp * pc, 1.0 - s - sp * pc);
+        add_momentum(
+            w,
+            n,
+            dn,
+            NF,
+            &sig,
+            &dmat,
+            pi,
+            inp.crack_pressure,
+            grad_d,
+            NE,
+            k,
+            r,
+            rref,
+        );
+
+        let hp = hydraulic_point(inp, &eps, dq, grad_d);
+        let (phi, dphi) = (hp.porosity, hp.dporosity_dev);
+        let kt = hp.k;
+        let kdot = |v: [f64; 2]| [kt[0] * v[0] + kt[2] * v[1], kt[2] * v[0] + kt[1] * v[1]];
+        // Strain derivative of K v, per Voigt strain component j.
+        let dkdot = |v: [f64; 2], j: usize| {
+            [
+                hp.dk[0][j] * v[0] + hp.dk[2][j] * v[1],
+                hp.dk[2][j] * v[0] + hp.dk[1][j] * v[1],
+            ]
+        };
+        let (kgw, kgg) = (kdot(gw), kdot(gg));
+        let dpw = pw - pw_n;
+        // Water storage Ww and its derivatives (per unit N_b) in p_c, p_w (direct) and ε_v.
+        let ww = s * div_inc + phi * s * dpw / kw + phi * (s - s_n);
+        let dww_dpc = sp * div_inc + phi * sp * dpw / kw + phi * sp;
+        let dww_dpw = phi * s / kw;
+        let dww_dev = s + dphi * (s * dpw / kw + s - s_n);
+        // Gas storage Wg (mass).
+        let (rho, rho_n) = (c * pg, c * pg_n);
+        let (sg, sg_n) = (1.0 - s, 1.0 - s_n);
+        let wg = rho * sg * div_inc + phi * (rho * sg - rho_n * sg_n);
+        let dwg_dpc = -rho * sp * div_inc - phi * rho * sp;
+        let dwg_dpg = c * sg * div_inc + phi * c * sg;
+        let dwg_dev = rho * sg + dphi * (rho * sg - rho_n * sg_n);
+        stored.water += w * ww;
+        stored.gas += w * wg;
+        let (src_w, src_g) = (dt * inp.source, dt * inp.gas_source);
+        let (mw, mg) = (pp.krw / muw, rho * pp.krg / mug);
+        for a in 0..4 {
+            let (ax, ay) = (dn[a][0], dn[a][1]);
+            let (ia, ja, wa, ga) = (NF * a, NF * a + 1, NF * a + OFF_PW, NF * a + OFF_PG);
+            let fw = dt * mw * (ax * kgw[0] + ay * kgw[1]);
+            let fg = dt * mg * (ax * kgg[0] + ay * kgg[1]);
+            r[wa] += w * (n[a] * (ww - src_w) + fw);
+            r[ga] += w * (n[a] * (wg - src_g) + fg);
+            rref[wa] += w
+                * (n[a]
+                    * ((s * div_inc).abs()
+                        + phi * s * (dpw.abs() + pw.abs()) / kw
+                        + phi * (s - s_n).abs()
+                        + src_w.abs())
+                    + fw.abs());
+            rref[ga] += w
+                * (n[a]
+                    * ((rho * sg * div_inc).abs() + phi * (rho * sg + (rho * sg - rho_n * sg_n).abs()) + src_g.abs())
+                    + fg.abs());
+            mvec[a] += w * n[a];
+            // ∇N_a · (K ∇p) derivative parts that do not depend on b.
+            let gw_dot = ax * kgw[0] + ay * kgw[1];
+            let gg_dot = ax * kgg[0] + ay * kgg[1];
+            for b in 0..4 {
+                let (bx, by) = (dn[b][0], dn[b][1]);
+                let (ib, jb, wb, gb) = (NF * b, NF * b + 1, NF * b + OFF_PW, NF * b + OFF_PG);
+                let nab = n[a] * n[b];
+                // Momentum coupling −∫ π ∇·η.
+                k[ia * NE + wb] -= w * ax * dpi_dpw * n[b];
+                k[ja * NE + wb] -= w * ay * dpi_dpw * n[b];
+                k[ia * NE + gb] -= w * ax * dpi_dpg * n[b];
+                k[ja * NE + gb] -= w * ay * dpi_dpg * n[b];
+                let kgrad_b = kdot([bx, by]);
+                let lap = ax * kgrad_b[0] + ay * kgrad_b[1];
+                // Water row.
+                let dfw_dpc = dt * pp.dkrw_dpc / muw * gw_dot;
+                k[wa * NE + wb] += w * (nab * (dww_dpw - dww_dpc) + dt * mw * lap - dfw_dpc * n[b]);
+                k[wa * NE + gb] += w * (nab * dww_dpc + dfw_dpc * n[b]);
+                // Gas row.
+                let dfg_dpc = dt * rho * pp.dkrg_dpc / mug * gg_dot;
+                let dfg_dpg = dt * c * pp.krg / mug * gg_dot;
+                k[ga * NE + gb] += w * (nab * (dwg_dpg + dwg_dpc) + dt * mg * lap + (dfg_dpg + dfg_dpc) * n[b]);
+                k[ga * NE + wb] += w * (-nab * dwg_dpc - dfg_dpc * n[b]);
+                // Strain dependence: ε = (bx u_x, by u_y, by u_x + bx u_y) per node b.
+                for (col, de) in [(ib, [bx, 0.0, by]), (jb, [0.0, by, bx])] {
+                    let dev = de[0] + de[1];
+                    let (mut dfw, mut dfg) = (0.0, 0.0);
+                    for (j, &dej) in de.iter().enumerate() {
+                        if dej != 0.0 {
+                            let (vw, vg) = (dkdot(gw, j), dkdot(gg, j));
+                            dfw += dej * (ax * vw[0] + ay * vw[1]);
+                            dfg += dej * (ax * vg[0] + ay * vg[1]);
+                        }
+                    }
+                    k[wa * NE + col] += w * (n[a] * dww_dev * dev + dt * mw * dfw);
+                    k[ga * NE + col] += w * (n[a] * dwg_dev * dev + dt * mg * dfg);
+                }
+                mass[a][b] += w * nab;
+            }
+        }
+    }
+    if inp.stabilisation == Stabilisation::Ppp {
+        // Eq. 68 on both pressures; the gas one in mass form, times ρ̄_g = c Π p_g.
+        let vol: f64 = mvec.iter().sum();
+        let tau = 1.0 / (2.0 * mu);
+        let pg_mean = (0..4).map(|b| mvec[b] * x[NF * b + OFF_PG]).sum::<f64>() / vol;
+        let rho_bar = c * pg_mean;
+        let mut sdp = [0.0; 4];
+        for a in 0..4 {
+            for b in 0..4 {
+                let s = tau * (mass[a][b] - mvec[a] * mvec[b] / vol);
+                let (wa, wb) = (NF * a + OFF_PW, NF * b + OFF_PW);
+                let (ga, gb) = (NF * a + OFF_PG, NF * b + OFF_PG);
+                k[wa * NE + wb] += s;
+                r[wa] += s * (x[wb] - xn[wb]);
+                rref[wa] += (s * (x[wb] - xn[wb])).abs();
+                sdp[a] += s * (x[gb] - xn[gb]);
+                k[ga * NE + gb] += rho_bar * s;
+            }
+        }
+        for a in 0..4 {
+            let ga = NF * a + OFF_PG;
+            r[ga] += rho_bar * sdp[a];
+            rref[ga] += (rho_bar * sdp[a]).abs();
+            for b in 0..4 {
+                k[ga * NE + NF * b + OFF_PG] += c * mvec[b] / vol * sdp[a];
+            }
+        }
+    }
+    stored
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::material::elasticity::{Elastic, Sym2};
+    use crate::material::split::EnergySplit;
+    use crate::model::hm::{FracturePermeability, Hydraulics, PoroMaterial};
+
+    fn inputs(mat: &PoroMaterial, hydraulics: Hydraulics) -> ElementInput<'_> {
+        ElementInput {
+            mat,
+            eps0: Sym2::new(-1e-2, 2e-3, 3e-3),
+            source: 0.0,
+            gas_source: 1e-3,
+            dt: 10.0,
+            stabilisation: Stabilisation::Ppp,
+            degradation_k: 1e-6,
+            split: EnergySplit::Spectral,
+            crack_pressure: 0.0,
+            hydraulics,
+            h_e: 1e-3,
+        }
+    }
+
+    /// The two-phase tangent is the exact derivative of the residual (central
+    /// differences), on a damaged element partly desaturated (p_c across the entry value),
+    /// for both retention blends, both matrix gas laws and both fracture permeabilities.
+    #[test]
+    fn two_phase_tangent_matches_finite_differences() {
+        let g = ElementGeometry::new(&[[0.0, 0.0], [1.1e-3, 0.1e-3], [1.2e-3, 0.9e-3], [-0.1e-3, 1.0e-3]]);
+        let mat = PoroMaterial {
+            entry_value: 0.3e6,
+            ..PoroMaterial::with_water(Elastic::from_young_poisson(307e6, 0.4), 0.044, 3.4e-21)
+        };
+        let cases = [
+            (
+                RetentionBlend::EntryValue,
+                MatrixGasRelPerm::default(),
+                FracturePermeability::Multiplier(10.0),
+            ),
+            (
+                RetentionBlend::Saturation,
+                MatrixGasRelPerm::Mualem,
+                FracturePermeability::Multiplier(10.0),
+            ),
+            (
+                RetentionBlend::EntryValue,
+                MatrixGasRelPerm::default(),
+                FracturePermeability::CubicLaw { residual_aperture: 0.0 },
+            ),
+        ];
+        for (blend, gas_law, fracture) in cases {
+            let tp = TwoPhaseParams {
+                blend,
+                matrix_gas: gas_law,
+                ..TwoPhaseParams::default()
+            };
+            let inp = inputs(
+                &mat,
+                Hydraulics {
+                    fracture,
+                    ..Hydraulics::DEFAULT
+                },
+            );
+            let d = [0.1, 0.85, 0.95, 0.3];
+            let d_n = [0.05, 0.8, 0.9, 0.2];
+            let (mut x, mut xn) = (vec![0.0; 16], vec![0.0; 16]);
+            for i in 0..16 {
+                let s = (i as f64 * 0.37).sin();
+                match i % 4 {
+                    2 => {
+                        x[i] = 1e6 * (1.0 + 0.2 * s);
+                        xn[i] = 1e6;
+                    }
+                    3 => {
+                        x[i] = 1.3e6 + 0.4e6 * s;
+                        xn[i] = 1.05e6;
+                    }
+                    _ => {
+                        x[i] = 1e-5 * s;
+                        xn[i] = 0.5e-5 * s;
+                    }
+                }
+            }
+            let (mut k, mut r, mut rref) = (vec![0.0; 256], vec![0.0; 16], vec![0.0; 16]);
+            two_phase_element(&g, &inp, &tp, &x, &xn, &d, &d_n, &mut k, &mut r, &mut rref);
+            let (mut kp, mut rp, mut rm) = (vec![0.0; 256], vec![0.0; 16], vec![0.0; 16]);
+            for j in 0..16 {
+                let h = if j % 4 >= 2 { 1.0 } else { 1e-11 };
+                let (mut xp, mut xm) = (x.clone(), x.clone());
+                xp[j] += h;
+                xm[j] -= h;
+                two_phase_element(&g, &inp, &tp, &xp, &xn, &d, &d_n, &mut kp, &mut rp, &mut rref);
+                two_phase_element(&g, &inp, &tp, &xm, &xn, &d, &d_n, &mut kp, &mut rm, &mut rref);
+                for i in 0..16 {
+                    let fd = (rp[i] - rm[i]) / (2.0 * h);
+                    let row_max = (0..16).map(|c| k[i * 16 + c].abs()).fold(0.0, f64::max);
+                    assert!(
+                        (fd - k[i * 16 + j]).abs() <= 1e-6 * row_max,
+                        "{blend:?}, {gas_law:?}, {fracture:?}: K[{i}][{j}] = {} vs fd {fd}",
+                        k[i * 16 + j]
+                    );
+                }
+            }
+        }
+    }
+
+    /// Hand-computed values of the pore point: matrix (Z = 0) at p_c = P_e, where
+    /// S_w = 2^(−m); fracture (Z = 1) Fourar–Lenormand at the same saturation.
+    #[test]
+    fn pore_point_matches_hand_values() {
+        let tp = TwoPhaseParams::default();
+        let m = tp.m;
+        let s = 2f64.powf(-m);
+        let p = pore_point(&tp, 18e6, 1e-3, 18e6, 0.0);
+        assert!((p.s_w - s).abs() < 1e-14);
+        let krw = s.sqrt() * (1.0 - (1.0 - s.powf(1.0 / m)).powf(m)).powi(2);
+        assert!((p.krw - krw).abs() < 1e-14);
+        assert!((p.krg - ((1.0 - s).powi(3) + 1e-4)).abs() < 1e-14);
+        let f = pore_point(&tp, 18e6, 1e-3, 5.0, 1.0);
+        assert!((f.s_w - s).abs() < 1e-14);
+        assert!((f.krw - 0.5 * s * s * (3.0 - s)).abs() < 1e-14);
+        let sg = 1.0 - s;
+        let r = 1.96e-5 / 1e-3;
+        assert!((f.krg - (sg.powi(3) + 1.5 * r * sg * (1.0 - sg * sg))).abs() < 1e-14);
+        // Saturated (p_c ≤ 0): S_w = 1, k_rw = 1, k_rg = floor, all slopes zero.
+        let w = pore_point(&tp, 18e6, 1e-3, -1e3, 0.0);
+        assert_eq!(
+            (w.s_w, w.ds_dpc, w.krw, w.dkrw_dpc, w.dkrg_dpc),
+            (1.0, 0.0, 1.0, 0.0, 0.0)
+        );
+        assert!((w.krg - 1e-4).abs() < 1e-18);
+    }
+}
