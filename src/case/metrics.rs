@@ -3,7 +3,7 @@
 //! drained side. Elements of the source zones (injection, initial damage) never count.
 
 use super::build::Probes;
-use super::series::{MonitorValue, Sample};
+use super::series::{GasValue, MonitorValue, Sample};
 use crate::solver::staggered::Simulation;
 
 /// Phase-field value above which a point counts as fractured (the Z(d) threshold d_cr).
@@ -29,15 +29,21 @@ pub(crate) fn elem_mean(nodes: &[usize; 4], v: &[f64]) -> f64 {
 pub fn sample(sim: &Simulation, probes: &Probes) -> Sample {
     let mesh = &sim.hm.setup.mesh;
     let (u, p) = sim.hm.split_state(&sim.state.x);
-    let (mut pa, mut area) = (0.0, 0.0);
+    let pg = sim.hm.gas_pressure(&sim.state.x);
+    let s_w = sim.hm.saturation(&sim.state.x, &sim.state.d);
+    let (mut pa, mut pga, mut area) = (0.0, 0.0, 0.0);
     for &e in &probes.injection_elems {
         let a = sim.hm.geometry.elems[e].area();
         pa += a * elem_mean(&mesh.elems()[e], &p);
+        if let Some(pg) = &pg {
+            pga += a * elem_mean(&mesh.elems()[e], pg);
+        }
         area += a;
     }
     Sample {
         t: sim.state.t,
         p_inj: if area > 0.0 { pa / area } else { f64::NAN },
+        pg_inj: pg.as_ref().map(|_| if area > 0.0 { pga / area } else { f64::NAN }),
         max_d: sim.state.d.iter().copied().fold(0.0, f64::max),
         fracture_length: fracture_shape(sim, probes).map_or(0.0, |f| f.length),
         monitors: probes
@@ -47,6 +53,10 @@ pub fn sample(sim: &Simulation, probes: &Probes) -> Sample {
                 pw: p[n],
                 uy: u[n][1],
                 d: sim.state.d[n],
+                gas: pg
+                    .as_ref()
+                    .zip(s_w.as_ref())
+                    .map(|(pg, s)| GasValue { pg: pg[n], s_w: s[n] }),
             })
             .collect(),
     }

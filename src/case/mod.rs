@@ -70,6 +70,8 @@ pub struct CaseOutcome {
     pub mass_error_max_water: Option<f64>,
     /// The same for the gas (None unless two-phase).
     pub mass_error_max_gas: Option<f64>,
+    /// Water and gas were solved for (the summary then has the gas columns).
+    pub two_phase: bool,
     /// Where the solver's time went (zero for a case read back from its files).
     pub timings: Timings,
 }
@@ -90,6 +92,7 @@ impl CaseOutcome {
             wall_s,
             mass_error_max_water: None,
             mass_error_max_gas: None,
+            two_phase: false,
             timings: Timings::default(),
         }
     }
@@ -270,6 +273,7 @@ pub fn run(
         wall_s,
         mass_error_max_water: water_tally.max_relative_error,
         mass_error_max_gas: gas_tally.max_relative_error,
+        two_phase: sim.hm.is_two_phase(),
         timings: sim.timings(),
     }
 }
@@ -287,6 +291,7 @@ impl MassTally {
         self.total.injected += b.injected;
         self.total.stored += b.stored;
         self.total.outflow += b.outflow;
+        self.total.moved += b.moved;
         let e = b.relative_error();
         self.max_relative_error = Some(self.max_relative_error.map_or(e, |m| m.max(e)));
     }

@@ -12,6 +12,8 @@ pub struct Sample {
     pub t: f64,
     /// Mean water pressure over the injection zones, Pa.
     pub p_inj: f64,
+    /// Mean gas pressure over the injection zones (two-phase runs), Pa.
+    pub pg_inj: Option<f64>,
     pub max_d: f64,
     pub fracture_length: f64,
     /// Monitor values in the order of the case's monitors.
@@ -26,6 +28,15 @@ pub struct MonitorValue {
     /// Vertical displacement, m.
     pub uy: f64,
     pub d: f64,
+    /// Gas pressure, Pa, and water saturation (two-phase runs).
+    pub gas: Option<GasValue>,
+}
+
+/// The two-phase values at a monitor point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GasValue {
+    pub pg: f64,
+    pub s_w: f64,
 }
 
 /// A time as it appears in column and file names: `2000s`, `12p5s`.
@@ -34,16 +45,28 @@ pub fn time_label(t: f64) -> String {
 }
 
 /// The leading columns of `timeseries.csv`; each monitor adds `<name>_pw_mpa`,
-/// `<name>_uy_mm` and `<name>_d`.
+/// `<name>_uy_mm` and `<name>_d`. A two-phase run adds `pg_inj_mpa` after these four and
+/// `<name>_pg_mpa`, `<name>_sw` to each monitor.
 pub const SERIES_COLUMNS: [&str; 4] = ["t_s", "p_inj_mpa", "max_d", "fracture_length_mm"];
+const PG_INJ: &str = "pg_inj_mpa";
+
+/// The columns of a monitor.
+fn monitor_columns(m: &str, two_phase: bool) -> Vec<String> {
+    let mut c = vec![format!("{m}_pw_mpa"), format!("{m}_uy_mm"), format!("{m}_d")];
+    if two_phase {
+        c.extend([format!("{m}_pg_mpa"), format!("{m}_sw")]);
+    }
+    c
+}
 
 /// The columns of `timeseries.csv` for the given monitors.
-pub fn series_columns(monitor_names: &[String]) -> Vec<String> {
+pub fn series_columns(monitor_names: &[String], two_phase: bool) -> Vec<String> {
     let mut header: Vec<String> = SERIES_COLUMNS.iter().map(|c| c.to_string()).collect();
+    if two_phase {
+        header.push(PG_INJ.into());
+    }
     for m in monitor_names {
-        header.push(format!("{m}_pw_mpa"));
-        header.push(format!("{m}_uy_mm"));
-        header.push(format!("{m}_d"));
+        header.extend(monitor_columns(m, two_phase));
     }
     header
 }
@@ -52,19 +75,21 @@ pub fn series_columns(monitor_names: &[String]) -> Vec<String> {
 /// units. An error names the file and what is wrong with it.
 pub fn read_timeseries(path: &Path) -> Result<(Vec<String>, Vec<Sample>), ReadError> {
     let (header, records) = read_table(path)?;
-    let n = SERIES_COLUMNS.len();
-    if header.len() < n || header[..n] != SERIES_COLUMNS || !(header.len() - n).is_multiple_of(3) {
+    let two_phase = header.get(SERIES_COLUMNS.len()).is_some_and(|c| c == PG_INJ);
+    let n = SERIES_COLUMNS.len() + usize::from(two_phase);
+    let per = if two_phase { 5 } else { 3 };
+    if header.len() < n || header[..4] != SERIES_COLUMNS || !(header.len() - n).is_multiple_of(per) {
         return Err(ReadError::content(
             path,
             format!("unexpected header {}", header.join(",")),
         ));
     }
     let mut names = Vec::new();
-    for triple in header[n..].chunks(3) {
-        let name = triple[0]
+    for cols in header[n..].chunks(per) {
+        let name = cols[0]
             .strip_suffix("_pw_mpa")
-            .filter(|m| triple[1] == format!("{m}_uy_mm") && triple[2] == format!("{m}_d"))
-            .ok_or_else(|| ReadError::content(path, format!("unexpected monitor columns {}", triple.join(","))))?;
+            .filter(|m| monitor_columns(m, two_phase) == cols)
+            .ok_or_else(|| ReadError::content(path, format!("unexpected monitor columns {}", cols.join(","))))?;
         names.push(name.to_string());
     }
     let mut samples = Vec::new();
@@ -81,14 +106,19 @@ pub fn read_timeseries(path: &Path) -> Result<(Vec<String>, Vec<Sample>), ReadEr
         samples.push(Sample {
             t: v[0],
             p_inj: v[1] * 1e6,
+            pg_inj: two_phase.then(|| v[4] * 1e6),
             max_d: v[2],
             fracture_length: v[3] * 1e-3,
             monitors: v[n..]
-                .chunks(3)
+                .chunks(per)
                 .map(|m| MonitorValue {
                     pw: m[0] * 1e6,
                     uy: m[1] * 1e-3,
                     d: m[2],
+                    gas: two_phase.then(|| GasValue {
+                        pg: m[3] * 1e6,
+                        s_w: m[4],
+                    }),
                 })
                 .collect(),
         });
@@ -98,7 +128,8 @@ pub fn read_timeseries(path: &Path) -> Result<(Vec<String>, Vec<Sample>), ReadEr
 
 /// Writes `timeseries.csv` (atomically).
 pub fn write_timeseries(monitor_names: &[String], samples: &[Sample], path: &Path) -> std::io::Result<()> {
-    let header = series_columns(monitor_names);
+    let two_phase = samples.first().is_some_and(|s| s.pg_inj.is_some());
+    let header = series_columns(monitor_names, two_phase);
     let rows: Vec<Vec<String>> = samples
         .iter()
         .map(|s| {
@@ -108,10 +139,21 @@ pub fn write_timeseries(monitor_names: &[String], samples: &[Sample], path: &Pat
                 format!("{}", s.max_d),
                 format!("{}", s.fracture_length * 1e3),
             ];
+            if two_phase {
+                r.push(format!("{}", s.pg_inj.unwrap_or(f64::NAN) / 1e6));
+            }
             for m in &s.monitors {
                 r.push(format!("{}", m.pw / 1e6));
                 r.push(format!("{}", m.uy * 1e3));
                 r.push(format!("{}", m.d));
+                if two_phase {
+                    let g = m.gas.unwrap_or(GasValue {
+                        pg: f64::NAN,
+                        s_w: f64::NAN,
+                    });
+                    r.push(format!("{}", g.pg / 1e6));
+                    r.push(format!("{}", g.s_w));
+                }
             }
             r
         })

@@ -93,6 +93,9 @@ pub struct DirectSolver {
     col_scale: Vec<f64>,
     scaled: Vec<f64>,
     scaled_rhs: Vec<f64>,
+    /// Work vectors of the LU's iterative refinement.
+    refine_b: Vec<f64>,
+    refine_r: Vec<f64>,
     /// Whether `symbolic` holds a valid LU of the last factorised matrix (with its scales).
     has_factor: bool,
     /// The solver of `Method::QuasiDefinite`.
@@ -113,6 +116,8 @@ impl DirectSolver {
             col_scale: Vec::new(),
             scaled: Vec::new(),
             scaled_rhs: Vec::new(),
+            refine_b: Vec::new(),
+            refine_r: Vec::new(),
             has_factor: false,
             kept: None,
         }
@@ -239,7 +244,9 @@ impl DirectSolver {
                 self.has_factor = true;
                 self.stats.numeric_s += t.elapsed().as_secs_f64();
                 let t = Instant::now();
+                self.refine_b.clone_from(rhs);
                 lu.solve_in_place(rhs);
+                refine(a, lu, &self.refine_b, rhs, &mut self.refine_r);
                 self.stats.solve_s += t.elapsed().as_secs_f64();
             }
             Symbolic::Llt(s) => {
@@ -333,6 +340,39 @@ impl DirectSolver {
             Ok(())
         } else {
             Err(SolveError::BadSolution { relative_residual: rel })
+        }
+    }
+}
+
+/// Steps of iterative refinement after an LU solve, at most.
+const LU_REFINEMENT_STEPS: usize = 2;
+
+/// Iterative refinement of an LU solution `x` of A x = b: x += A⁻¹ (b − A x) while that
+/// shrinks the residual. Threshold pivoting (and the delayed pivots of a cracked Jacobian
+/// with the nearly empty gas rows of a water-filled matrix) can leave a relative residual
+/// of 1e-7 in a single solve, which a Newton iteration with rtol 1e-8 then cannot get
+/// below; one or two refinement steps restore the working precision.
+fn refine(a: SparseColMatRef<'_, usize, f64>, lu: &mut MultifrontalLu, b: &[f64], x: &mut [f64], r: &mut Vec<f64>) {
+    let inf = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let b_norm = inf(b);
+    let mut last = f64::INFINITY;
+    for _ in 0..LU_REFINEMENT_STEPS {
+        r.clear();
+        r.extend_from_slice(b);
+        let (cp, ri, v) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
+        for j in 0..x.len() {
+            for k in cp[j]..cp[j + 1] {
+                r[ri[k]] -= v[k] * x[j];
+            }
+        }
+        let norm = inf(r);
+        if norm <= 1e-15 * b_norm || norm >= 0.5 * last {
+            return;
+        }
+        last = norm;
+        lu.solve_in_place(r);
+        for (xi, ri) in x.iter_mut().zip(r.iter()) {
+            *xi += ri;
         }
     }
 }

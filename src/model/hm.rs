@@ -188,6 +188,9 @@ pub struct HmProblem {
     constraints: Vec<Constraint>,
     edges: Vec<LoadedEdge>,
     outflow: Vec<OutflowNode>,
+    /// An element at each node (the first in element order): the material a nodal
+    /// quantity such as the saturation is evaluated with.
+    node_elem: Vec<usize>,
 }
 
 /// A boundary node of an Eq. 69 outflow side, with its share of the side's length.
@@ -363,6 +366,7 @@ impl HmProblem {
             constraints,
             edges,
             outflow,
+            node_elem,
         }
     }
 
@@ -406,6 +410,23 @@ impl HmProblem {
             (0..self.dofs.n_nodes())
                 .map(|n| x[self.dofs.dof(n, OFF_PG)])
                 .fold(f64::NEG_INFINITY, f64::max)
+        })
+    }
+
+    /// Nodal water saturation of a state with phase field `d` (Eq. 58 at the nodal p_c and
+    /// Z(d), with the entry value of an element at the node); `None` unless two-phase.
+    pub fn saturation(&self, x: &[f64], d: &[f64]) -> Option<Vec<f64>> {
+        let s = &self.setup;
+        let h = &s.hydraulics;
+        self.is_two_phase().then(|| {
+            (0..self.dofs.n_nodes())
+                .map(|n| {
+                    let m = &s.materials[s.elem_material[self.node_elem[n]]];
+                    let pc = x[self.dofs.dof(n, OFF_PG)] - x[self.dofs.dof(n, OFF_P)];
+                    let z = transition(d[n], h.theta_t, h.d_cr);
+                    two_phase::pore_point(&s.two_phase, m.entry_value, m.viscosity, pc, z).s_w
+                })
+                .collect()
         })
     }
 
@@ -752,6 +773,8 @@ impl HmStep<'_> {
             self.element(e, x, &mut w);
             water.stored += density * w.stored.water;
             gas.stored += w.stored.gas;
+            water.moved += density * w.stored.water.abs();
+            gas.moved += w.stored.gas.abs();
             let area: f64 = pb.geometry.elems[e].wdet.iter().sum();
             water.injected += self.dt * s.elem_source[e] * area;
             gas.injected += self.dt * s.elem_gas_source[e] * area;
@@ -813,6 +836,9 @@ pub struct FluidBalance {
     pub injected: f64,
     pub stored: f64,
     pub outflow: f64,
+    /// Σ over the elements of |stored|: the fluid moved within the mesh, the scale of a
+    /// step that only redistributes it (a closed water phase in a gas run).
+    pub moved: f64,
 }
 
 impl FluidBalance {
@@ -820,9 +846,10 @@ impl FluidBalance {
         self.injected - self.stored - self.outflow
     }
 
-    /// |error| over the largest of the three terms (0 when nothing moves).
+    /// |error| over the largest of the terms, the fluid moved within the mesh included (0
+    /// when nothing moves).
     pub fn relative_error(&self) -> f64 {
-        let scale = self.injected.abs().max(self.stored.abs()).max(self.outflow.abs());
+        let scale = self.injected.abs().max(self.moved).max(self.outflow.abs());
         if scale > 0.0 {
             self.error().abs() / scale
         } else {

@@ -147,8 +147,10 @@ pub struct Stored {
 /// Residual `r` and row-major tangent `k` (16 × 16) of one two-phase element; local dofs
 /// per node (u_x, u_y, p_w, p_g). `d` is the frozen nodal phase field and `d_n` the one at
 /// the step's start (for the old saturation). `rref` receives per row the sum of the
-/// magnitudes of the residual's terms, with the fluid present (φ S_w p_w/K_w for water,
-/// φ ρ_g S_g for gas) among them, as for the single-phase element.
+/// magnitudes of the residual's terms, with the fluid present (φ S_w p_w/K_w for water)
+/// among them, as for the single-phase element; for gas the mass the pores would hold if
+/// full of gas, φ ρ_g, since a water-filled matrix holds almost none and every term of its
+/// gas rows may vanish (a residual is then judged against the gas it could hold).
 #[allow(clippy::too_many_arguments)]
 pub fn two_phase_element(
     g: &ElementGeometry,
@@ -275,8 +277,7 @@ pub fn two_phase_element(
                         + src_w.abs())
                     + fw.abs());
             rref[ga] += w
-                * (n[a]
-                    * ((rho * sg * div_inc).abs() + phi * (rho * sg + (rho * sg - rho_n * sg_n).abs()) + src_g.abs())
+                * (n[a] * ((rho * sg * div_inc).abs() + phi * (rho + (rho * sg - rho_n * sg_n).abs()) + src_g.abs())
                     + fg.abs());
             mvec[a] += w * n[a];
             // ∇N_a · (K ∇p) derivative parts that do not depend on b.

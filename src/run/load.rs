@@ -246,7 +246,8 @@ fn dry_run_checks(study: &LoadedStudy) -> Result<(), StudyError> {
     let mut series = HashMap::new();
     for c in &study.cases {
         let monitor_names: Vec<String> = c.spec.outputs.monitors.iter().map(|m| m.0.clone()).collect();
-        let empty: Vec<Column> = series_columns(&monitor_names)
+        let two_phase = c.spec.flow == crate::model::hm::Flow::TwoPhase;
+        let empty: Vec<Column> = series_columns(&monitor_names, two_phase)
             .into_iter()
             .map(|n| Column::new(n.into(), Vec::<f64>::new()))
             .collect();
@@ -255,6 +256,8 @@ fn dry_run_checks(study: &LoadedStudy) -> Result<(), StudyError> {
         let outcome = CaseOutcome {
             status: Status::Ok,
             monitor_names,
+            two_phase,
+            mass_error_max_gas: two_phase.then_some(f64::NAN),
             ..CaseOutcome::failed_setup(String::new(), f64::NAN)
         };
         rows.push(summary::row(&c.expanded, &outcome, &study.metrics));

@@ -125,6 +125,12 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
             opt(s.map(|s| s.fracture_length * 1e3)),
         ));
         m.push((format!("p_inj_mpa_at_{label}"), opt(s.map(|s| s.p_inj / 1e6))));
+        if o.two_phase {
+            m.push((
+                format!("pg_inj_mpa_at_{label}"),
+                opt(s.and_then(|s| s.pg_inj).map(|p| p / 1e6)),
+            ));
+        }
     }
     m.push(("fracture_angle_deg".into(), opt(o.fracture.map(|f| f.angle_deg))));
     m.push((
@@ -148,10 +154,18 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
                 format!("{name}_d_at_{}", time_label(tq)),
                 opt(s.map(|s| s.monitors[k].d)),
             ));
+            if o.two_phase {
+                let gas = s.and_then(|s| s.monitors[k].gas);
+                m.push((
+                    format!("{name}_pg_mpa_at_{}", time_label(tq)),
+                    opt(gas.map(|g| g.pg / 1e6)),
+                ));
+                m.push((format!("{name}_sw_at_{}", time_label(tq)), opt(gas.map(|g| g.s_w))));
+            }
         }
     }
     m.push(("mass_error_max_water".into(), opt(o.mass_error_max_water)));
-    if o.mass_error_max_gas.is_some() {
+    if o.two_phase {
         m.push(("mass_error_max_gas".into(), opt(o.mass_error_max_gas)));
     }
     m.push(("steps".into(), Cell::Num(o.steps as f64)));
@@ -231,6 +245,7 @@ pub fn refresh(
         wall_s: num("wall_s").unwrap_or(f64::NAN),
         mass_error_max_water: num("mass_error_max_water"),
         mass_error_max_gas: num("mass_error_max_gas"),
+        two_phase: stored.metrics.iter().any(|(k, _)| k == "mass_error_max_gas"),
         timings: Default::default(),
     };
     row(case, &outcome, metrics)
@@ -350,6 +365,7 @@ mod tests {
         Sample {
             t,
             p_inj: p_mpa * 1e6,
+            pg_inj: None,
             max_d,
             fracture_length: 0.0,
             monitors: vec![],
