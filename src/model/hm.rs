@@ -581,6 +581,20 @@ pub(super) fn add_momentum(
     }
 }
 
+/// Eq. 68 on one element: (1/2G) ∫ (θ − Πθ)(δp − Πδp) = (1/2G) (M − m mᵀ/V) δp, from the
+/// consistent mass matrix M and its row sums m (V = Σ m).
+pub(super) fn ppp_matrix(mass: &[[f64; 4]; 4], mvec: &[f64; 4], mu: f64) -> [[f64; 4]; 4] {
+    let vol: f64 = mvec.iter().sum();
+    let tau = 1.0 / (2.0 * mu);
+    let mut s = [[0.0; 4]; 4];
+    for a in 0..4 {
+        for b in 0..4 {
+            s[a][b] = tau * (mass[a][b] - mvec[a] * mvec[b] / vol);
+        }
+    }
+    s
+}
+
 /// A time step of an [`HmProblem`]: the residual and tangent at any trial state.
 pub struct HmStep<'a> {
     problem: &'a HmProblem,
@@ -1187,12 +1201,10 @@ pub fn hm_element(
         }
     }
     if flow && inp.stabilisation == Stabilisation::Ppp {
-        // Eq. 68: (1/2G) ∫ (θ − Πθ)(δp − Πδp) = (1/2G) (M − m mᵀ/V) δp.
-        let vol: f64 = mvec.iter().sum();
-        let tau = 1.0 / (2.0 * mu);
+        let st = ppp_matrix(&mass, &mvec, mu);
         for a in 0..4 {
             for b in 0..4 {
-                let s = tau * (mass[a][b] - mvec[a] * mvec[b] / vol);
+                let s = st[a][b];
                 let (pa, pb) = (nf * a + OFF_P, nf * b + OFF_P);
                 k[pa * ne + pb] += s;
                 r[pa] += s * (x[pb] - xn[pb]);

@@ -22,7 +22,7 @@
 //! a well-posed diffusion problem for p_g, and the tangent stays continuous across
 //! p_c = 0 (S_w = 1, zero slope on both sides).
 
-use super::hm::{add_momentum, hydraulic_point, modified_strain, ElementInput, Stabilisation};
+use super::hm::{add_momentum, hydraulic_point, modified_strain, ppp_matrix, ElementInput, Stabilisation};
 use crate::fem::ElementGeometry;
 use crate::material::hydraulics::transition;
 use crate::material::relperm::{
@@ -324,13 +324,13 @@ pub fn two_phase_element(
     if inp.stabilisation == Stabilisation::Ppp {
         // Eq. 68 on both pressures; the gas one in mass form, times ρ̄_g = c Π p_g.
         let vol: f64 = mvec.iter().sum();
-        let tau = 1.0 / (2.0 * mu);
+        let st = ppp_matrix(&mass, &mvec, mu);
         let pg_mean = (0..4).map(|b| mvec[b] * x[NF * b + OFF_PG]).sum::<f64>() / vol;
         let rho_bar = c * pg_mean;
         let mut sdp = [0.0; 4];
         for a in 0..4 {
             for b in 0..4 {
-                let s = tau * (mass[a][b] - mvec[a] * mvec[b] / vol);
+                let s = st[a][b];
                 let (wa, wb) = (NF * a + OFF_PW, NF * b + OFF_PW);
                 let (ga, gb) = (NF * a + OFF_PG, NF * b + OFF_PG);
                 k[wa * NE + wb] += s;
