@@ -132,9 +132,12 @@ fn two_phase_at_full_saturation_reproduces_single_phase() {
 }
 
 /// Sect. 6.2 on a coarse mesh: gas injected into a zone of 10 Pa entry value in a matrix
-/// of 18 MPa, both fluids leaving through the Eq. 69 right side. Each step's balance of
-/// each fluid (injected = stored change + outflow) closes to 1e-6, the zone fills with
-/// gas, and the gas pressure there rises.
+/// of 18 MPa, both fluids leaving through the Eq. 69 right side, to 2000 s, through the
+/// fracture's onset (about 1300 s). Each step's balance of each fluid (injected = stored
+/// change + outflow) closes to 1e-6, the zone fills with gas, the gas pressure there rises
+/// and the clay fractures. With the history monotone within a step (`monotone_history`):
+/// otherwise the staggered iteration cycles once the zone fails (d lowers the entry value,
+/// the clay desaturates, π and with it the driving force change, and d falls back).
 #[test]
 fn gas_injection_conserves_both_fluids() {
     let yaml = r#"
@@ -162,11 +165,12 @@ boundaries:
   fixed_points: [{ corner: bottom_left, direction: y }]
 hydraulics: { fracture: multiplier, multiplier: 10 }
 fracture: { criterion: griffith, gc: "1 J/m^2", length: "2.5 mm" }
-time: { end: "1000 s", dt0: "5 s", dt_max: "100 s" }
+solver: { monotone_history: true }
+time: { end: "2000 s", dt0: "5 s", dt_max: "100 s" }
 "#;
     let mut sim = simulation(yaml);
     let pg0 = sim.hm.max_gas_pressure(&sim.state.x).unwrap();
-    let steps = run(&mut sim, 1000.0);
+    let steps = run(&mut sim, 2000.0);
     let mut worst = [0.0f64; 2];
     for (i, b) in steps.iter().enumerate() {
         let (w, g) = (b.water.unwrap(), b.gas.unwrap());
@@ -189,4 +193,165 @@ time: { end: "1000 s", dt0: "5 s", dt_max: "100 s" }
     );
     assert!(pg1 > pg0 + 0.1e6, "the injection raised the gas pressure: {pg1}");
     assert!(smin < 0.1, "the injection zone holds gas: min S_w = {smin}");
+    let dmax = sim.state.d.iter().copied().fold(0.0, f64::max);
+    assert!(dmax > 0.95, "the gas pressure fractured the clay: max d = {dmax}");
+}
+
+/// The 1-D drainage problem of `verify::two_phase_1d` (helium pushed into a water-filled
+/// column at 1.5 MPa, water leaving at the far end) as a case file: a rigid column (all
+/// four sides on rollers, E = 1e15 Pa, one element high) of `elements` elements.
+pub fn column_case(elements: usize, dt: &str) -> String {
+    format!(
+        r#"
+geometry: {{ width: "50 mm", height: "0.5 mm" }}
+mesh:
+  x: [{{ length: "50 mm", size: "{h} mm" }}]
+  y: [{{ length: "0.5 mm", size: "0.5 mm" }}]
+materials:
+  sand: {{ young: "1e15 Pa", poisson: 0.0, porosity: 0.3, permeability: "1e-15 m^2", entry_value: "0.2 MPa" }}
+default_material: sand
+flow: two_phase
+initial: {{ pw: "1 MPa", pg: "1.05 MPa", sigma_v: "0 Pa", sigma_h: "0 Pa" }}
+boundaries:
+  left: {{ mechanical: symmetry, gas: {{ kind: pressure, pressure: "1.5 MPa" }} }}
+  right:
+    mechanical: symmetry
+    flow: {{ kind: pressure, pressure: "1 MPa" }}
+    gas: {{ kind: pressure, pressure: "1.05 MPa" }}
+  top: {{ mechanical: symmetry }}
+  bottom: {{ mechanical: symmetry }}
+hydraulics: {{ porosity_update: false, permeability: constant, fracture: none }}
+time: {{ end: "400 s", dt0: "{dt}", dt_max: "{dt}" }}
+"#,
+        h = 50.0 / elements as f64
+    )
+}
+
+/// Errors of a finite-element run of the column against the reference profile.
+struct ColumnErrors {
+    s_w: f64,
+    p_g: f64,
+    p_w: f64,
+    /// Position of S_w = 0.9 minus the reference's, m.
+    front: f64,
+    balance: f64,
+}
+
+fn column_errors(elements: usize, fv: &bentofrac::verify::two_phase_1d::Profile1d) -> ColumnErrors {
+    use bentofrac::verify::two_phase_1d::{Field, EXAMPLE_END_TIME};
+    let mut sim = simulation(&column_case(elements, "1 s"));
+    let steps = run(&mut sim, EXAMPLE_END_TIME);
+    let pg = sim.hm.gas_pressure(&sim.state.x).unwrap();
+    let (_, pw) = sim.hm.split_state(&sim.state.x);
+    let s = sim.hm.saturation(&sim.state.x, &sim.state.d).unwrap();
+    let nodes = sim.hm.setup.mesh.nodes();
+    let mut e = ColumnErrors {
+        s_w: 0.0,
+        p_g: 0.0,
+        p_w: 0.0,
+        front: 0.0,
+        balance: 0.0,
+    };
+    for (i, p) in nodes.iter().enumerate() {
+        e.s_w = e.s_w.max((s[i] - fv.at(Field::Sw, p[0])).abs());
+        e.p_g = e.p_g.max((pg[i] - fv.at(Field::Pg, p[0])).abs());
+        e.p_w = e.p_w.max((pw[i] - fv.at(Field::Pw, p[0])).abs());
+    }
+    let bottom: Vec<(f64, f64)> = nodes
+        .iter()
+        .zip(&s)
+        .filter(|(p, _)| p[1] == 0.0)
+        .map(|(p, &s)| (p[0], s))
+        .collect();
+    let front = bottom
+        .windows(2)
+        .find(|w| w[1].1 >= 0.9)
+        .map(|w| w[0].0 + (w[1].0 - w[0].0) * (0.9 - w[0].1) / (w[1].1 - w[0].1))
+        .expect("a front");
+    e.front = front - fv.front(0.9).unwrap();
+    e.balance = steps
+        .iter()
+        .map(|b| b.water.unwrap().relative_error().max(b.gas.unwrap().relative_error()))
+        .fold(0.0, f64::max);
+    e
+}
+
+/// The finite-element model against the independent finite-volume reference (800 cells,
+/// 0.1 s steps, its own error about 2e-4 in S_w and 150 Pa) at 400 s, on 100 and 200
+/// elements with 1 s steps (halving the step changes nothing visible: 100 elements with
+/// 0.5 s steps gave the same errors to two digits). Measured: max |ΔS_w| 2.72e-2 and
+/// 1.44e-2, max |Δp_g| 20.2 and 10.8 kPa (of a 0.45 MPa drop), the front 0.66 and 0.34 mm
+/// ahead: first-order convergence, as expected of the lumped storage at a sharp front.
+/// The test asserts the convergence (the errors at least 1.6 times smaller on the finer
+/// mesh), errors on the finer mesh within twice the ones measured, and every step's
+/// balance of both fluids to 1e-6.
+#[test]
+fn one_d_drainage_converges_to_the_finite_volume_reference() {
+    use bentofrac::verify::two_phase_1d::{solve, Column1d, EXAMPLE_END_TIME, REFERENCE_CELLS, REFERENCE_DT};
+    let col = Column1d::example();
+    let reference = solve(&col, REFERENCE_CELLS, &[EXAMPLE_END_TIME], REFERENCE_DT).expect("reference");
+    let fv = reference.last().unwrap();
+    let [coarse, fine] = [100, 200].map(|n| {
+        let e = column_errors(n, fv);
+        println!(
+            "{n} elements: max |ΔS_w| {:.2e}, max |Δp_g| {:.0} Pa, max |Δp_w| {:.0} Pa, front {:+.3} mm, \
+             worst balance {:.1e}",
+            e.s_w,
+            e.p_g,
+            e.p_w,
+            e.front * 1e3,
+            e.balance
+        );
+        assert!(e.balance <= 1e-6, "{n} elements: balance {}", e.balance);
+        e
+    });
+    assert!(coarse.s_w >= 1.6 * fine.s_w, "S_w does not converge");
+    assert!(coarse.p_g >= 1.6 * fine.p_g, "p_g does not converge");
+    assert!(
+        coarse.front.abs() >= 1.6 * fine.front.abs(),
+        "the front does not converge"
+    );
+    assert!(fine.s_w <= 0.03 && fine.p_g <= 22e3 && fine.front.abs() <= 0.7e-3);
+}
+
+/// A Newton correction that would move a node's saturation by more than
+/// `MAX_SATURATION_CHANGE` is shortened to that change (both pressures of the node by the
+/// same factor), others are kept whole.
+#[test]
+fn newton_corrections_are_chopped_to_the_saturation_limit() {
+    use bentofrac::fem::nonlinear::NonlinearProblem;
+    use bentofrac::model::hm::MAX_SATURATION_CHANGE;
+    let mut sim = simulation(&column_case(100, "1 s"));
+    run(&mut sim, 50.0);
+    let hm = &sim.hm;
+    let x = sim.state.x.clone();
+    let step = hm.step(&x, &sim.state.d, 51.0, 1.0);
+    let s0 = hm.saturation(&x, &sim.state.d).unwrap();
+    // A node behind the front (S_w < 0.9) and one ahead of it.
+    let behind = (0..s0.len())
+        .find(|&n| s0[n] < 0.9 && s0[n] > 0.5)
+        .expect("a desaturated node");
+    let ahead = (0..s0.len()).rev().find(|&n| s0[n] > 0.95).unwrap();
+    let mut dx = vec![0.0; x.len()];
+    // Raise p_w by 0.3 MPa at both: the desaturated node would resaturate fully.
+    for n in [behind, ahead] {
+        dx[hm.dofs.dof(n, 2)] = 0.3e6;
+        dx[hm.dofs.dof(n, 3)] = 0.1e6;
+    }
+    step.limit_correction(&x, &mut dx);
+    let x1: Vec<f64> = x.iter().zip(&dx).map(|(a, b)| a + b).collect();
+    let s1 = hm.saturation(&x1, &sim.state.d).unwrap();
+    let ds = (s1[behind] - s0[behind]).abs();
+    assert!(
+        (ds - MAX_SATURATION_CHANGE).abs() < 1e-6,
+        "chopped to the limit: ΔS_w = {ds}"
+    );
+    let ratio = dx[hm.dofs.dof(behind, 3)] / dx[hm.dofs.dof(behind, 2)];
+    assert!((ratio - 1.0 / 3.0).abs() < 1e-12 && dx[hm.dofs.dof(behind, 2)] < 0.3e6);
+    assert!((s1[ahead] - s0[ahead]).abs() <= MAX_SATURATION_CHANGE);
+    assert_eq!(
+        dx[hm.dofs.dof(ahead, 2)],
+        0.3e6,
+        "a node within the limit keeps its correction"
+    );
 }

@@ -34,4 +34,7 @@ pub trait NonlinearProblem {
     /// Fills `sys` with the tangent and −R (constrained rows already replaced by zero
     /// corrections) and returns the residual norms per group.
     fn assemble(&self, x: &[f64], sys: &mut SparseSystem) -> Vec<GroupNorm>;
+    /// Shortens a Newton correction `dx` from `x` where the full step would carry an
+    /// unknown far beyond the range its tangent describes; the default keeps it whole.
+    fn limit_correction(&self, _x: &[f64], _dx: &mut [f64]) {}
 }

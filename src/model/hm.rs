@@ -216,6 +216,10 @@ struct LoadedEdge {
 
 const OFF_P: usize = 2;
 
+/// Largest change of a node's water saturation one Newton correction may make
+/// (`HmStep::limit_correction`).
+pub const MAX_SATURATION_CHANGE: f64 = 0.2;
+
 impl HmProblem {
     /// Panics on set-ups the study layer must have rejected: a fixed-pressure zone not
     /// aligned with the mesh, or pressure conditions without a flow model.
@@ -416,18 +420,24 @@ impl HmProblem {
     /// Nodal water saturation of a state with phase field `d` (Eq. 58 at the nodal p_c and
     /// Z(d), with the entry value of an element at the node); `None` unless two-phase.
     pub fn saturation(&self, x: &[f64], d: &[f64]) -> Option<Vec<f64>> {
-        let s = &self.setup;
-        let h = &s.hydraulics;
         self.is_two_phase().then(|| {
             (0..self.dofs.n_nodes())
                 .map(|n| {
-                    let m = &s.materials[s.elem_material[self.node_elem[n]]];
                     let pc = x[self.dofs.dof(n, OFF_PG)] - x[self.dofs.dof(n, OFF_P)];
-                    let z = transition(d[n], h.theta_t, h.d_cr);
-                    two_phase::pore_point(&s.two_phase, m.entry_value, m.viscosity, pc, z).s_w
+                    self.node_saturation(n, pc, d[n])
                 })
                 .collect()
         })
+    }
+
+    /// S_w at node `n` for capillary pressure `pc` and phase field `d`, with the material
+    /// of the node's first element.
+    fn node_saturation(&self, n: usize, pc: f64, d: f64) -> f64 {
+        let s = &self.setup;
+        let h = &s.hydraulics;
+        let m = &s.materials[s.elem_material[self.node_elem[n]]];
+        let z = transition(d, h.theta_t, h.d_cr);
+        two_phase::pore_point(&s.two_phase, m.entry_value, m.viscosity, pc, z).s_w
     }
 
     /// Nodal gas pressures of a state; `None` unless two-phase.
@@ -887,6 +897,41 @@ impl NonlinearProblem for HmStep<'_> {
 
     fn prepare(&self, x: &mut [f64]) {
         self.problem.impose(x, self.t);
+    }
+
+    /// Two-phase runs: the pressure corrections of a node whose saturation the full step
+    /// would change by more than [`MAX_SATURATION_CHANGE`] are shortened (both by the same
+    /// factor) to that change, as saturation chopping does in reservoir simulators
+    /// (Appleyard). Where a fracture opens, the entry value falls from megapascals to
+    /// kilopascals within a staggered iteration; the first correction then carries p_c
+    /// across the whole curve (S_w from 0 to 1, onto the flat saturated branch where the
+    /// tangent sees no retention), and on the Sect. 6.2 case unlimited Newton diverged.
+    fn limit_correction(&self, x: &[f64], dx: &mut [f64]) {
+        let pb = self.problem;
+        if pb.nf != 4 {
+            return;
+        }
+        for n in 0..pb.dofs.n_nodes() {
+            let (w, g) = (pb.dofs.dof(n, OFF_P), pb.dofs.dof(n, OFF_PG));
+            let (pc, dpc) = (x[g] - x[w], dx[g] - dx[w]);
+            let s = |pc: f64| pb.node_saturation(n, pc, self.d[n]);
+            let s0 = s(pc);
+            if (s(pc + dpc) - s0).abs() <= MAX_SATURATION_CHANGE {
+                continue;
+            }
+            // |S(p_c + λ Δp_c) − S(p_c)| grows with λ: bisect for the largest admissible λ.
+            let (mut lo, mut hi) = (0.0, 1.0);
+            for _ in 0..40 {
+                let mid = 0.5 * (lo + hi);
+                if (s(pc + mid * dpc) - s0).abs() <= MAX_SATURATION_CHANGE {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            dx[w] *= lo;
+            dx[g] *= lo;
+        }
     }
 
     fn assemble(&self, x: &[f64], sys: &mut SparseSystem) -> Vec<GroupNorm> {

@@ -15,6 +15,9 @@
 //! The saturation changes enter as differences S − Sₙ, not as (∂S/∂p_c) Δp_c (the
 //! mass-conservative form of Celia et al. 1990), so the stored masses are exact whatever
 //! the step; the old saturation is evaluated with the phase field at the step's start.
+//! The terms φ (S_w − S_wₙ) and φ (ρ_g S_g − ρ_gₙ S_gₙ) are lumped at the nodes (each
+//! node's own saturation and density, weighted by ∫ N_a φ); the other storage terms, the
+//! fluxes and π are taken at the Gauss points.
 //! S_g = 1 − S_w; the derivative of the storage with respect to p_c appears only in the
 //! tangent. Near full saturation dS_w/dp_c → 0 (`retention::van_genuchten`), so the gas
 //! equation of a water-filled matrix keeps only its small gas capacity φ S_g ρ_g/p_g, its
@@ -177,13 +180,15 @@ pub fn two_phase_element(
     let hy = &inp.hydraulics;
     let mut mass = [[0.0; 4]; 4];
     let mut mvec = [0.0; 4];
+    let mut phi_w = [0.0; 4];
+    let mut dphi_w = [[0.0; 8]; 4];
     for q in 0..4 {
         let w = g.wdet[q];
         let n = &g.n[q];
         let dn = &g.grad[q];
         let eps = modified_strain(dn, NF, |i| x[i], &inp.eps0);
         let at = |v: &[f64; 4]| (0..4).map(|a| n[a] * v[a]).sum::<f64>();
-        let (dq, dq_n) = (at(d), at(d_n));
+        let dq = at(d);
         let grad_d = (0..4).fold([0.0, 0.0], |acc, a| {
             [acc[0] + dn[a][0] * d[a], acc[1] + dn[a][1] * d[a]]
         });
@@ -192,7 +197,7 @@ pub fn two_phase_element(
             tangent: dmat,
             ..
         } = split_stress(inp.split, lam, mu, &eps, degradation(dq, inp.degradation_k));
-        let (mut div_inc, mut pw, mut pg, mut pw_n, mut pg_n) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        let (mut div_inc, mut pw, mut pg, mut pw_n) = (0.0, 0.0, 0.0, 0.0);
         let (mut gw, mut gg) = ([0.0; 2], [0.0; 2]);
         for a in 0..4 {
             let (pwa, pga) = (x[NF * a + OFF_PW], x[NF * a + OFF_PG]);
@@ -200,19 +205,15 @@ pub fn two_phase_element(
             pw += n[a] * pwa;
             pg += n[a] * pga;
             pw_n += n[a] * xn[NF * a + OFF_PW];
-            pg_n += n[a] * xn[NF * a + OFF_PG];
             for i in 0..2 {
                 gw[i] += dn[a][i] * pwa;
                 gg[i] += dn[a][i] * pga;
             }
         }
-        let (z, z_n) = (
-            transition(dq, hy.theta_t, hy.d_cr),
-            transition(dq_n, hy.theta_t, hy.d_cr),
-        );
-        let (pc, pc_n) = (pg - pw, pg_n - pw_n);
-        let pp = pore_point(tp, m.entry_value, muw, pc, z);
-        let s_n = pore_point(tp, m.entry_value, muw, pc_n, z_n).s_w;
+        // Retention at the point for π and the relative permeabilities; the storage
+        // takes the nodal saturations (below).
+        let pc = pg - pw;
+        let pp = pore_point(tp, m.entry_value, muw, pc, transition(dq, hy.theta_t, hy.d_cr));
         let (s, sp) = (pp.s_w, pp.ds_dpc);
         // Average pore pressure π = p_g − S_w p_c and its derivatives.
         let pi = pg - s * pc;
@@ -246,18 +247,18 @@ pub fn two_phase_element(
         };
         let (kgw, kgg) = (kdot(gw), kdot(gg));
         let dpw = pw - pw_n;
-        // Water storage Ww and its derivatives (per unit N_b) in p_c, p_w (direct) and ε_v.
-        let ww = s * div_inc + phi * s * dpw / kw + phi * (s - s_n);
-        let dww_dpc = sp * div_inc + phi * sp * dpw / kw + phi * sp;
+        // The storage of the solid's volume change and of the water's compression, at the
+        // point (the saturation changes are lumped, below): Ww and Wg with their
+        // derivatives (per unit N_b) in p_c, p_w or p_g (direct) and ε_v.
+        let ww = s * div_inc + phi * s * dpw / kw;
+        let dww_dpc = sp * div_inc + phi * sp * dpw / kw;
         let dww_dpw = phi * s / kw;
-        let dww_dev = s + dphi * (s * dpw / kw + s - s_n);
-        // Gas storage Wg (mass).
-        let (rho, rho_n) = (c * pg, c * pg_n);
-        let (sg, sg_n) = (1.0 - s, 1.0 - s_n);
-        let wg = rho * sg * div_inc + phi * (rho * sg - rho_n * sg_n);
-        let dwg_dpc = -rho * sp * div_inc - phi * rho * sp;
-        let dwg_dpg = c * sg * div_inc + phi * c * sg;
-        let dwg_dev = rho * sg + dphi * (rho * sg - rho_n * sg_n);
+        let dww_dev = s + dphi * s * dpw / kw;
+        let (rho, sg) = (c * pg, 1.0 - s);
+        let wg = rho * sg * div_inc;
+        let dwg_dpc = -rho * sp * div_inc;
+        let dwg_dpg = c * sg * div_inc;
+        let dwg_dev = rho * sg;
         stored.water += w * ww;
         stored.gas += w * wg;
         let (src_w, src_g) = (dt * inp.source, dt * inp.gas_source);
@@ -265,21 +266,21 @@ pub fn two_phase_element(
         for a in 0..4 {
             let (ax, ay) = (dn[a][0], dn[a][1]);
             let (ia, ja, wa, ga) = (NF * a, NF * a + 1, NF * a + OFF_PW, NF * a + OFF_PG);
+            let wn = w * n[a];
+            // ∫ N_a φ and its strain derivative, the weights of the lumped storage.
+            phi_w[a] += wn * phi;
+            for b in 0..4 {
+                dphi_w[a][2 * b] += wn * dphi * dn[b][0];
+                dphi_w[a][2 * b + 1] += wn * dphi * dn[b][1];
+            }
             let fw = dt * mw * (ax * kgw[0] + ay * kgw[1]);
             let fg = dt * mg * (ax * kgg[0] + ay * kgg[1]);
             r[wa] += w * (n[a] * (ww - src_w) + fw);
             r[ga] += w * (n[a] * (wg - src_g) + fg);
-            rref[wa] += w
-                * (n[a]
-                    * ((s * div_inc).abs()
-                        + phi * s * (dpw.abs() + pw.abs()) / kw
-                        + phi * (s - s_n).abs()
-                        + src_w.abs())
-                    + fw.abs());
-            rref[ga] += w
-                * (n[a] * ((rho * sg * div_inc).abs() + phi * (rho + (rho * sg - rho_n * sg_n).abs()) + src_g.abs())
-                    + fg.abs());
-            mvec[a] += w * n[a];
+            rref[wa] +=
+                w * (n[a] * ((s * div_inc).abs() + phi * s * (dpw.abs() + pw.abs()) / kw + src_w.abs()) + fw.abs());
+            rref[ga] += w * (n[a] * (wg.abs() + src_g.abs()) + fg.abs());
+            mvec[a] += wn;
             // ∇N_a · (K ∇p) derivative parts that do not depend on b.
             let gw_dot = ax * kgw[0] + ay * kgw[1];
             let gg_dot = ax * kgg[0] + ay * kgg[1];
@@ -318,6 +319,44 @@ pub fn two_phase_element(
                     k[ga * NE + col] += w * (n[a] * dwg_dev * dev + dt * mg * dfg);
                 }
                 mass[a][b] += w * nab;
+            }
+        }
+    }
+    // The saturation changes and the gas held in the pores, lumped at the nodes: row a
+    // takes node a's saturations and gas densities, weighted by ∫ N_a φ. Evaluated at the
+    // Gauss points these storages are not monotone at a sharp saturation front: on a
+    // 0.5 mm mesh of the 1-D drainage test they drove the gas pressure of a water-filled
+    // node ahead of the front to −1.4 MPa. The lumped terms vanish at full saturation, so
+    // a saturated run keeps the consistent storage of `flow: water` exactly.
+    for a in 0..4 {
+        let (wa, ga) = (NF * a + OFF_PW, NF * a + OFF_PG);
+        let (z, z_n) = (
+            transition(d[a], hy.theta_t, hy.d_cr),
+            transition(d_n[a], hy.theta_t, hy.d_cr),
+        );
+        let pp = pore_point(tp, m.entry_value, muw, x[ga] - x[wa], z);
+        let s_n = pore_point(tp, m.entry_value, muw, xn[ga] - xn[wa], z_n).s_w;
+        let (s, sp, fphi) = (pp.s_w, pp.ds_dpc, phi_w[a]);
+        let (rho, rho_n) = (c * x[ga], c * xn[ga]);
+        // Water: ∫N_a φ (S_a − S_wₙ,a); gas: ∫N_a φ (ρ_a S_g,a − ρₙ S_gₙ,a).
+        let bw = s - s_n;
+        let bg = rho * (1.0 - s) - rho_n * (1.0 - s_n);
+        let (dww_dpc, dwg_dpc, dwg_dpg) = (fphi * sp, -fphi * rho * sp, fphi * c * (1.0 - s));
+        stored.water += fphi * bw;
+        stored.gas += fphi * bg;
+        r[wa] += fphi * bw;
+        r[ga] += fphi * bg;
+        rref[wa] += fphi * bw.abs();
+        rref[ga] += fphi * (rho + bg.abs());
+        k[wa * NE + wa] -= dww_dpc;
+        k[wa * NE + ga] += dww_dpc;
+        k[ga * NE + ga] += dwg_dpg + dwg_dpc;
+        k[ga * NE + wa] -= dwg_dpc;
+        for b in 0..4 {
+            for off in 0..2 {
+                let j = 2 * b + off;
+                k[wa * NE + NF * b + off] += dphi_w[a][j] * bw;
+                k[ga * NE + NF * b + off] += dphi_w[a][j] * bg;
             }
         }
     }

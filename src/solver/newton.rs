@@ -229,6 +229,7 @@ pub fn solve(
             }
             report.factorisations += 1;
         }
+        problem.limit_correction(x, dx);
         last = Some((worst, chord));
         for (xi, d) in x.iter_mut().zip(dx.iter()) {
             *xi += d;
