@@ -58,11 +58,13 @@ fn opt(v: Option<f64>) -> Cell {
     v.filter(|x| x.is_finite()).map_or(Cell::Empty, Cell::Num)
 }
 
-/// Builds a case's row from its outcome.
+/// Builds a case's row from its outcome. A case that replaces a whole section (a
+/// mapping such as `mesh` or `boundaries`) has no column for it: the label names the case.
 pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> CaseRow {
     let params = case
         .parameters
         .iter()
+        .filter(|(_, v)| !v.is_mapping())
         .map(|(path, v)| {
             let (cell, unit) = param_cell(v);
             (param_name(path, unit.as_deref()), cell)
