@@ -355,3 +355,37 @@ fn newton_corrections_are_chopped_to_the_saturation_limit() {
         "a node within the limit keeps its correction"
     );
 }
+
+/// A two-phase case's outputs carry the gas pressure and the saturation: the `pg_pa` and
+/// `sw` columns of `final_state.csv` and the `pg` and `sw` point fields of the VTU.
+#[test]
+fn two_phase_outputs_hold_gas_pressure_and_saturation() {
+    let dir = std::env::temp_dir().join(format!("bentofrac-two-phase-out-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let case = dir.join("column.yaml");
+    std::fs::write(
+        &case,
+        column_case(100, "1 s").replace("end: \"400 s\"", "end: \"20 s\""),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    assert!(bentofrac::workflow::case::run_case(&case, &out).expect("runs"));
+    let text = std::fs::read_to_string(out.join("final_state.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next().unwrap(), "t_s,x_m,y_m,d,pw_pa,pg_pa,sw");
+    let first: Vec<f64> = lines.next().unwrap().split(',').map(|v| v.parse().unwrap()).collect();
+    assert_eq!(first[5], 1.5e6, "the gas pressure held at x = 0");
+    assert!(
+        first[6] > 0.0 && first[6] < 0.9,
+        "desaturated at the gas inlet: {}",
+        first[6]
+    );
+    let vtu = std::fs::read_dir(out.join("fields"))
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .find(|p| p.extension().is_some_and(|x| x == "vtu"))
+        .expect("a field file");
+    let xml = std::fs::read_to_string(vtu).unwrap();
+    assert!(xml.contains("Name=\"pg\"") && xml.contains("Name=\"sw\""));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

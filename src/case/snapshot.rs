@@ -60,9 +60,14 @@ pub fn sample_profiles(sim: &Simulation, profiles: &[(String, Vec<[f64; 2]>)], r
     }
 }
 
-/// Nodal x, y, d and pw of the current state (`final_state.csv`, `snapshots/state_<t>.csv`).
+/// Nodal x, y, d and pw of the current state (`final_state.csv`, `snapshots/state_<t>.csv`);
+/// two-phase runs add pg and S_w.
 pub fn write_nodal_state(sim: &Simulation, path: &Path) -> std::io::Result<()> {
     let (_, p) = sim.hm.split_state(&sim.state.x);
+    let (pg, sw) = (
+        sim.hm.gas_pressure(&sim.state.x),
+        sim.hm.saturation(&sim.state.x, &sim.state.d),
+    );
     let rows: Vec<Vec<String>> = sim
         .hm
         .setup
@@ -71,14 +76,22 @@ pub fn write_nodal_state(sim: &Simulation, path: &Path) -> std::io::Result<()> {
         .iter()
         .enumerate()
         .map(|(n, xy)| {
-            vec![
+            let mut row = vec![
                 format!("{}", sim.state.t),
                 format!("{}", xy[0]),
                 format!("{}", xy[1]),
                 format!("{}", sim.state.d[n]),
                 format!("{}", p[n]),
-            ]
+            ];
+            if let (Some(pg), Some(sw)) = (&pg, &sw) {
+                row.extend([format!("{}", pg[n]), format!("{}", sw[n])]);
+            }
+            row
         })
         .collect();
-    write_csv(path, &["t_s", "x_m", "y_m", "d", "pw_pa"], &rows)
+    let mut columns = vec!["t_s", "x_m", "y_m", "d", "pw_pa"];
+    if pg.is_some() {
+        columns.extend(["pg_pa", "sw"]);
+    }
+    write_csv(path, &columns, &rows)
 }

@@ -23,7 +23,8 @@ impl FieldWriter {
         })
     }
 
-    /// Nodal u, pw and d; element σ'xx, σ'yy, σ'xy (Pa, tension positive).
+    /// Nodal u, pw and d (two-phase runs add pg and S_w, "sw"); element σ'xx, σ'yy,
+    /// σ'xy (Pa, tension positive).
     pub fn write(&mut self, problem: &HmProblem, x: &[f64], d: &[f64], t: f64) -> io::Result<()> {
         let mesh = &problem.setup.mesh;
         let (u, p) = problem.split_state(x);
@@ -32,26 +33,36 @@ impl FieldWriter {
         let syy: Vec<f64> = s.iter().map(|s| s.yy).collect();
         let sxy: Vec<f64> = s.iter().map(|s| s.xy).collect();
         let file = self.dir.join(format!("step_{:04}.vtu", self.count));
+        let (pg, sw) = (problem.gas_pressure(x), problem.saturation(x, d));
+        let mut points = vec![
+            NamedField {
+                name: "u",
+                data: FieldData::Vector2(&u),
+            },
+            NamedField {
+                name: "pw",
+                data: FieldData::Scalar(&p),
+            },
+            NamedField {
+                name: "d",
+                data: FieldData::Scalar(d),
+            },
+        ];
+        for (name, v) in [("pg", &pg), ("sw", &sw)] {
+            if let Some(v) = v {
+                points.push(NamedField {
+                    name,
+                    data: FieldData::Scalar(v),
+                });
+            }
+        }
         write_vtu(
             &file,
             &VtuMesh {
                 points: mesh.nodes(),
                 cells: mesh.elems(),
             },
-            &[
-                NamedField {
-                    name: "u",
-                    data: FieldData::Vector2(&u),
-                },
-                NamedField {
-                    name: "pw",
-                    data: FieldData::Scalar(&p),
-                },
-                NamedField {
-                    name: "d",
-                    data: FieldData::Scalar(d),
-                },
-            ],
+            &points,
             &[
                 NamedField {
                     name: "sigma_eff_xx",
