@@ -1,9 +1,11 @@
 version: 0.1.0
-commit: 72a1ff5835f55bc4c200ed10e007e7c783f2fcab
+commit: 4103d786d50722ae399f45d23d778c137383309f
 study: studies/verify_terzaghi.yaml
 study_hash: fnv1a64:2633fae48c971887
 profile: null
 command:
-- /work/main/target/release/bentofrac
+- ./target/release/bentofrac
 - run
 - studies/verify_terzaghi.yaml
+- --out
+- /tmp/ci-runs/terz-main

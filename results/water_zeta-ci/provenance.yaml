@@ -1,13 +1,15 @@
 version: 0.1.0
-commit: 72a1ff5835f55bc4c200ed10e007e7c783f2fcab
+commit: b1569712b47e29006fdd7128f29bcf65f7d7089d
 study: studies/water_zeta.yaml
 study_hash: fnv1a64:9ddc59463ca01d69
 profile: ci
 command:
-- /work/main/target/release/bentofrac
+- /tmp/bf-ci
 - run
 - studies/water_zeta.yaml
 - --profile
 - ci
+- --jobs
+- '1'
 - --out
-- target/ci-results/water_zeta
+- /tmp/ci-runs/water_zeta

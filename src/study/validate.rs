@@ -680,7 +680,7 @@ fn mechanical_full(ck: &mut Checker, mk: &str, f: &MechanicalFull, confining: f6
                 ck.fail(
                     &field("pressure"),
                     "",
-                    "a confining side takes σ0 + pw0; use kind `spring` to set a pressure",
+                    "a confining side takes σ0 + p0 (pw0, or π0 in a two-phase run); use kind `spring` to set a pressure",
                 );
             }
             MechanicalBc::Spring {
