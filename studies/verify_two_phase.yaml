@@ -18,7 +18,10 @@
 #   checks: each fluid's balance (injected = stored change + outflow) to 1e-6 in every
 #   step, the gas pressure rising in the zone, and the clay fracturing. The history is
 #   kept monotone within a step (`solver.monotone_history`): without it the staggered
-#   iteration cycles once the zone fails.
+#   iteration cycles once the zone fails. These checks hold the balances, not the
+#   pressure field: after the zone fails (about 900 s) the gas pressure of this coarse
+#   case is not physical (nodes re-filled by water go to −127 MPa; README, two-phase
+#   status), which is issue #15's open point.
 #
 # Run: cargo run --release -- run studies/verify_two_phase.yaml
 name: verify_two_phase
