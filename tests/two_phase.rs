@@ -138,6 +138,8 @@ fn two_phase_at_full_saturation_reproduces_single_phase() {
 /// and the clay fractures. With the history monotone within a step (`monotone_history`):
 /// otherwise the staggered iteration cycles once the zone fails (d lowers the entry value,
 /// the clay desaturates, π and with it the driving force change, and d falls back).
+/// The balances hold; the gas pressure field after the zone fails does not yet (README,
+/// two-phase status).
 #[test]
 fn gas_injection_conserves_both_fluids() {
     let yaml = r#"
