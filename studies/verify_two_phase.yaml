@@ -18,10 +18,11 @@
 #   checks: each fluid's balance (injected = stored change + outflow) to 1e-6 in every
 #   step, the gas pressure rising in the zone, and the clay fracturing. The history is
 #   kept monotone within a step (`solver.monotone_history`): without it the staggered
-#   iteration cycles once the zone fails. These checks hold the balances, not the
-#   pressure field: after the zone fails (about 900 s) the gas pressure of this coarse
-#   case is not physical (nodes re-filled by water go to −127 MPa; README, two-phase
-#   status), which is issue #15's open point.
+#   iteration cycles once the zone fails. After the zone fails (about 900 s) the gas
+#   pressure of this coarse case can turn non-physical on another step sequence
+#   (run alone, nodes re-filled by water go to −127 MPa; README, two-phase
+#   status), which is issue #15's open point. On this study's step sequence the field
+#   stays physical (p_g from 1.003 to 8.47 MPa), and the last check guards that.
 #
 # Run: cargo run --release -- run studies/verify_two_phase.yaml
 name: verify_two_phase
@@ -133,4 +134,14 @@ checks:
     kind: bounds
     expr: fracture_length_mm
     min: 1.0
+    cases: [injection]
+  - name: "column: the gas pressure stays above 1 MPa (its least held value is 1.05 MPa; a consistent saturation storage drove it to -1.4 MPa)"
+    kind: bounds
+    expr: pg_min_mpa
+    min: 1.0
+    cases: [column]
+  - name: "injection: the (absolute) gas pressure stays positive"
+    kind: bounds
+    expr: pg_min_mpa
+    min: 0.0
     cases: [injection]

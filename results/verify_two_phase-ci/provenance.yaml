@@ -1,7 +1,7 @@
 version: 0.1.0
-commit: b1569712b47e29006fdd7128f29bcf65f7d7089d
+commit: 9d0fd2c33e0f21af46e72c48760643e2ab5be485
 study: studies/verify_two_phase.yaml
-study_hash: fnv1a64:8f1402531c459148
+study_hash: fnv1a64:f0d08dceafbcfc79
 profile: ci
 command:
 - ./target/release/bentofrac

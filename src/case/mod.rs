@@ -70,6 +70,9 @@ pub struct CaseOutcome {
     pub mass_error_max_water: Option<f64>,
     /// The same for the gas (None unless two-phase).
     pub mass_error_max_gas: Option<f64>,
+    /// Smallest nodal gas pressure of any accepted step, Pa (None unless two-phase): an
+    /// absolute pressure, so a negative value marks a non-physical state.
+    pub pg_min: Option<f64>,
     /// Water and gas were solved for (the summary then has the gas columns).
     pub two_phase: bool,
     /// Where the solver's time went (zero for a case read back from its files).
@@ -92,6 +95,7 @@ impl CaseOutcome {
             wall_s,
             mass_error_max_water: None,
             mass_error_max_gas: None,
+            pg_min: None,
             two_phase: false,
             timings: Timings::default(),
         }
@@ -140,6 +144,7 @@ pub fn run(
     let mut status = Status::Ok;
     let (mut steps, mut rejected) = (0, 0);
     let (mut water_tally, mut gas_tally) = (MassTally::default(), MassTally::default());
+    let mut pg_min: Option<f64> = None;
     let mut x_start = sim.state.x.clone();
     let mut d_start = sim.state.d.clone();
     if let Err(e) = fields.write(&sim.hm, &sim.state.x, &sim.state.d, 0.0) {
@@ -183,6 +188,10 @@ pub fn run(
                 if let Some(b) = b.gas {
                     gas_tally.add(&b);
                     log.balance("gas", &b, &gas_tally);
+                }
+                if let Some(pg) = sim.hm.gas_pressure(&sim.state.x) {
+                    let low = pg.iter().copied().fold(f64::INFINITY, f64::min);
+                    pg_min = Some(pg_min.map_or(low, |m| m.min(low)));
                 }
                 if let Some(e) = log.take_error() {
                     fail(&mut status, format!("cannot write log.txt: {e}"));
@@ -273,6 +282,7 @@ pub fn run(
         wall_s,
         mass_error_max_water: water_tally.max_relative_error,
         mass_error_max_gas: gas_tally.max_relative_error,
+        pg_min,
         two_phase: sim.hm.is_two_phase(),
         timings: sim.timings(),
     }

@@ -169,6 +169,7 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
     m.push(("mass_error_max_water".into(), opt(o.mass_error_max_water)));
     if o.two_phase {
         m.push(("mass_error_max_gas".into(), opt(o.mass_error_max_gas)));
+        m.push(("pg_min_mpa".into(), opt(o.pg_min.map(|p| p / 1e6))));
     }
     m.push(("steps".into(), Cell::Num(o.steps as f64)));
     m.push(("rejected_steps".into(), Cell::Num(o.rejected_steps as f64)));
@@ -247,6 +248,7 @@ pub fn refresh(
         wall_s: num("wall_s").unwrap_or(f64::NAN),
         mass_error_max_water: num("mass_error_max_water"),
         mass_error_max_gas: num("mass_error_max_gas"),
+        pg_min: num("pg_min_mpa").map(|p| p * 1e6),
         two_phase: stored.metrics.iter().any(|(k, _)| k == "mass_error_max_gas"),
         timings: Default::default(),
     };
