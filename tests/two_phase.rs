@@ -202,7 +202,7 @@ time: { end: "2000 s", dt0: "5 s", dt_max: "100 s" }
 /// The 1-D drainage problem of `verify::two_phase_1d` (helium pushed into a water-filled
 /// column at 1.5 MPa, water leaving at the far end) as a case file: a rigid column (all
 /// four sides on rollers, E = 1e15 Pa, one element high) of `elements` elements.
-pub fn column_case(elements: usize, dt: &str) -> String {
+fn column_case(elements: usize, dt: &str) -> String {
     format!(
         r#"
 geometry: {{ width: "50 mm", height: "0.5 mm" }}

@@ -39,21 +39,12 @@ impl FieldWriter {
                 name: "u",
                 data: FieldData::Vector2(&u),
             },
-            NamedField {
-                name: "pw",
-                data: FieldData::Scalar(&p),
-            },
-            NamedField {
-                name: "d",
-                data: FieldData::Scalar(d),
-            },
+            scalar("pw", &p),
+            scalar("d", d),
         ];
         for (name, v) in [("pg", &pg), ("sw", &sw)] {
             if let Some(v) = v {
-                points.push(NamedField {
-                    name,
-                    data: FieldData::Scalar(v),
-                });
+                points.push(scalar(name, v));
             }
         }
         write_vtu(
@@ -64,21 +55,19 @@ impl FieldWriter {
             },
             &points,
             &[
-                NamedField {
-                    name: "sigma_eff_xx",
-                    data: FieldData::Scalar(&sxx),
-                },
-                NamedField {
-                    name: "sigma_eff_yy",
-                    data: FieldData::Scalar(&syy),
-                },
-                NamedField {
-                    name: "sigma_eff_xy",
-                    data: FieldData::Scalar(&sxy),
-                },
+                scalar("sigma_eff_xx", &sxx),
+                scalar("sigma_eff_yy", &syy),
+                scalar("sigma_eff_xy", &sxy),
             ],
         )?;
         self.count += 1;
         self.pvd.add(t, &file)
+    }
+}
+
+fn scalar<'a>(name: &'static str, v: &'a [f64]) -> NamedField<'a> {
+    NamedField {
+        name,
+        data: FieldData::Scalar(v),
     }
 }
