@@ -18,11 +18,12 @@
 #   checks: each fluid's balance (injected = stored change + outflow) to 1e-6 in every
 #   step, the gas pressure rising in the zone, and the clay fracturing. The history is
 #   kept monotone within a step (`solver.monotone_history`): without it the staggered
-#   iteration cycles once the zone fails. After the zone fails (about 900 s) the gas
-#   pressure of this coarse case can turn non-physical on another step sequence
-#   (run alone, nodes re-filled by water go to −127 MPa; README, two-phase
-#   status), which is issue #15's open point. On this study's step sequence the field
-#   stays physical (p_g from 1.003 to 8.47 MPa), and the last check guards that.
+#   iteration cycles once the zone fails. The gas pressure must stay physical: no node
+#   more than 0.15 MPa below the initial 1.05 MPa, none above 1.1 × the injection
+#   zone's highest mean. Newton rejects a state with p_g ≤ 0 (the step is then retried
+#   from the last accepted state): a run of this case with its steps crossing the zone's
+#   failure as 846 → 946 s converged from the extrapolated start to p_g = −58 MPa at
+#   the slot's edge before that, and ended with −127 MPa at nodes re-filled by water.
 #
 # Run: cargo run --release -- run studies/verify_two_phase.yaml
 name: verify_two_phase
@@ -140,8 +141,18 @@ checks:
     expr: pg_min_mpa
     min: 1.0
     cases: [column]
-  - name: "injection: the (absolute) gas pressure stays positive"
+  - name: "column: p_g never exceeds its highest imposed value, 1.5 MPa (within 1 kPa)"
+    kind: bounds
+    expr: "pg_max_mpa - 1.5"
+    max: 0.001
+    cases: [column]
+  - name: "injection: no node's gas pressure falls more than 0.15 MPa below the initial 1.05 MPa"
     kind: bounds
     expr: pg_min_mpa
-    min: 0.0
+    min: 0.9
+    cases: [injection]
+  - name: "injection: no node's gas pressure exceeds 1.1 x the zone's highest (where the gas enters)"
+    kind: bounds
+    expr: "pg_max_mpa - 1.1 * pg_inj_max_mpa"
+    max: 0.0
     cases: [injection]

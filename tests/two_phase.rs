@@ -19,18 +19,21 @@ fn simulation(yaml: &str) -> Simulation {
 fn run(sim: &mut Simulation, end: f64) -> Vec<Balances> {
     let mut out = Vec::new();
     while sim.state.t < end * (1.0 - 1e-12) {
-        let (x0, d0) = (sim.state.x.clone(), sim.state.d.clone());
-        let step = sim
-            .advance(end)
-            .unwrap_or_else(|e| panic!("t = {}: {e:?}", sim.state.t));
-        let b = sim
-            .hm
-            .step(&x0, &sim.state.d, sim.state.t, step.dt)
-            .with_start_damage(&d0)
-            .balances(&sim.state.x);
-        out.push(b);
+        out.push(step(sim, end));
     }
     out
+}
+
+/// One accepted step towards `end`, and its balances.
+fn step(sim: &mut Simulation, end: f64) -> Balances {
+    let (x0, d0) = (sim.state.x.clone(), sim.state.d.clone());
+    let step = sim
+        .advance(end)
+        .unwrap_or_else(|e| panic!("t = {}: {e:?}", sim.state.t));
+    sim.hm
+        .step(&x0, &sim.state.d, sim.state.t, step.dt)
+        .with_start_damage(&d0)
+        .balances(&sim.state.x)
 }
 
 /// The paper's domain on a 1.25 mm mesh (2.5 mm outside the band), with water injected
@@ -133,13 +136,17 @@ fn two_phase_at_full_saturation_reproduces_single_phase() {
 
 /// Sect. 6.2 on a coarse mesh: gas injected into a zone of 10 Pa entry value in a matrix
 /// of 18 MPa, both fluids leaving through the Eq. 69 right side, to 2000 s, through the
-/// fracture's onset (about 1300 s). Each step's balance of each fluid (injected = stored
+/// zone's failure (about 900 s). Each step's balance of each fluid (injected = stored
 /// change + outflow) closes to 1e-6, the zone fills with gas, the gas pressure there rises
 /// and the clay fractures. With the history monotone within a step (`monotone_history`):
 /// otherwise the staggered iteration cycles once the zone fails (d lowers the entry value,
 /// the clay desaturates, π and with it the driving force change, and d falls back).
-/// The balances hold; the gas pressure field after the zone fails does not yet (README,
-/// two-phase status).
+/// The gas pressure stays physical at every step: no node falls more than 0.15 MPa below
+/// the initial 1.05 MPa (gas only enters; expanding pores may lower it a little), and no
+/// node holds more than 1.1 × the highest gas pressure in the injection zone, where all
+/// the gas enters. Before Newton rejected states with p_g ≤ 0, the step 846 → 946 s of
+/// this run converged from its extrapolated start to p_g = −58 MPa at the slot's edge and
+/// the field ended with −127 MPa at water-filled nodes and 27 MPa below the slot.
 #[test]
 fn gas_injection_conserves_both_fluids() {
     let yaml = r#"
@@ -172,7 +179,31 @@ time: { end: "2000 s", dt0: "5 s", dt_max: "100 s" }
 "#;
     let mut sim = simulation(yaml);
     let pg0 = sim.hm.max_gas_pressure(&sim.state.x).unwrap();
-    let steps = run(&mut sim, 2000.0);
+    let zone: Vec<usize> = (0..sim.hm.dofs.n_nodes())
+        .filter(|&n| {
+            let [x, y] = sim.hm.setup.mesh.nodes()[n];
+            x <= 3.75e-3 * (1.0 + 1e-9) && (23.75e-3 * (1.0 - 1e-9)..=26.25e-3 * (1.0 + 1e-9)).contains(&y)
+        })
+        .collect();
+    assert_eq!(zone.len(), 4 * 3, "the zone's nodes");
+    let (mut pg_low, mut pg_high) = (f64::INFINITY, 0.0f64);
+    let mut steps = Vec::new();
+    while sim.state.t < 2000.0 * (1.0 - 1e-12) {
+        steps.push(step(&mut sim, 2000.0));
+        let pg = sim.hm.gas_pressure(&sim.state.x).unwrap();
+        let (low, high) = pg
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(l, h), &p| (l.min(p), h.max(p)));
+        let zone_high = zone.iter().map(|&n| pg[n]).fold(0.0f64, f64::max);
+        assert!(low >= 0.9e6, "t = {}: p_g fell to {low} Pa", sim.state.t);
+        assert!(
+            high <= 1.1 * zone_high,
+            "t = {}: p_g reached {high} Pa outside the zone (zone {zone_high} Pa)",
+            sim.state.t
+        );
+        pg_low = pg_low.min(low);
+        pg_high = pg_high.max(high);
+    }
     let mut worst = [0.0f64; 2];
     for (i, b) in steps.iter().enumerate() {
         let (w, g) = (b.water.unwrap(), b.gas.unwrap());
@@ -186,12 +217,15 @@ time: { end: "2000 s", dt0: "5 s", dt_max: "100 s" }
     let s = sim.hm.saturation(&sim.state.x, &sim.state.d).unwrap();
     let smin = s.iter().copied().fold(1.0, f64::min);
     println!(
-        "{} steps; worst relative balance error water {:.2e}, gas {:.2e}; pg {:.4} → {:.4} MPa; min S_w {smin:.3e}",
+        "{} steps; worst relative balance error water {:.2e}, gas {:.2e}; pg {:.4} → {:.4} MPa, \
+         nodal range over the steps {:.4}–{:.4} MPa; min S_w {smin:.3e}",
         steps.len(),
         worst[0],
         worst[1],
         pg0 / 1e6,
-        pg1 / 1e6
+        pg1 / 1e6,
+        pg_low / 1e6,
+        pg_high / 1e6
     );
     assert!(pg1 > pg0 + 0.1e6, "the injection raised the gas pressure: {pg1}");
     assert!(smin < 0.1, "the injection zone holds gas: min S_w = {smin}");

@@ -1,7 +1,7 @@
 version: 0.1.0
-commit: 9d0fd2c33e0f21af46e72c48760643e2ab5be485
+commit: da1fbe2f7e0b41b1b39a8d7bec13fd6fc8a91bb0
 study: studies/verify_two_phase.yaml
-study_hash: fnv1a64:f0d08dceafbcfc79
+study_hash: fnv1a64:fa38dd947a7f253b
 profile: ci
 command:
 - ./target/release/bentofrac
@@ -9,5 +9,3 @@ command:
 - studies/verify_two_phase.yaml
 - --profile
 - ci
-- --out
-- results/verify_two_phase-ci

@@ -73,6 +73,8 @@ pub struct CaseOutcome {
     /// Smallest nodal gas pressure of any accepted step, Pa (None unless two-phase): an
     /// absolute pressure, so a negative value marks a non-physical state.
     pub pg_min: Option<f64>,
+    /// Largest nodal gas pressure of any accepted step, Pa (None unless two-phase).
+    pub pg_max: Option<f64>,
     /// Water and gas were solved for (the summary then has the gas columns).
     pub two_phase: bool,
     /// Where the solver's time went (zero for a case read back from its files).
@@ -96,6 +98,7 @@ impl CaseOutcome {
             mass_error_max_water: None,
             mass_error_max_gas: None,
             pg_min: None,
+            pg_max: None,
             two_phase: false,
             timings: Timings::default(),
         }
@@ -144,7 +147,7 @@ pub fn run(
     let mut status = Status::Ok;
     let (mut steps, mut rejected) = (0, 0);
     let (mut water_tally, mut gas_tally) = (MassTally::default(), MassTally::default());
-    let mut pg_min: Option<f64> = None;
+    let (mut pg_min, mut pg_max): (Option<f64>, Option<f64>) = (None, None);
     let mut x_start = sim.state.x.clone();
     let mut d_start = sim.state.d.clone();
     if let Err(e) = fields.write(&sim.hm, &sim.state.x, &sim.state.d, 0.0) {
@@ -191,7 +194,9 @@ pub fn run(
                 }
                 if let Some(pg) = sim.hm.gas_pressure(&sim.state.x) {
                     let low = pg.iter().copied().fold(f64::INFINITY, f64::min);
+                    let high = pg.iter().copied().fold(f64::NEG_INFINITY, f64::max);
                     pg_min = Some(pg_min.map_or(low, |m| m.min(low)));
+                    pg_max = Some(pg_max.map_or(high, |m| m.max(high)));
                 }
                 if let Some(e) = log.take_error() {
                     fail(&mut status, format!("cannot write log.txt: {e}"));
@@ -283,6 +288,7 @@ pub fn run(
         mass_error_max_water: water_tally.max_relative_error,
         mass_error_max_gas: gas_tally.max_relative_error,
         pg_min,
+        pg_max,
         two_phase: sim.hm.is_two_phase(),
         timings: sim.timings(),
     }

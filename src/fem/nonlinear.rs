@@ -37,4 +37,10 @@ pub trait NonlinearProblem {
     /// Shortens a Newton correction `dx` from `x` where the full step would carry an
     /// unknown far beyond the range its tangent describes; the default keeps it whole.
     fn limit_correction(&self, _x: &[f64], _dx: &mut [f64]) {}
+    /// Why a converged state is not physical (for example a negative absolute pressure),
+    /// or `None`; Newton then reports the solve as failed, so that the step is retried
+    /// shorter. The default admits every state.
+    fn inadmissible(&self, _x: &[f64]) -> Option<String> {
+        None
+    }
 }

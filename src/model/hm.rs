@@ -934,6 +934,25 @@ impl NonlinearProblem for HmStep<'_> {
         }
     }
 
+    /// Two-phase runs: the gas pressure is absolute (ρ_g = p_g M/(R T)), so a state with
+    /// p_g ≤ 0 at a node has negative gas density and mobility and is no solution. On the
+    /// coarse Sect. 6.2 case, 100 s steps that carried the crack 0.3–0.4 in d each let the
+    /// gas rows of water-filled nodes (no gas storage of their own, the 1e-4 floor of
+    /// k_rg) run to −127 MPa; rejected, the step is retried shorter.
+    fn inadmissible(&self, x: &[f64]) -> Option<String> {
+        let pb = self.problem;
+        if pb.nf != 4 {
+            return None;
+        }
+        let (n, pg) = (0..pb.dofs.n_nodes())
+            .map(|n| (n, x[pb.dofs.dof(n, OFF_PG)]))
+            .min_by(|a, b| a.1.total_cmp(&b.1))?;
+        (pg <= 0.0).then(|| {
+            let [px, py] = pb.setup.mesh.nodes()[n];
+            format!("gas pressure {pg:.4e} Pa at node {n} ({px:.4e}, {py:.4e}) m")
+        })
+    }
+
     fn assemble(&self, x: &[f64], sys: &mut SparseSystem) -> Vec<GroupNorm> {
         let pb = self.problem;
         let s = &pb.setup;

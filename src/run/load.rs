@@ -259,6 +259,7 @@ fn dry_run_checks(study: &LoadedStudy) -> Result<(), StudyError> {
             two_phase,
             mass_error_max_gas: two_phase.then_some(f64::NAN),
             pg_min: two_phase.then_some(f64::NAN),
+            pg_max: two_phase.then_some(f64::NAN),
             ..CaseOutcome::failed_setup(String::new(), f64::NAN)
         };
         rows.push(summary::row(&c.expanded, &outcome, &study.metrics));

@@ -170,6 +170,13 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
     if o.two_phase {
         m.push(("mass_error_max_gas".into(), opt(o.mass_error_max_gas)));
         m.push(("pg_min_mpa".into(), opt(o.pg_min.map(|p| p / 1e6))));
+        m.push(("pg_max_mpa".into(), opt(o.pg_max.map(|p| p / 1e6))));
+        let pg_inj_max = o
+            .samples
+            .iter()
+            .filter_map(|s| s.pg_inj)
+            .fold(None, |m: Option<f64>, p| Some(m.map_or(p, |m| m.max(p))));
+        m.push(("pg_inj_max_mpa".into(), opt(pg_inj_max.map(|p| p / 1e6))));
     }
     m.push(("steps".into(), Cell::Num(o.steps as f64)));
     m.push(("rejected_steps".into(), Cell::Num(o.rejected_steps as f64)));
@@ -249,6 +256,7 @@ pub fn refresh(
         mass_error_max_water: num("mass_error_max_water"),
         mass_error_max_gas: num("mass_error_max_gas"),
         pg_min: num("pg_min_mpa").map(|p| p * 1e6),
+        pg_max: num("pg_max_mpa").map(|p| p * 1e6),
         two_phase: stored.metrics.iter().any(|(k, _)| k == "mass_error_max_gas"),
         timings: Default::default(),
     };

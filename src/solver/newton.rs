@@ -116,6 +116,8 @@ pub enum NewtonError {
     NotConverged(NewtonReport),
     NonFinite(NewtonReport),
     Linear(SolveError, NewtonReport),
+    /// Converged to a state the problem rejects (`NonlinearProblem::inadmissible`).
+    Inadmissible(String, NewtonReport),
 }
 
 impl fmt::Display for NewtonError {
@@ -124,6 +126,7 @@ impl fmt::Display for NewtonError {
             NewtonError::NotConverged(r) => write!(f, "Newton did not converge: {r}"),
             NewtonError::NonFinite(r) => write!(f, "Newton produced a non-finite residual: {r}"),
             NewtonError::Linear(e, r) => write!(f, "{e} during Newton: {r}"),
+            NewtonError::Inadmissible(why, r) => write!(f, "Newton converged to a non-physical state ({why}): {r}"),
         }
     }
 }
@@ -195,12 +198,13 @@ pub fn solve(
         if !finite {
             return Err(NewtonError::NonFinite(report));
         }
-        if worst <= settings.rtol {
-            return Ok(report);
-        }
-        if stagnant && worst <= ROUND_OFF_FACTOR * settings.rtol {
-            report.at_floor = true;
-            return Ok(report);
+        let floor = stagnant && worst <= ROUND_OFF_FACTOR * settings.rtol;
+        if worst <= settings.rtol || floor {
+            report.at_floor = worst > settings.rtol;
+            return match problem.inadmissible(x) {
+                Some(why) => Err(NewtonError::Inadmissible(why, report)),
+                None => Ok(report),
+            };
         }
         let chord = settings.reuse_factorisation
             && chord_ok
@@ -244,11 +248,13 @@ mod tests {
     use crate::fem::SparsePattern;
     use crate::linsolve::Method;
 
-    /// One unknown with residual and derivative `f(x, k)` at the k-th assembly.
+    /// One unknown with residual and derivative `f(x, k)` at the k-th assembly; with
+    /// `positive` set, only x > 0 is admissible.
     struct Scalar<F> {
         pattern: SparsePattern,
         f: F,
         calls: std::cell::Cell<usize>,
+        positive: bool,
     }
 
     impl<F: Fn(f64, usize) -> (f64, f64)> NonlinearProblem for Scalar<F> {
@@ -271,14 +277,26 @@ mod tests {
                 scale: 1.0,
             }]
         }
+        fn inadmissible(&self, x: &[f64]) -> Option<String> {
+            (self.positive && x[0] <= 0.0).then(|| format!("x = {}", x[0]))
+        }
     }
 
     fn scalar(f: impl Fn(f64, usize) -> (f64, f64), x0: f64) -> (Result<NewtonReport, NewtonError>, f64) {
+        scalar_admitting(f, x0, false)
+    }
+
+    fn scalar_admitting(
+        f: impl Fn(f64, usize) -> (f64, f64),
+        x0: f64,
+        positive: bool,
+    ) -> (Result<NewtonReport, NewtonError>, f64) {
         let dofs = [0usize];
         let problem = Scalar {
             pattern: SparsePattern::new(1, std::iter::once(&dofs[..])),
             f,
             calls: Default::default(),
+            positive,
         };
         let mut x = vec![x0];
         let mut sys = SparseSystem::new(&problem.pattern);
@@ -330,5 +348,22 @@ mod tests {
         let (r, x) = cubic(0.0, 1.5);
         let report = r.expect("converges");
         assert!((x - 2f64.sqrt()).abs() < 1e-8 && report.backtracks == 0, "{report:?}");
+    }
+
+    /// R(x) = x² − 4 has the roots ±2; where only x > 0 is physical, the root −2 that
+    /// Newton reaches from x0 = −3 is reported as a failure, and +2 from x0 = 3 is not.
+    #[test]
+    fn a_converged_but_inadmissible_state_is_a_failure() {
+        let f = |x: f64, _| (x * x - 4.0, 2.0 * x);
+        match scalar_admitting(f, -3.0, true) {
+            (Err(NewtonError::Inadmissible(why, _)), x) => {
+                assert!((x + 2.0).abs() < 1e-8 && why.contains("x = -2"), "{why}")
+            }
+            other => panic!("the root −2 must be rejected: {other:?}"),
+        }
+        let (r, x) = scalar_admitting(f, 3.0, true);
+        assert!(r.is_ok() && (x - 2.0).abs() < 1e-8, "{r:?}, x = {x}");
+        let (r, x) = scalar_admitting(f, -3.0, false);
+        assert!(r.is_ok() && (x + 2.0).abs() < 1e-8, "{r:?}, x = {x}");
     }
 }
