@@ -92,6 +92,23 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
             opt(p1.as_ref().map(|k| (k.value - o.pw0 - o.least_stress) / 1e6)),
         ),
     ];
+    if o.two_phase {
+        // The gas pressure's peaks (Sect. 6.2: the zone's failure, then the propagation
+        // peak), over the samples that have it.
+        let (tg, pg): (Vec<f64>, Vec<f64>) = o.samples.iter().filter_map(|s| s.pg_inj.map(|p| (s.t, p))).unzip();
+        let (g1, g2) = if !pg.is_empty() && pg.iter().all(|v| v.is_finite()) {
+            first_two(&tg, &pg, prominence)
+        } else {
+            (None, None)
+        };
+        m.extend([
+            ("pg_peak1_mpa".into(), opt(g1.as_ref().map(|k| k.value / 1e6))),
+            ("pg_peak1_time_s".into(), opt(g1.as_ref().map(|k| k.t))),
+            ("pg_peak2_mpa".into(), opt(g2.as_ref().map(|k| k.value / 1e6))),
+            ("pg_peak2_time_s".into(), opt(g2.as_ref().map(|k| k.t))),
+            ("pg_inj_mpa_end".into(), opt(pg.last().map(|p| p / 1e6))),
+        ]);
+    }
     let fail = failure(&o.samples);
     m.extend([
         ("p_fail_mpa".into(), opt(fail.map(|s| s.p_inj / 1e6))),
@@ -406,6 +423,40 @@ mod tests {
         ];
         assert_eq!(failure(&shoulder).map(|s| s.t), Some(2.0));
         assert!(failure(&shoulder[..2]).is_none());
+    }
+
+    /// A two-phase row takes the gas pressure's first two prominent peaks and its last
+    /// value; the water pressure's peaks stay in `peak1_mpa`.
+    #[test]
+    fn two_phase_rows_report_the_gas_pressure_peaks() {
+        let gas = [(0.0, 1.05), (1.0, 7.2), (2.0, 6.8), (3.0, 8.3), (4.0, 7.7), (5.0, 7.9)];
+        let samples: Vec<Sample> = gas
+            .iter()
+            .map(|&(t, pg)| Sample {
+                pg_inj: Some(pg * 1e6),
+                ..sample(t, 1.0 + t, 0.0)
+            })
+            .collect();
+        let outcome = CaseOutcome {
+            status: Status::Ok,
+            samples,
+            two_phase: true,
+            ..CaseOutcome::failed_setup(String::new(), 0.0)
+        };
+        let case = ExpandedCase {
+            id: "c".into(),
+            label: None,
+            parameters: vec![],
+            config: serde_yaml::Value::Null,
+        };
+        let r = row(&case, &outcome, &MetricsConfig::default());
+        let get = |k: &str| match r.metrics.iter().find(|(n, _)| n == k) {
+            Some((_, Cell::Num(v))) => *v,
+            other => panic!("{k}: {other:?}"),
+        };
+        assert_eq!((get("pg_peak1_mpa"), get("pg_peak1_time_s")), (7.2, 1.0));
+        assert_eq!((get("pg_peak2_mpa"), get("pg_peak2_time_s")), (8.3, 3.0));
+        assert_eq!(get("pg_inj_mpa_end"), 7.9);
     }
 
     #[test]
