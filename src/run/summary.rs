@@ -61,15 +61,15 @@ fn opt(v: Option<f64>) -> Cell {
 /// Builds a case's row from its outcome. A case that replaces a whole section (a
 /// mapping such as `mesh` or `boundaries`) has no column for it: the label names the case.
 pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> CaseRow {
-    let params = case
-        .parameters
-        .iter()
-        .filter(|(_, v)| !v.is_mapping())
-        .map(|(path, v)| {
-            let (cell, unit) = param_cell(v);
-            (param_name(path, unit.as_deref()), cell)
-        })
-        .collect();
+    // Keys that share a column hold the same value (the sweep checks it): one column.
+    let mut params: Vec<(String, Cell)> = Vec::new();
+    for (path, v) in case.parameters.iter().filter(|(_, v)| !v.is_mapping()) {
+        let (cell, unit) = param_cell(v);
+        let name = param_name(path, unit.as_deref());
+        if !params.iter().any(|(n, _)| *n == name) {
+            params.push((name, cell));
+        }
+    }
     let prominence = metrics
         .prominence
         .as_ref()

@@ -577,11 +577,19 @@ pub fn expand(study: &Study, file: &str, profile: Option<&str>) -> Result<Vec<Ex
             }
         }
     }
+    // Keys sharing a column are accepted only when every case gives them the same value
+    // (one spring stiffness swept on three sides): the column is then unambiguous.
+    let same_everywhere = |a: &str, b: &str| {
+        out.iter().all(|c| {
+            let value = |p: &str| c.parameters.iter().find(|(q, _)| q == p).map(|(_, v)| v);
+            value(a) == value(b)
+        })
+    };
     let mut columns: BTreeMap<String, &str> = BTreeMap::new();
     for (path, _) in out.iter().flat_map(|c| &c.parameters) {
         let column = column_key(path);
         match columns.get(&column) {
-            Some(&first) if first != path => {
+            Some(&first) if first != path && !same_everywhere(first, path) => {
                 let kind = SweepErrorKind::SameColumn {
                     first: first.to_owned(),
                     second: path.clone(),
@@ -979,7 +987,7 @@ sweep:
     }
 
     #[test]
-    fn swept_keys_sharing_a_column_are_rejected_and_indexed_ones_are_told_apart() {
+    fn swept_keys_sharing_a_column_are_rejected_unless_equal_and_indexed_ones_are_told_apart() {
         let base = "base:\n  left: { flow: 1 }\n  right: { flow: 2 }\n  y: [{ length: 1 }, { length: 2 }]\n";
         let sweep =
             "sweep:\n  cases:\n    - { label: a, set: { left.flow: 3 } }\n    - { label: b, set: { right.flow: 4 } }\n";
@@ -989,6 +997,17 @@ sweep:
             e.contains("`left.flow`") && e.contains("`right.flow`") && e.contains("`flow`"),
             "{e}"
         );
+        // The same values on both keys in every case: one column, accepted.
+        let sweep = "sweep:\n  zip:\n    left.flow: [3, 4]\n    right.flow: [3, 4]\n";
+        let st = parse_study(FILE, &format!("name: c\n{base}{sweep}")).unwrap();
+        let cases = expand(&st, FILE, None).unwrap();
+        assert_eq!(
+            cases.iter().map(|c| c.id.as_str()).collect::<Vec<_>>(),
+            ["flow=3", "flow=4"]
+        );
+        let sweep = "sweep:\n  zip:\n    left.flow: [3, 4]\n    right.flow: [3, 5]\n";
+        let st = parse_study(FILE, &format!("name: c\n{base}{sweep}")).unwrap();
+        assert!(expand(&st, FILE, None).is_err());
         let sweep = "sweep:\n  cases:\n    - { label: a, set: { \"y[0].length\": 3, \"y[1].length\": 4 } }\n";
         let st = parse_study(FILE, &format!("name: c\n{base}{sweep}")).unwrap();
         assert_eq!(expand(&st, FILE, None).unwrap().len(), 1);

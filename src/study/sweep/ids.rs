@@ -53,14 +53,16 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
     })
 }
 
-/// The id of a case from its pieces (label, `key=value`), `base` if there are none.
+/// The id of a case from its pieces (label, `key=value`), `base` if there are none; a
+/// piece repeated (keys of one column swept together) appears once.
 pub(super) fn make_id(pieces: &[String]) -> String {
-    let id = pieces
-        .iter()
-        .filter(|p| !p.is_empty())
-        .cloned()
-        .collect::<Vec<_>>()
-        .join("_");
+    let mut kept: Vec<&str> = Vec::new();
+    for p in pieces.iter().filter(|p| !p.is_empty()) {
+        if !kept.contains(&p.as_str()) {
+            kept.push(p);
+        }
+    }
+    let id = kept.join("_");
     if id.is_empty() {
         "base".into()
     } else if id.len() > MAX_ID_LEN {

@@ -1,0 +1,141 @@
+# DRAFT (issue #16): not bundled yet; the ci profile passes its checks (38/38), the paper
+# resolution has not run (see the #16 note: the two-phase LU makes it hours per case).
+# Sect. 6.2.2: helium injected into saturated bentonite under σ0 = 5.8 MPa with normal
+# springs on top, bottom and right (MODEL.md case 6): k_n = 0 (constant confining
+# pressure, CCC), 60, 120, 240, 480 GPa/m and infinite (constant volume, CVC); the
+# springs act on top of the confining pressure σ0 + π0 and have no shear stiffness.
+# Otherwise as gas_initial_stress.yaml. Monitor A = (5 mm, 50 mm) on the top side.
+# Paper resolution by default; `--profile ci` is a 1 mm mesh with l = 2 mm.
+name: gas_boundary_stiffness
+description: Sect. 6.2.2, gas injection (GFC, k_f = 10 k_p), σ0 = 5.8 MPa, boundary springs k_n from 0 to infinite.
+base:
+  geometry: { width: "25 mm", height: "50 mm" }
+  mesh:
+    x: [{ length: "25 mm", size: "0.25 mm" }]
+    y:
+      - { length: "19.875 mm", size: "2 mm", grade_to: "0.25 mm" }
+      - { length: "10.25 mm", size: "0.25 mm" }
+      - { length: "19.875 mm", size: "0.25 mm", grade_to: "2 mm" }
+  materials:
+    clay: { young: "307 MPa", poisson: 0.4, porosity: 0.044, permeability: "3.4e-21 m^2" }
+    slot: { young: "307 MPa", poisson: 0.4, porosity: 0.044, permeability: "3.4e-21 m^2", entry_value: "10 Pa" }
+  default_material: clay
+  flow: two_phase
+  zones:
+    injection: { kind: injection, fluid: gas, x: ["0 mm", "3 mm"], y: ["24.875 mm", "25.125 mm"], rate: "0.001 kg/(m^3 s)" }
+    slot: { kind: material, material: slot, x: ["0 mm", "3 mm"], y: ["24.875 mm", "25.125 mm"] }
+  initial: { pw: "1 MPa", pg: "1.05 MPa", sigma_v: "5.8 MPa", sigma_h: "5.8 MPa" }
+  boundaries:
+    left: { mechanical: symmetry }
+    right: { mechanical: { kind: confining, stiffness: "0 GPa/m" }, flow: outflow, gas: outflow }
+    top: { mechanical: { kind: confining, stiffness: "0 GPa/m" } }
+    bottom: { mechanical: { kind: confining, stiffness: "0 GPa/m" } }
+    fixed_points: [{ corner: bottom_left, direction: y }]
+  hydraulics: { fracture: multiplier, multiplier: 10 }
+  fracture: { criterion: griffith, gc: "1 J/m^2", length: "0.5 mm" }
+  # Gas-driven fracture needs the monotone history (README, two-phase flow). rtol 1e-9:
+  # with the default 1e-8 the water balance of the ci cases closed to 1.3e-6 at 24 s,
+  # when hardly any water has moved yet (2.0e-8 with 1e-9).
+  solver: { monotone_history: true, rtol: 1e-9 }
+  time: { end: "20000 s", dt0: "5 s", dt_max: "200 s" }
+  outputs:
+    monitors:
+      A: ["5 mm", "50 mm"]
+    fields_at: ["10000 s"]
+metrics:
+  times: ["10000 s", "20000 s"]
+  prominence: "0.2 MPa"
+sweep:
+  # One stiffness on the three sides (one summary column, stiffness_gpa_per_m).
+  zip:
+    boundaries.top.mechanical.stiffness: ["0 GPa/m", "60 GPa/m", "120 GPa/m", "240 GPa/m", "480 GPa/m", infinite]
+    boundaries.bottom.mechanical.stiffness: ["0 GPa/m", "60 GPa/m", "120 GPa/m", "240 GPa/m", "480 GPa/m", infinite]
+    boundaries.right.mechanical.stiffness: ["0 GPa/m", "60 GPa/m", "120 GPa/m", "240 GPa/m", "480 GPa/m", infinite]
+profiles:
+  ci:
+    "mesh.x[0].size": "1 mm"
+    "mesh.y[0].size": "4 mm"
+    "mesh.y[0].grade_to": "1 mm"
+    "mesh.y[1].size": "1 mm"
+    "mesh.y[2].size": "1 mm"
+    "mesh.y[2].grade_to": "4 mm"
+    fracture.length: "2 mm"
+checks:
+  - name: water balance closes to 1e-6 in every step
+    kind: bounds
+    expr: mass_error_max_water
+    max: 0.000001
+  - name: gas balance closes to 1e-6 in every step
+    kind: bounds
+    expr: mass_error_max_gas
+    max: 0.000001
+  - name: "no node's gas pressure falls more than 0.15 MPa below the initial 1.05 MPa"
+    kind: bounds
+    expr: pg_min_mpa
+    min: 0.9
+  - name: "no node's gas pressure exceeds 1.1 x the zone's highest (where the gas enters)"
+    kind: bounds
+    expr: "pg_max_mpa - 1.1 * pg_inj_max_mpa"
+    max: 0.0
+  # k_n = infinite has no number in the stiffness column: the finite springs are checked
+  # by their column, the constant-volume case against the stiffest spring by its series.
+  - name: stiffer springs give a higher water pressure at A at 20000 s (MODEL.md case 6)
+    kind: monotonic
+    x: stiffness_gpa_per_m
+    y: A_pw_mpa_at_20000s
+    direction: increasing
+    cases: [stiffness=0GPa-m, stiffness=60GPa-m, stiffness=120GPa-m, stiffness=240GPa-m, stiffness=480GPa-m]
+  - name: "constant volume gives a higher water pressure at A than k_n = 480 GPa/m (1000-20000 s)"
+    kind: ordering
+    series: A_pw_mpa
+    higher: stiffness=infinite
+    lower: stiffness=480GPa-m
+    from: 1000
+    to: 20000
+  - name: stiffer springs give a smaller vertical displacement at A at 20000 s
+    kind: monotonic
+    x: stiffness_gpa_per_m
+    y: A_uy_mm_at_20000s
+    direction: decreasing
+    cases: [stiffness=0GPa-m, stiffness=60GPa-m, stiffness=120GPa-m, stiffness=240GPa-m, stiffness=480GPa-m]
+  - name: "constant volume holds A in place: smaller vertical displacement than k_n = 480 GPa/m (1000-20000 s)"
+    kind: ordering
+    series: A_uy_mm
+    higher: stiffness=480GPa-m
+    lower: stiffness=infinite
+    from: 1000
+    to: 20000
+  - name: "the gas pressure under constant volume stays above that under constant confining pressure (1000-20000 s)"
+    kind: ordering
+    series: pg_inj_mpa
+    higher: stiffness=infinite
+    lower: stiffness=0GPa-m
+    from: 1000
+    to: 20000
+  - name: "after the second peak the gas pressure rises under constant volume"
+    kind: bounds
+    expr: "pg_inj_mpa_end - pg_peak2_mpa"
+    min: 0.0
+    cases: [stiffness=infinite]
+  - name: "after the second peak the gas pressure falls under constant confining pressure"
+    kind: bounds
+    expr: "pg_inj_mpa_end - pg_peak2_mpa"
+    max: 0.0
+    cases: [stiffness=0GPa-m]
+  - name: stiffer springs give a shorter fracture at 20000 s
+    kind: monotonic
+    x: stiffness_gpa_per_m
+    y: fracture_length_mm_at_20000s
+    direction: decreasing
+    cases: [stiffness=0GPa-m, stiffness=60GPa-m, stiffness=120GPa-m, stiffness=240GPa-m, stiffness=480GPa-m]
+    profiles: { ci: { skip: "1 mm elements quantise the length: 8.5 mm for every k_n of 120 GPa/m and more" } }
+  - name: "the constant-confining fracture is never shorter than the constant-volume one"
+    kind: ordering
+    series: fracture_length_mm
+    higher: stiffness=0GPa-m
+    lower: stiffness=infinite
+    monotone: true
+  - name: fractures run horizontally
+    kind: equals
+    column: orientation
+    value: horizontal
