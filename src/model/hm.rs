@@ -935,10 +935,11 @@ impl NonlinearProblem for HmStep<'_> {
     }
 
     /// Two-phase runs: the gas pressure is absolute (ρ_g = p_g M/(R T)), so a state with
-    /// p_g ≤ 0 at a node has negative gas density and mobility and is no solution. On the
-    /// coarse Sect. 6.2 case, 100 s steps that carried the crack 0.3–0.4 in d each let the
-    /// gas rows of water-filled nodes (no gas storage of their own, the 1e-4 floor of
-    /// k_rg) run to −127 MPa; rejected, the step is retried shorter.
+    /// p_g ≤ 0 at a node has negative gas density and mobility and is no solution. The
+    /// discrete equations can have one: a water-filled node's gas row holds no gas of its
+    /// own. On the coarse Sect. 6.2 case the step 846 → 946 s converged from its
+    /// extrapolated start to p_g = −58 MPa at the slot's edge and, accepted, the field ran
+    /// to −127 MPa; rejected, the step restarts from the accepted state and stays physical.
     fn inadmissible(&self, x: &[f64]) -> Option<String> {
         let pb = self.problem;
         if pb.nf != 4 {
