@@ -191,9 +191,7 @@ time: { end: "2000 s", dt0: "5 s", dt_max: "100 s" }
     while sim.state.t < 2000.0 * (1.0 - 1e-12) {
         steps.push(step(&mut sim, 2000.0));
         let pg = sim.hm.gas_pressure(&sim.state.x).unwrap();
-        let (low, high) = pg
-            .iter()
-            .fold((f64::INFINITY, 0.0f64), |(l, h), &p| (l.min(p), h.max(p)));
+        let (low, high) = sim.hm.gas_pressure_range(&sim.state.x).unwrap();
         let zone_high = zone.iter().map(|&n| pg[n]).fold(0.0f64, f64::max);
         assert!(low >= 0.9e6, "t = {}: p_g fell to {low} Pa", sim.state.t);
         assert!(

@@ -192,9 +192,7 @@ pub fn run(
                     gas_tally.add(&b);
                     log.balance("gas", &b, &gas_tally);
                 }
-                if let Some(pg) = sim.hm.gas_pressure(&sim.state.x) {
-                    let low = pg.iter().copied().fold(f64::INFINITY, f64::min);
-                    let high = pg.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                if let Some((low, high)) = sim.hm.gas_pressure_range(&sim.state.x) {
                     pg_min = Some(pg_min.map_or(low, |m| m.min(low)));
                     pg_max = Some(pg_max.map_or(high, |m| m.max(high)));
                 }

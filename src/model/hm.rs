@@ -410,10 +410,15 @@ impl HmProblem {
 
     /// The largest nodal gas pressure of a state; `None` unless two-phase.
     pub fn max_gas_pressure(&self, x: &[f64]) -> Option<f64> {
+        self.gas_pressure_range(x).map(|(_, high)| high)
+    }
+
+    /// Smallest and largest nodal gas pressure of a state; `None` unless two-phase.
+    pub fn gas_pressure_range(&self, x: &[f64]) -> Option<(f64, f64)> {
         self.is_two_phase().then(|| {
             (0..self.dofs.n_nodes())
                 .map(|n| x[self.dofs.dof(n, OFF_PG)])
-                .fold(f64::NEG_INFINITY, f64::max)
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| (l.min(p), h.max(p)))
         })
     }
 

@@ -92,10 +92,10 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
             opt(p1.as_ref().map(|k| (k.value - o.pw0 - o.least_stress) / 1e6)),
         ),
     ];
+    // The zone's mean gas pressure over the samples that have it (two-phase runs).
+    let (tg, pg): (Vec<f64>, Vec<f64>) = o.samples.iter().filter_map(|s| s.pg_inj.map(|p| (s.t, p))).unzip();
     if o.two_phase {
-        // The gas pressure's peaks (Sect. 6.2: the zone's failure, then the propagation
-        // peak), over the samples that have it.
-        let (tg, pg): (Vec<f64>, Vec<f64>) = o.samples.iter().filter_map(|s| s.pg_inj.map(|p| (s.t, p))).unzip();
+        // Its peaks (Sect. 6.2: the zone's failure, then the propagation peak).
         let (g1, g2) = if !pg.is_empty() && pg.iter().all(|v| v.is_finite()) {
             first_two(&tg, &pg, prominence)
         } else {
@@ -188,11 +188,7 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
         m.push(("mass_error_max_gas".into(), opt(o.mass_error_max_gas)));
         m.push(("pg_min_mpa".into(), opt(o.pg_min.map(|p| p / 1e6))));
         m.push(("pg_max_mpa".into(), opt(o.pg_max.map(|p| p / 1e6))));
-        let pg_inj_max = o
-            .samples
-            .iter()
-            .filter_map(|s| s.pg_inj)
-            .fold(None, |m: Option<f64>, p| Some(m.map_or(p, |m| m.max(p))));
+        let pg_inj_max = pg.iter().copied().reduce(f64::max);
         m.push(("pg_inj_max_mpa".into(), opt(pg_inj_max.map(|p| p / 1e6))));
     }
     m.push(("steps".into(), Cell::Num(o.steps as f64)));
