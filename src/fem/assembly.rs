@@ -107,6 +107,9 @@ pub struct SparseSystem {
     pub rhs: Vec<f64>,
     /// Σ |contribution| per row of `rhs`: the scale a residual is compared with.
     pub scale: Vec<f64>,
+    /// Unit conversion of each row for a linear solver's grouped equilibration
+    /// (`linsolve::DirectSolver::set_row_groups`); empty means 1 for every row.
+    pub row_weight: Vec<f64>,
 }
 
 impl SparseSystem {
@@ -115,6 +118,7 @@ impl SparseSystem {
             values: vec![0.0; p.nnz()],
             rhs: vec![0.0; p.n],
             scale: vec![0.0; p.n],
+            row_weight: Vec::new(),
         }
     }
 

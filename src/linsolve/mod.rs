@@ -100,7 +100,13 @@ pub struct DirectSolver {
     has_factor: bool,
     /// The solver of `Method::QuasiDefinite`.
     kept: Option<Box<KeptSolver>>,
+    /// Rows equilibrated together (`set_row_groups`), or empty.
+    row_group: Vec<usize>,
+    group_max: Vec<f64>,
 }
+
+/// The group of a row equilibrated on its own.
+pub const NO_GROUP: usize = usize::MAX;
 
 /// Largest accepted ‖A x − b‖ / ‖b‖.
 const MAX_RELATIVE_RESIDUAL: f64 = 1e-6;
@@ -120,7 +126,27 @@ impl DirectSolver {
             refine_r: Vec::new(),
             has_factor: false,
             kept: None,
+            row_group: Vec::new(),
+            group_max: Vec::new(),
         }
+    }
+
+    /// Rows with the same `group[i]` (other than [`NO_GROUP`]) are equilibrated together:
+    /// row i is multiplied by w_i / max_k∈group (w_k max_j |a_kj|), with w the system's
+    /// `row_weight` (1 if empty), which converts the rows to common units. For the two
+    /// pressure rows of a two-phase node (largest entries S_w ∇·u and ρ_g S_g ∇·u; w = 1
+    /// and 1/ρ_g) separate scales would tilt the LU's threshold pivoting towards the row
+    /// with the smaller coupling and delay most pivots.
+    pub fn set_row_groups(&mut self, group: Vec<usize>) {
+        let n = group
+            .iter()
+            .filter(|&&g| g != NO_GROUP)
+            .map(|&g| g + 1)
+            .max()
+            .unwrap_or(0);
+        self.group_max = vec![0.0; n];
+        self.row_group = group;
+        self.has_factor = false;
     }
 
     /// A `QuasiDefinite` solver for matrices A such that S A, with S = diag(`signs`)
@@ -288,6 +314,20 @@ impl DirectSolver {
             for k in cp[c]..cp[c + 1] {
                 let r = &mut self.row_scale[ri[k]];
                 *r = r.max(sys.values[k].abs());
+            }
+        }
+        if !self.row_group.is_empty() {
+            let weight = |i: usize| sys.row_weight.get(i).copied().unwrap_or(1.0);
+            self.group_max.fill(0.0);
+            for (i, (r, &g)) in self.row_scale.iter().zip(&self.row_group).enumerate() {
+                if g != NO_GROUP {
+                    self.group_max[g] = self.group_max[g].max(weight(i) * r);
+                }
+            }
+            for (i, (r, &g)) in self.row_scale.iter_mut().zip(&self.row_group).enumerate() {
+                if g != NO_GROUP && self.group_max[g] > 0.0 {
+                    *r = self.group_max[g] / weight(i);
+                }
             }
         }
         for r in &mut self.row_scale {
@@ -473,6 +513,50 @@ mod tests {
             "the tiny diagonal must delay pivots: {:?}",
             lu.counts
         );
+    }
+
+    /// Grouped rows share the scale of the group's largest (weighted) entry; the solution
+    /// is the same as with rows scaled one by one.
+    #[test]
+    fn grouped_rows_share_one_scale() {
+        let n = 8;
+        let (p, mut s) = laplacian(n);
+        // Rows 2 and 3 of very different magnitude, one group; row 5 on its own.
+        for j in 0..n {
+            for (i, w) in [(2, 1e-6), (3, 1e3)] {
+                if let Some(k) = p.slot(i, j) {
+                    s.values[k] *= w;
+                }
+            }
+        }
+        s.rhs[2] *= 1e-6;
+        s.rhs[3] *= 1e3;
+        let mut plain = DirectSolver::new(Method::Lu);
+        let mut x_plain = vec![0.0; n];
+        plain.solve(&p, &s, &mut x_plain).unwrap();
+        let mut grouped = DirectSolver::new(Method::Lu);
+        let mut group = vec![NO_GROUP; n];
+        (group[2], group[3]) = (0, 0);
+        grouped.set_row_groups(group);
+        let mut x = vec![0.0; n];
+        grouped.solve(&p, &s, &mut x).unwrap();
+        // Row 3's largest entry is 2e3 (diagonal 2, scaled by 1e3).
+        assert_eq!(grouped.row_scale[2], grouped.row_scale[3]);
+        assert!((grouped.row_scale[3] - 1.0 / 2e3).abs() < 1e-18);
+        assert_eq!(grouped.row_scale[5], plain.row_scale[5]);
+        assert!(grouped.row_scale[2] < 1e-6 * plain.row_scale[2]);
+        for (a, b) in x.iter().zip(&x_plain) {
+            assert!((a - b).abs() < 1e-9 * b.abs().max(1.0), "{a} against {b}");
+        }
+        // Weights convert row 3 back to row 2's units: both then scale like the others.
+        s.row_weight = vec![1.0; n];
+        s.row_weight[3] = 1e-3;
+        grouped.solve(&p, &s, &mut x).unwrap();
+        assert!((grouped.row_scale[2] - 0.5).abs() < 1e-15);
+        assert!((grouped.row_scale[3] - 0.5e-3).abs() < 1e-18);
+        for (a, b) in x.iter().zip(&x_plain) {
+            assert!((a - b).abs() < 1e-9 * b.abs().max(1.0), "{a} against {b}");
+        }
     }
 
     #[test]

@@ -17,6 +17,7 @@
 
 use crate::fem::nonlinear::{GroupNorm, NonlinearProblem};
 use crate::fem::{DofMap, ElementGeometry, Field, MeshGeometry, SparsePattern, SparseSystem};
+use crate::linsolve::NO_GROUP;
 use crate::material::elasticity::{Elastic, Sym2};
 use crate::material::hydraulics::{blend, crack_normal, cubic_law, kozeny_carman, porosity, transition};
 use crate::material::retention::PE_MATRIX;
@@ -215,6 +216,9 @@ struct LoadedEdge {
 }
 
 const OFF_P: usize = 2;
+/// Gas pressure below which a gas row's equilibration weight 1/ρ_g stops growing (a
+/// Newton iterate may pass through p_g ≤ 0), Pa.
+const MIN_WEIGHT_PRESSURE: f64 = 1e3;
 
 /// Largest change of a node's water saturation one Newton correction may make
 /// (`HmStep::limit_correction`).
@@ -380,6 +384,17 @@ impl HmProblem {
 
     pub fn is_two_phase(&self) -> bool {
         self.nf == 4
+    }
+
+    /// Equilibration groups of the Jacobian's rows for the LU
+    /// (`linsolve::DirectSolver::set_row_groups`): in two-phase flow a node's water and gas
+    /// rows share one scale, none otherwise.
+    pub fn pressure_row_groups(&self) -> Option<Vec<usize>> {
+        self.is_two_phase().then(|| {
+            (0..self.dofs.n_dofs())
+                .map(|i| if i % self.nf >= OFF_P { i / self.nf } else { NO_GROUP })
+                .collect()
+        })
     }
 
     /// Row signs S that make the Jacobian's Biot coupling symmetric: the mass-balance rows
@@ -965,6 +980,16 @@ impl NonlinearProblem for HmStep<'_> {
         let nf = pb.nf;
         let ne = 4 * nf;
         sys.clear();
+        if pb.is_two_phase() {
+            // A gas row in volume units (÷ ρ_g), as the water row, for the LU's
+            // equilibration of the node's pressure rows (`pressure_row_groups`).
+            let cg = s.two_phase.gas.density_slope();
+            sys.row_weight.resize(x.len(), 1.0);
+            for n in 0..pb.dofs.n_nodes() {
+                let g = pb.dofs.dof(n, OFF_PG);
+                sys.row_weight[g] = 1.0 / (cg * x[g].abs().max(MIN_WEIGHT_PRESSURE));
+            }
+        }
         let mut w = ElementWork::default();
         for e in 0..s.mesh.n_elems() {
             self.element(e, x, &mut w);

@@ -311,7 +311,13 @@ impl Simulation {
             hm_sys: SparseSystem::new(&hm.pattern),
             pf_sys: SparseSystem::new(&pf.pattern),
             hm_solver: match settings.newton.linear {
-                LinearSolver::Lu => DirectSolver::new(Method::Lu),
+                LinearSolver::Lu => {
+                    let mut s = DirectSolver::new(Method::Lu);
+                    if let Some(groups) = hm.pressure_row_groups() {
+                        s.set_row_groups(groups);
+                    }
+                    s
+                }
                 LinearSolver::LdltGmres => DirectSolver::quasi_definite(hm.symmetrising_signs()),
             },
             pf_solver: DirectSolver::new(Method::Cholesky),
