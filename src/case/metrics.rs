@@ -31,19 +31,39 @@ pub fn sample(sim: &Simulation, probes: &Probes) -> Sample {
     let (u, p) = sim.hm.split_state(&sim.state.x);
     let pg = sim.hm.gas_pressure(&sim.state.x);
     let s_w = sim.hm.saturation(&sim.state.x, &sim.state.d);
-    let (mut pa, mut pga, mut area) = (0.0, 0.0, 0.0);
+    let stress = (!probes.monitors.is_empty()).then(|| sim.hm.element_total_stress(&sim.state.x, &sim.state.d));
+    // Total vertical stress at a node: the mean over its elements, compression positive.
+    let sigma_v = |n: usize| {
+        let stress = stress.as_ref()?;
+        let (sum, count) = mesh
+            .elems()
+            .iter()
+            .zip(stress)
+            .filter(|(nodes, _)| nodes.contains(&n))
+            .fold((0.0, 0), |(s, c), (_, sig)| (s - sig.yy, c + 1));
+        (count > 0).then(|| sum / count as f64)
+    };
+    let pore = pg
+        .as_ref()
+        .and_then(|_| sim.hm.element_pore_pressure(&sim.state.x, &sim.state.d));
+    let (mut pa, mut pga, mut pia, mut area) = (0.0, 0.0, 0.0, 0.0);
     for &e in &probes.injection_elems {
         let a = sim.hm.geometry.elems[e].area();
         pa += a * elem_mean(&mesh.elems()[e], &p);
         if let Some(pg) = &pg {
             pga += a * elem_mean(&mesh.elems()[e], pg);
         }
+        if let Some(pore) = &pore {
+            pia += a * pore[e];
+        }
         area += a;
     }
+    let zone_mean = |sum: f64| if area > 0.0 { sum / area } else { f64::NAN };
     Sample {
         t: sim.state.t,
-        p_inj: if area > 0.0 { pa / area } else { f64::NAN },
-        pg_inj: pg.as_ref().map(|_| if area > 0.0 { pga / area } else { f64::NAN }),
+        p_inj: zone_mean(pa),
+        pg_inj: pg.as_ref().map(|_| zone_mean(pga)),
+        pi_inj: pore.as_ref().map(|_| zone_mean(pia)),
         max_d: sim.state.d.iter().copied().fold(0.0, f64::max),
         fracture_length: fracture_shape(sim, probes).map_or(0.0, |f| f.length),
         monitors: probes
@@ -57,6 +77,7 @@ pub fn sample(sim: &Simulation, probes: &Probes) -> Sample {
                     .as_ref()
                     .zip(s_w.as_ref())
                     .map(|(pg, s)| GasValue { pg: pg[n], s_w: s[n] }),
+                sigma_v: sigma_v(n),
             })
             .collect(),
     }

@@ -533,6 +533,58 @@ impl HmProblem {
         out
     }
 
+    /// Element-mean total stress σ = σ' − α π I (tension positive; Eq. 23 with the
+    /// fictitious strain, so it holds the initial stress), α π from
+    /// [`Self::element_pore_pressure`].
+    pub fn element_total_stress(&self, x: &[f64], d: &[f64]) -> Vec<Sym2> {
+        let mut out = self.element_stress(x, d);
+        if let Some(pi) = self.element_pore_pressure(x, d) {
+            for (sigma, p) in out.iter_mut().zip(pi) {
+                sigma.xx -= p;
+                sigma.yy -= p;
+            }
+        }
+        out
+    }
+
+    /// Element-mean α π, the pore pressure the solid carries: π = p_w with α of the
+    /// material (single phase), π = p_g − S_w p_c with α = 1 (two-phase, Eq. 58 at the
+    /// Gauss point); `None` without flow.
+    pub fn element_pore_pressure(&self, x: &[f64], d: &[f64]) -> Option<Vec<f64>> {
+        if !self.has_flow() {
+            return None;
+        }
+        let s = &self.setup;
+        let h = &s.hydraulics;
+        let pore = |e: usize| {
+            let m = &s.materials[s.elem_material[e]];
+            let g = &self.geometry.elems[e];
+            let nodes = s.mesh.elems()[e];
+            let mut pi = 0.0;
+            for q in 0..4 {
+                let at = |f: &dyn Fn(usize) -> f64| -> f64 { (0..4).map(|a| g.n[q][a] * f(nodes[a])).sum() };
+                let dq = at(&|n| d[n]);
+                let pw = at(&|n| x[self.dofs.dof(n, OFF_P)]);
+                let (alpha, p) = if self.is_two_phase() {
+                    let pg = at(&|n| x[self.dofs.dof(n, OFF_PG)]);
+                    let z = transition(dq, h.theta_t, h.d_cr);
+                    let s_w = two_phase::pore_point(&s.two_phase, m.entry_value, m.viscosity, pg - pw, z).s_w;
+                    (1.0, pg - s_w * (pg - pw))
+                } else if m.biot_intact != 1.0 {
+                    (
+                        m.biot_intact + (1.0 - m.biot_intact) * transition(dq, h.theta_t, h.d_cr),
+                        pw,
+                    )
+                } else {
+                    (1.0, pw)
+                };
+                pi += g.wdet[q] / g.area() * alpha * p;
+            }
+            pi
+        };
+        Some((0..s.mesh.n_elems()).map(pore).collect())
+    }
+
     /// One backward-Euler step from `x_n` to time `t` over `dt`, with nodal phase field
     /// `d` frozen, as a nonlinear problem.
     pub fn step<'a>(&'a self, x_n: &'a [f64], d: &'a [f64], t: f64, dt: f64) -> HmStep<'a> {

@@ -181,6 +181,10 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
                 ));
                 m.push((format!("{name}_sw_at_{}", time_label(tq)), opt(gas.map(|g| g.s_w))));
             }
+            m.push((
+                format!("{name}_sv_mpa_at_{}", time_label(tq)),
+                opt(s.and_then(|s| s.monitors[k].sigma_v).map(|v| v / 1e6)),
+            ));
         }
     }
     m.push(("mass_error_max_water".into(), opt(o.mass_error_max_water)));
@@ -190,6 +194,8 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
         m.push(("pg_max_mpa".into(), opt(o.pg_max.map(|p| p / 1e6))));
         let pg_inj_max = pg.iter().copied().reduce(f64::max);
         m.push(("pg_inj_max_mpa".into(), opt(pg_inj_max.map(|p| p / 1e6))));
+        let pi_inj_max = o.samples.iter().filter_map(|s| s.pi_inj).reduce(f64::max);
+        m.push(("pi_inj_max_mpa".into(), opt(pi_inj_max.map(|p| p / 1e6))));
     }
     m.push(("steps".into(), Cell::Num(o.steps as f64)));
     m.push(("rejected_steps".into(), Cell::Num(o.rejected_steps as f64)));
@@ -391,6 +397,7 @@ mod tests {
             t,
             p_inj: p_mpa * 1e6,
             pg_inj: None,
+            pi_inj: None,
             max_d,
             fracture_length: 0.0,
             monitors: vec![],
