@@ -399,7 +399,8 @@ fn two_phase_outputs_hold_gas_pressure_and_saturation() {
     let case = dir.join("column.yaml");
     std::fs::write(
         &case,
-        column_case(100, "1 s").replace("end: \"400 s\"", "end: \"20 s\""),
+        column_case(100, "1 s").replace("end: \"400 s\"", "end: \"20 s\"")
+            + "outputs: { profiles: { axis: { from: [\"0 mm\", \"0.25 mm\"], to: [\"50 mm\", \"0.25 mm\"], points: 11 } } }\n",
     )
     .unwrap();
     let out = dir.join("out");
@@ -414,6 +415,20 @@ fn two_phase_outputs_hold_gas_pressure_and_saturation() {
         "desaturated at the gas inlet: {}",
         first[6]
     );
+    // The cut line adds pg and S_w (interpolated; uniform over the column's height).
+    let text = std::fs::read_to_string(out.join("profiles.csv")).unwrap();
+    let mut lines = text.lines();
+    assert!(lines.next().unwrap().ends_with(",ev,pg_mpa,sw"));
+    let at_inlet: Vec<f64> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .skip(1)
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let n = at_inlet.len();
+    assert!((at_inlet[n - 2] - 1.5).abs() < 1e-12, "pg {}", at_inlet[n - 2]);
+    assert!((at_inlet[n - 1] - first[6]).abs() < 1e-12, "S_w {}", at_inlet[n - 1]);
     let vtu = std::fs::read_dir(out.join("fields"))
         .unwrap()
         .filter_map(|e| e.ok().map(|e| e.path()))

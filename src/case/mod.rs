@@ -7,6 +7,7 @@
 //! it is missing.
 
 pub mod build;
+pub mod cut;
 pub mod log;
 pub mod metrics;
 pub mod series;
@@ -20,10 +21,11 @@ use crate::model::hm::FluidBalance;
 use crate::output::fields::FieldWriter;
 use crate::solver::staggered::Timings;
 use crate::spec::CaseSpec;
+use cut::CutMetrics;
 use log::CaseLog;
 use metrics::{fracture_shape, sample, touches_outer_side};
 use series::write_timeseries;
-use snapshot::{sample_profiles, write_nodal_state, PROFILE_COLUMNS};
+use snapshot::{profile_columns, sample_profiles, write_nodal_state};
 use std::path::Path;
 use std::time::Instant;
 
@@ -77,6 +79,8 @@ pub struct CaseOutcome {
     pub pg_max: Option<f64>,
     /// Water and gas were solved for (the summary then has the gas columns).
     pub two_phase: bool,
+    /// What the summary reads off each cut line at the last state (`outputs.profiles`).
+    pub cuts: Vec<(String, CutMetrics)>,
     /// Where the solver's time went (zero for a case read back from its files).
     pub timings: Timings,
 }
@@ -100,6 +104,7 @@ impl CaseOutcome {
             pg_min: None,
             pg_max: None,
             two_phase: false,
+            cuts: Vec::new(),
             timings: Timings::default(),
         }
     }
@@ -254,9 +259,21 @@ pub fn run(
     if let Err(e) = fields.write(&sim.hm, &sim.state.x, &sim.state.d, sim.state.t) {
         fail(&mut status, format!("cannot write fields: {e}"));
     }
+    let mut cuts = Vec::new();
     if !spec.outputs.profiles.is_empty() {
-        sample_profiles(&sim, &spec.outputs.profiles, &mut profile_rows);
-        if let Err(e) = crate::output::write_csv(&dir.join("profiles.csv"), &PROFILE_COLUMNS, &profile_rows) {
+        let end = sample_profiles(&sim, &spec.outputs.profiles, &mut profile_rows);
+        cuts = spec
+            .outputs
+            .profiles
+            .iter()
+            .zip(&end)
+            .map(|((name, _), c)| (name.clone(), c.metrics()))
+            .collect();
+        if let Err(e) = crate::output::write_csv(
+            &dir.join("profiles.csv"),
+            &profile_columns(sim.hm.is_two_phase()),
+            &profile_rows,
+        ) {
             fail(&mut status, format!("cannot write profiles.csv: {e}"));
         }
     }
@@ -288,6 +305,7 @@ pub fn run(
         pg_min,
         pg_max,
         two_phase: sim.hm.is_two_phase(),
+        cuts,
         timings: sim.timings(),
     }
 }

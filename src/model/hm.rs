@@ -533,6 +533,25 @@ impl HmProblem {
         out
     }
 
+    /// Element-mean volumetric strain ε_v = ∇·u (of the displacement, without the
+    /// fictitious strain; positive in dilation).
+    pub fn element_volumetric_strain(&self, x: &[f64]) -> Vec<f64> {
+        (0..self.setup.mesh.n_elems())
+            .map(|e| {
+                let g = &self.geometry.elems[e];
+                let d = self.element_dofs(e);
+                (0..4)
+                    .map(|q| {
+                        let div: f64 = (0..4)
+                            .map(|a| g.grad[q][a][0] * x[d[self.nf * a]] + g.grad[q][a][1] * x[d[self.nf * a + 1]])
+                            .sum();
+                        g.wdet[q] / g.area() * div
+                    })
+                    .sum()
+            })
+            .collect()
+    }
+
     /// Element-mean total stress σ = σ' − α π I (tension positive; Eq. 23 with the
     /// fictitious strain, so it holds the initial stress), α π from
     /// [`Self::element_pore_pressure`].

@@ -4,7 +4,7 @@
 
 use super::summary;
 use super::StudyError;
-use crate::case::{series::series_columns, CaseOutcome, Status};
+use crate::case::{cut::CutMetrics, series::series_columns, CaseOutcome, Status};
 use crate::report::checks::{self as checks, Check, CheckError};
 use crate::spec::CaseSpec;
 use crate::study::schema::CaseConfig;
@@ -260,6 +260,13 @@ fn dry_run_checks(study: &LoadedStudy) -> Result<(), StudyError> {
             mass_error_max_gas: two_phase.then_some(f64::NAN),
             pg_min: two_phase.then_some(f64::NAN),
             pg_max: two_phase.then_some(f64::NAN),
+            cuts: c
+                .spec
+                .outputs
+                .profiles
+                .iter()
+                .map(|(n, _)| (n.clone(), CutMetrics::default()))
+                .collect(),
             ..CaseOutcome::failed_setup(String::new(), f64::NAN)
         };
         rows.push(summary::row(&c.expanded, &outcome, &study.metrics));

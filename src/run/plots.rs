@@ -1,7 +1,8 @@
-//! A study's figures: the injection pressure of every case against time with its
-//! reference line pw0 + σ0 (+ σ_cr), every monitor's pressure, the phase field and water
-//! pressure of every case side by side (mirrored about the symmetry axis) at each
-//! `outputs.fields_at` time and at the end, and the cut-line profiles.
+//! A study's figures: the injection pressure (and in two-phase runs the gas pressure) of
+//! every case against time with its reference line pw0 + σ0 (+ σ_cr), every monitor
+//! quantity, the phase field, water pressure (and gas pressure and saturation) of every
+//! case side by side (mirrored about the symmetry axis) at each `outputs.fields_at` time
+//! and at the end, and the cut-line profiles.
 
 use super::StudyCase;
 use crate::mesh::Mesh;
@@ -38,7 +39,9 @@ pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, Figur
     let dir = out.join("plots");
     let mut written = Vec::new();
     let mut pressure = Vec::new();
-    let mut monitors: Vec<(String, Vec<Curve>)> = Vec::new();
+    let mut gas = Vec::new();
+    // (monitor, quantity) → curves, in the order first seen.
+    let mut monitors: Vec<((String, &'static MonitorQuantity), Vec<Curve>)> = Vec::new();
     for case in cases {
         let id = &case.expanded.id;
         let ts = out.join(id).join("timeseries.csv");
@@ -48,51 +51,69 @@ pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, Figur
         let (header, cols) = read_columns(&ts)?;
         let col = |name: &str| header.iter().position(|h| h == name).map(|i| cols[i].clone());
         let t = col("t_s").unwrap_or_default();
+        let curve = |y: Vec<f64>, reference: Option<f64>| Curve {
+            label: id.clone(),
+            t: t.clone(),
+            y,
+            reference,
+        };
         if let Some(p) = col("p_inj_mpa").filter(|p| p.iter().any(|v| v.is_finite())) {
-            pressure.push(Curve {
-                label: id.clone(),
-                t: t.clone(),
-                y: p,
-                reference: Some(case.spec.reference_pressure() / 1e6),
-            });
+            pressure.push(curve(p, Some(case.spec.reference_pressure() / 1e6)));
+        }
+        if let Some(p) = col("pg_inj_mpa").filter(|p| p.iter().any(|v| v.is_finite())) {
+            gas.push(curve(
+                p,
+                Some((case.spec.pw0() + case.spec.initial.least_stress()) / 1e6),
+            ));
         }
         for (i, h) in header.iter().enumerate() {
-            if let Some(name) = h.strip_suffix("_pw_mpa") {
-                let entry = match monitors.iter_mut().find(|m| m.0 == name) {
-                    Some(e) => e,
-                    None => {
-                        monitors.push((name.to_string(), Vec::new()));
-                        monitors.last_mut().unwrap()
-                    }
-                };
-                entry.1.push(Curve {
-                    label: id.clone(),
-                    t: t.clone(),
-                    y: cols[i].clone(),
-                    reference: None,
-                });
+            let Some((name, q)) = MONITOR_QUANTITIES
+                .iter()
+                .find_map(|q| h.strip_suffix(q.suffix).map(|n| (n.to_string(), q)))
+            else {
+                continue;
+            };
+            if !monitor_names(case).contains(&name) {
+                continue;
             }
+            let key = (name, q);
+            let entry = match monitors.iter_mut().position(|m| m.0 == key) {
+                Some(k) => &mut monitors[k],
+                None => {
+                    monitors.push((key, Vec::new()));
+                    monitors.last_mut().unwrap()
+                }
+            };
+            entry.1.push(curve(cols[i].clone(), None));
         }
     }
-    if !pressure.is_empty() {
-        let stem = dir.join("pressure");
-        time_series(
-            &stem,
+    for (stem, title, y_label, curves) in [
+        (
+            "pressure",
             "Injection-zone pressure (dashed: pw0 + σ0 [+ σ_cr])",
-            "t (s)",
             "p_inj (MPa)",
             &pressure,
-            (1000, 650),
-        )?;
-        written.push(stem.display().to_string());
+        ),
+        (
+            "gas_pressure",
+            "Injection-zone gas pressure (dashed: pw0 + σ0)",
+            "pg_inj (MPa)",
+            &gas,
+        ),
+    ] {
+        if !curves.is_empty() {
+            let stem = dir.join(stem);
+            time_series(&stem, title, "t (s)", y_label, curves, (1000, 650))?;
+            written.push(stem.display().to_string());
+        }
     }
-    for (name, curves) in &monitors {
-        let stem = dir.join(format!("monitor_{name}_pw"));
+    for ((name, q), curves) in &monitors {
+        let stem = dir.join(format!("monitor_{name}_{}", q.file));
         time_series(
             &stem,
-            &format!("Water pressure at {name}"),
+            &format!("{} at {name}", q.title),
             "t (s)",
-            "pw (MPa)",
+            q.axis,
             curves,
             (1000, 650),
         )?;
@@ -136,49 +157,58 @@ pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, Figur
             draw_maps(&stem, &states, |s| &s.d, (0.0, 1.0), "phase field d")?;
             written.push(stem.display().to_string());
         }
-        let range = states
-            .iter()
-            .flat_map(|s| s.pw_mpa.iter().copied())
-            .filter(|v| v.is_finite())
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
-        if range.0 < range.1 {
-            let stem = dir.join(format!("pw_{label}"));
-            draw_maps(&stem, &states, |s| &s.pw_mpa, range, "water pressure pw (MPa)")?;
-            written.push(stem.display().to_string());
+        let maps: [(&str, NodalField, &str); 3] = [
+            ("pw", |s| &s.pw_mpa, "water pressure pw (MPa)"),
+            ("pg", |s| &s.pg_mpa, "gas pressure pg (MPa)"),
+            ("sw", |s| &s.sw, "water saturation S_w"),
+        ];
+        for (what, field, bar_label) in maps {
+            let range = states
+                .iter()
+                .flat_map(|s| field(s).iter().copied())
+                .filter(|v| v.is_finite())
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+            if range.0 < range.1 {
+                let stem = dir.join(format!("{what}_{label}"));
+                draw_maps(&stem, &states, field, range, bar_label)?;
+                written.push(stem.display().to_string());
+            }
         }
     }
     // Cut-line profiles: one figure per profile and quantity, a curve per case and time.
-    let mut profiles: Vec<(String, Vec<Curve>, Vec<Curve>)> = Vec::new();
+    let mut profiles: Vec<(String, [Vec<Curve>; PROFILE_QUANTITIES.len()])> = Vec::new();
     for id in cases.iter().map(|c| &c.expanded.id) {
         let path = out.join(id).join("profiles.csv");
         if !path.exists() {
             continue;
         }
         for cut in read_profiles(&path)? {
-            let entry = match profiles.iter_mut().find(|p| p.0 == cut.name) {
-                Some(e) => e,
+            let entry = match profiles.iter().position(|p| p.0 == cut.name) {
+                Some(k) => &mut profiles[k],
                 None => {
-                    profiles.push((cut.name.clone(), Vec::new(), Vec::new()));
+                    profiles.push((cut.name.clone(), Default::default()));
                     profiles.last_mut().unwrap()
                 }
             };
             let label = format!("{id}, t = {:.0} s", cut.t);
-            entry.1.push(Curve {
-                label: label.clone(),
-                t: cut.s_mm.clone(),
-                y: cut.pw_mpa,
-                reference: None,
-            });
-            entry.2.push(Curve {
-                label,
-                t: cut.s_mm,
-                y: cut.d,
-                reference: None,
-            });
+            for (curves, y) in entry.1.iter_mut().zip(cut.values) {
+                if y.iter().any(|v| v.is_finite()) {
+                    curves.push(Curve {
+                        label: label.clone(),
+                        t: cut.s_mm.clone(),
+                        y,
+                        reference: None,
+                    });
+                }
+            }
         }
     }
-    for (name, pw, d) in &profiles {
-        for (what, curves, y_label) in [("pw", pw, "pw (MPa)"), ("d", d, "phase field d")] {
+    for (name, per_quantity) in &profiles {
+        for ((column, y_label), curves) in PROFILE_QUANTITIES.iter().zip(per_quantity) {
+            if curves.is_empty() {
+                continue;
+            }
+            let what = column.trim_end_matches("_mpa");
             let stem = dir.join(format!("profile_{name}_{what}"));
             profile(&stem, &format!("{y_label} along {name}"), y_label, curves, (1000, 650))?;
             written.push(stem.display().to_string());
@@ -187,6 +217,65 @@ pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, Figur
     Ok(written)
 }
 
+/// A monitor quantity of `timeseries.csv`: column suffix, file-name part, title, axis.
+#[derive(PartialEq)]
+struct MonitorQuantity {
+    suffix: &'static str,
+    file: &'static str,
+    title: &'static str,
+    axis: &'static str,
+}
+
+const MONITOR_QUANTITIES: [MonitorQuantity; 5] = [
+    MonitorQuantity {
+        suffix: "_pw_mpa",
+        file: "pw",
+        title: "Water pressure",
+        axis: "pw (MPa)",
+    },
+    MonitorQuantity {
+        suffix: "_pg_mpa",
+        file: "pg",
+        title: "Gas pressure",
+        axis: "pg (MPa)",
+    },
+    MonitorQuantity {
+        suffix: "_sw",
+        file: "sw",
+        title: "Water saturation",
+        axis: "S_w",
+    },
+    MonitorQuantity {
+        suffix: "_uy_mm",
+        file: "uy",
+        title: "Vertical displacement",
+        axis: "u_y (mm)",
+    },
+    MonitorQuantity {
+        suffix: "_sv_mpa",
+        file: "sv",
+        title: "Total vertical stress (compression positive)",
+        axis: "σ_v (MPa)",
+    },
+];
+
+/// The monitor names of a case as its spec gives them.
+fn monitor_names(case: &StudyCase) -> Vec<String> {
+    case.spec.outputs.monitors.iter().map(|m| m.0.clone()).collect()
+}
+
+/// The quantities of `profiles.csv` drawn along a cut line: column and axis label.
+const PROFILE_QUANTITIES: [(&str, &str); 5] = [
+    ("pw_mpa", "pw (MPa)"),
+    ("d", "phase field d"),
+    ("ev", "volumetric strain ε_v"),
+    ("pg_mpa", "pg (MPa)"),
+    ("sw", "S_w"),
+];
+
+/// One nodal field of a [`NodalState`].
+type NodalField = fn(&NodalState) -> &Vec<f64>;
+
 /// One case's nodal state from a `final_state.csv`-style file.
 struct NodalState {
     title: String,
@@ -194,6 +283,9 @@ struct NodalState {
     mesh: Mesh,
     d: Vec<f64>,
     pw_mpa: Vec<f64>,
+    /// Gas pressure and saturation (empty unless two-phase).
+    pg_mpa: Vec<f64>,
+    sw: Vec<f64>,
 }
 
 /// The nodal states in `<case>/<file>` of every case that has one.
@@ -225,6 +317,8 @@ fn nodal_states(out: &Path, cases: &[StudyCase], file: &str) -> Result<Vec<Nodal
             mesh,
             d: cols[id_col].clone(),
             pw_mpa: cols[ip].iter().map(|p| p / 1e6).collect(),
+            pg_mpa: col("pg_pa").map_or(Vec::new(), |i| cols[i].iter().map(|p| p / 1e6).collect()),
+            sw: col("sw").map_or(Vec::new(), |i| cols[i].clone()),
         });
     }
     Ok(states)
@@ -254,29 +348,30 @@ fn draw_maps(
     field_maps_labelled(stem, &maps, bar_label, mirror, None, (width, 520))
 }
 
-/// One cut line at one time, from a `profiles.csv`.
+/// One cut line at one time, from a `profiles.csv`: the [`PROFILE_QUANTITIES`] along it
+/// (NaN where a column is empty or absent).
 struct ProfileCut {
     name: String,
     t: f64,
     s_mm: Vec<f64>,
-    pw_mpa: Vec<f64>,
-    d: Vec<f64>,
+    values: [Vec<f64>; PROFILE_QUANTITIES.len()],
 }
 
 /// The rows of a `profiles.csv` grouped per profile and time.
 fn read_profiles(path: &Path) -> Result<Vec<ProfileCut>, ReadError> {
     let (header, records) = read_table(path)?;
-    let col = |name: &str| {
-        header
-            .iter()
-            .position(|h| h == name)
-            .ok_or_else(|| ReadError::content(path, format!("no column {name}")))
-    };
-    let (ip, it, is, iw, id) = (col("profile")?, col("t_s")?, col("s_mm")?, col("pw_mpa")?, col("d")?);
+    let find = |name: &str| header.iter().position(|h| h == name);
+    let col = |name: &str| find(name).ok_or_else(|| ReadError::content(path, format!("no column {name}")));
+    let (ip, it, is) = (col("profile")?, col("t_s")?, col("s_mm")?);
+    let iq = PROFILE_QUANTITIES.map(|(c, _)| find(c));
     let mut out: Vec<ProfileCut> = Vec::new();
     for rec in &records {
-        let num = |i: usize| rec.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(f64::NAN);
-        let (name, t) = (rec.get(ip).unwrap_or_default().to_string(), num(it));
+        let num = |i: Option<usize>| {
+            i.and_then(|i| rec.get(i))
+                .and_then(|v| v.parse::<f64>().ok())
+                .unwrap_or(f64::NAN)
+        };
+        let (name, t) = (rec.get(ip).unwrap_or_default().to_string(), num(Some(it)));
         let k = match out.iter().position(|c| c.name == name && c.t == t) {
             Some(k) => k,
             None => {
@@ -284,15 +379,15 @@ fn read_profiles(path: &Path) -> Result<Vec<ProfileCut>, ReadError> {
                     name,
                     t,
                     s_mm: Vec::new(),
-                    pw_mpa: Vec::new(),
-                    d: Vec::new(),
+                    values: Default::default(),
                 });
                 out.len() - 1
             }
         };
-        out[k].s_mm.push(num(is));
-        out[k].pw_mpa.push(num(iw));
-        out[k].d.push(num(id));
+        out[k].s_mm.push(num(Some(is)));
+        for (v, i) in out[k].values.iter_mut().zip(iq) {
+            v.push(num(i));
+        }
     }
     Ok(out)
 }

@@ -3,6 +3,7 @@
 //! in `result.yaml` and gathered into `summary.csv` with polars.
 
 use super::{param_cell, MetricsConfig};
+use crate::case::cut::CutMetrics;
 use crate::case::{orientation, CaseOutcome, FractureShape, Sample, Status, CRACKED};
 use crate::report::peaks::first_two;
 use crate::study::sweep::ExpandedCase;
@@ -187,6 +188,9 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
             ));
         }
     }
+    for (name, cut) in &o.cuts {
+        m.extend(cut.columns(name).into_iter().map(|(c, v)| (c, opt(v))));
+    }
     m.push(("mass_error_max_water".into(), opt(o.mass_error_max_water)));
     if o.two_phase {
         m.push(("mass_error_max_gas".into(), opt(o.mass_error_max_gas)));
@@ -277,6 +281,12 @@ pub fn refresh(
         pg_min: num("pg_min_mpa").map(|p| p * 1e6),
         pg_max: num("pg_max_mpa").map(|p| p * 1e6),
         two_phase: stored.metrics.iter().any(|(k, _)| k == "mass_error_max_gas"),
+        cuts: stored
+            .metrics
+            .iter()
+            .filter_map(|(k, _)| k.strip_suffix("_crack_mm"))
+            .map(|n| (n.to_string(), CutMetrics::from_columns(n, num)))
+            .collect(),
         timings: Default::default(),
     };
     row(case, &outcome, metrics)

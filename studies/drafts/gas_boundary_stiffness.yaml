@@ -41,6 +41,10 @@ base:
   outputs:
     monitors:
       A: ["5 mm", "50 mm"]
+    # The cut line A-B at x = 5 mm from the top to the bottom side, crossing the fracture
+    # (profiles.csv at 10000 s and at the end; its AB_* summary columns at the end).
+    profiles:
+      AB: { from: ["5 mm", "50 mm"], to: ["5 mm", "0 mm"], points: 401 }
     fields_at: ["10000 s"]
 metrics:
   times: ["10000 s", "20000 s"]
@@ -139,3 +143,67 @@ checks:
     kind: equals
     column: orientation
     value: horizontal
+  # MODEL.md cases 6 and 7 at A and along A-B at 20000 s.
+  - name: stiffer springs give a higher total vertical stress at A at 20000 s
+    kind: monotonic
+    x: stiffness_gpa_per_m
+    y: A_sv_mpa_at_20000s
+    direction: increasing
+    cases: [stiffness=0GPa-m, stiffness=60GPa-m, stiffness=120GPa-m, stiffness=240GPa-m, stiffness=480GPa-m]
+  - name: "constant volume gives a higher total vertical stress at A than k_n = 480 GPa/m (1000-20000 s)"
+    kind: ordering
+    series: A_sv_mpa
+    higher: stiffness=infinite
+    lower: stiffness=480GPa-m
+    from: 1000
+    to: 20000
+  - name: "under constant confining pressure the total vertical stress at A stays at σ0 + π0 = 6.8 MPa (equilibrium with the load)"
+    kind: bounds
+    expr: "A_sv_mpa_at_20000s - 6.8"
+    min: -0.05
+    max: 0.05
+    cases: [stiffness=0GPa-m]
+  - name: the fracture is gas-filled where it crosses A-B (S_w < 0.2)
+    kind: bounds
+    expr: AB_sw_crack
+    max: 0.2
+  - name: the clay 2 mm from the fracture stays saturated (S_w > 0.95)
+    kind: bounds
+    expr: AB_sw_2mm
+    min: 0.95
+  - name: the volumetric strain is tensile where the fracture crosses A-B (constant volume)
+    kind: bounds
+    expr: AB_ev_crack
+    min: 0.0
+    cases: [stiffness=infinite]
+  - name: "a compressive minimum of the volumetric strain above the fracture (constant volume)"
+    kind: bounds
+    expr: AB_ev_min_before
+    max: 0.0
+    cases: [stiffness=infinite]
+    profiles: { ci: { skip: "with l = 2 mm the damaged band spreads the dilation over ±5 mm: ε_v ≥ 0 along A-B" } }
+  - name: "that minimum above the fracture lies within 5 mm of it (constant volume)"
+    kind: bounds
+    expr: AB_ev_min_before_mm
+    max: 5.0
+    cases: [stiffness=infinite]
+    profiles: { ci: { skip: "with l = 2 mm the damaged band spreads the dilation over ±5 mm: ε_v ≥ 0 along A-B" } }
+  - name: "a compressive minimum of the volumetric strain below the fracture (constant volume)"
+    kind: bounds
+    expr: AB_ev_min_after
+    max: 0.0
+    cases: [stiffness=infinite]
+    profiles: { ci: { skip: "with l = 2 mm the damaged band spreads the dilation over ±5 mm: ε_v ≥ 0 along A-B" } }
+  - name: "that minimum below the fracture lies within 5 mm of it (constant volume)"
+    kind: bounds
+    expr: AB_ev_min_after_mm
+    max: 5.0
+    cases: [stiffness=infinite]
+    profiles: { ci: { skip: "with l = 2 mm the damaged band spreads the dilation over ±5 mm: ε_v ≥ 0 along A-B" } }
+  - name: "the water pressure along A-B peaks beside the fracture, 0.5-5 mm from it (constant volume)"
+    kind: bounds
+    expr: AB_pw_peak_offset_mm
+    min: 0.5
+    max: 5.0
+    cases: [stiffness=infinite]
+    profiles: { ci: { skip: "with l = 2 mm the water pressure peaks on the damaged band itself" } }
