@@ -435,6 +435,37 @@ fn two_phase_outputs_hold_gas_pressure_and_saturation() {
         .find(|p| p.extension().is_some_and(|x| x == "vtu"))
         .expect("a field file");
     let xml = std::fs::read_to_string(vtu).unwrap();
-    assert!(xml.contains("Name=\"pg\"") && xml.contains("Name=\"sw\""));
+    assert!(xml.contains("Name=\"pg\"") && xml.contains("Name=\"sw\"") && xml.contains("Name=\"gas_flux\""));
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The gas flux of the fields is Darcy's: on the column with p_g falling linearly by
+/// 0.4 MPa over its 50 mm and p_c held at 0.3 MPa (so k_rg is uniform), every element has
+/// q_g = −(k_rg/μ_g) k ∂p_g/∂x along x and none across.
+#[test]
+fn gas_flux_is_darcy_on_a_linear_pressure_field() {
+    use bentofrac::model::two_phase::pore_point;
+    let mut sim = simulation(&column_case(20, "1 s"));
+    let hm = &sim.hm;
+    let nodes = hm.setup.mesh.nodes().to_vec();
+    let nf = 4;
+    let (pg_left, drop, pc) = (1.5e6, 0.4e6, 0.3e6);
+    for (n, p) in nodes.iter().enumerate() {
+        let pg = pg_left - drop * p[0] / 0.05;
+        sim.state.x[nf * n + 3] = pg;
+        sim.state.x[nf * n + 2] = pg - pc;
+    }
+    let q = hm.element_gas_flux(&sim.state.x, &sim.state.d).expect("two-phase");
+    let m = &hm.setup.materials[0];
+    let tp = &hm.setup.two_phase;
+    let krg = pore_point(tp, m.entry_value, m.viscosity, pc, 0.0).krg;
+    let expected = krg / tp.gas.viscosity * 1e-15 * drop / 0.05;
+    assert!(expected > 0.0);
+    for (e, qe) in q.iter().enumerate() {
+        assert!(
+            (qe[0] - expected).abs() < 1e-9 * expected,
+            "element {e}: {qe:?} against {expected:e}"
+        );
+        assert!(qe[1].abs() < 1e-9 * expected, "element {e}: {qe:?}");
+    }
 }

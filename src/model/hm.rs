@@ -533,6 +533,67 @@ impl HmProblem {
         out
     }
 
+    /// What element `e`'s kernel needs besides the state, for a step of `dt`.
+    fn element_input(&self, e: usize, dt: f64) -> ElementInput<'_> {
+        let s = &self.setup;
+        let mi = s.elem_material[e];
+        let m = &s.materials[mi];
+        ElementInput {
+            mat: m,
+            eps0: self.eps0[mi],
+            source: s.elem_source[e] / m.fluid_density,
+            gas_source: s.elem_gas_source[e],
+            dt,
+            stabilisation: s.stabilisation,
+            degradation_k: s.degradation_k,
+            split: s.split,
+            crack_pressure: s.crack_pressure,
+            hydraulics: s.hydraulics,
+            h_e: s.mesh.elem_size(e),
+        }
+    }
+
+    /// Element-mean volumetric gas flux q_g = −(k_rg/μ_g) K ∇p_g (Darcy, Eq. 51's flux
+    /// over ρ_g; K the blended permeability of Eq. 54 at the Gauss point), m/s; `None`
+    /// unless two-phase.
+    pub fn element_gas_flux(&self, x: &[f64], d: &[f64]) -> Option<Vec<[f64; 2]>> {
+        if !self.is_two_phase() {
+            return None;
+        }
+        let s = &self.setup;
+        let flux = |e: usize| {
+            let input = self.element_input(e, 0.0);
+            let g = &self.geometry.elems[e];
+            let dofs = self.element_dofs(e);
+            let nodes = s.mesh.elems()[e];
+            let mut q = [0.0; 2];
+            for k in 0..4 {
+                let (n, dn) = (&g.n[k], &g.grad[k]);
+                let eps = modified_strain(dn, self.nf, |i| x[dofs[i]], &input.eps0);
+                let dq: f64 = (0..4).map(|a| n[a] * d[nodes[a]]).sum();
+                let grad = |f: &dyn Fn(usize) -> f64| {
+                    (0..4).fold([0.0, 0.0], |acc, a| {
+                        [acc[0] + dn[a][0] * f(a), acc[1] + dn[a][1] * f(a)]
+                    })
+                };
+                let grad_d = grad(&|a| d[nodes[a]]);
+                let grad_pg = grad(&|a| x[dofs[self.nf * a + OFF_PG]]);
+                let pc: f64 = (0..4)
+                    .map(|a| n[a] * (x[dofs[self.nf * a + OFF_PG]] - x[dofs[self.nf * a + OFF_P]]))
+                    .sum();
+                let h = &s.hydraulics;
+                let z = transition(dq, h.theta_t, h.d_cr);
+                let krg = two_phase::pore_point(&s.two_phase, input.mat.entry_value, input.mat.viscosity, pc, z).krg;
+                let kt = hydraulic_point(&input, &eps, dq, grad_d).k;
+                let c = -krg / s.two_phase.gas.viscosity * g.wdet[k] / g.area();
+                q[0] += c * (kt[0] * grad_pg[0] + kt[2] * grad_pg[1]);
+                q[1] += c * (kt[2] * grad_pg[0] + kt[1] * grad_pg[1]);
+            }
+            q
+        };
+        Some((0..s.mesh.n_elems()).map(flux).collect())
+    }
+
     /// Element-mean volumetric strain ε_v = ∇·u (of the displacement, without the
     /// fictitious strain; positive in dilation).
     pub fn element_volumetric_strain(&self, x: &[f64]) -> Vec<f64> {
@@ -552,8 +613,8 @@ impl HmProblem {
             .collect()
     }
 
-    /// Element-mean total stress σ = σ' − α π I (tension positive; Eq. 23 with the
-    /// fictitious strain, so it holds the initial stress), α π from
+    /// Element-mean total stress σ = σ' − α π I (tension positive; Eq. 18 with U = 0, and
+    /// σ' of the fictitious strain, so it holds the initial stress), α π from
     /// [`Self::element_pore_pressure`].
     pub fn element_total_stress(&self, x: &[f64], d: &[f64]) -> Vec<Sym2> {
         let mut out = self.element_stress(x, d);
@@ -567,8 +628,9 @@ impl HmProblem {
     }
 
     /// Element-mean α π, the pore pressure the solid carries: π = p_w with α of the
-    /// material (single phase), π = p_g − S_w p_c with α = 1 (two-phase, Eq. 58 at the
-    /// Gauss point); `None` without flow.
+    /// material (single phase), π = S_w p_w + (1 − S_w) p_g = p_g − S_w p_c with α = 1
+    /// (two-phase: the average pore pressure of Eq. 14, S_w of Eq. 58 at the Gauss point);
+    /// `None` without flow.
     pub fn element_pore_pressure(&self, x: &[f64], d: &[f64]) -> Option<Vec<f64>> {
         if !self.has_flow() {
             return None;
@@ -748,21 +810,7 @@ impl HmStep<'_> {
         let ne = 4 * pb.nf;
         let d = pb.element_dofs(e);
         let nodes = s.mesh.elems()[e];
-        let mi = s.elem_material[e];
-        let m = &s.materials[mi];
-        let input = ElementInput {
-            mat: m,
-            eps0: pb.eps0[mi],
-            source: s.elem_source[e] / m.fluid_density,
-            gas_source: s.elem_gas_source[e],
-            dt: self.dt,
-            stabilisation: s.stabilisation,
-            degradation_k: s.degradation_k,
-            split: s.split,
-            crack_pressure: s.crack_pressure,
-            hydraulics: s.hydraulics,
-            h_e: s.mesh.elem_size(e),
-        };
+        let input = pb.element_input(e, self.dt);
         for i in 0..ne {
             w.xe[i] = x[d[i]];
             w.xn[i] = self.x_n[d[i]];

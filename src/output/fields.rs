@@ -24,7 +24,8 @@ impl FieldWriter {
     }
 
     /// Nodal u, pw and d (two-phase runs add pg and S_w, "sw"); element σ'xx, σ'yy,
-    /// σ'xy (Pa, tension positive).
+    /// σ'xy (Pa, tension positive) and in two-phase runs the gas's Darcy flux "gas_flux"
+    /// (m/s).
     pub fn write(&mut self, problem: &HmProblem, x: &[f64], d: &[f64], t: f64) -> io::Result<()> {
         let mesh = &problem.setup.mesh;
         let (u, p) = problem.split_state(x);
@@ -47,6 +48,18 @@ impl FieldWriter {
                 points.push(scalar(name, v));
             }
         }
+        let mut cells = vec![
+            scalar("sigma_eff_xx", &sxx),
+            scalar("sigma_eff_yy", &syy),
+            scalar("sigma_eff_xy", &sxy),
+        ];
+        let gas_flux = problem.element_gas_flux(x, d);
+        if let Some(q) = &gas_flux {
+            cells.push(NamedField {
+                name: "gas_flux",
+                data: FieldData::Vector2(q),
+            });
+        }
         write_vtu(
             &file,
             &VtuMesh {
@@ -54,11 +67,7 @@ impl FieldWriter {
                 cells: mesh.elems(),
             },
             &points,
-            &[
-                scalar("sigma_eff_xx", &sxx),
-                scalar("sigma_eff_yy", &syy),
-                scalar("sigma_eff_xy", &sxy),
-            ],
+            &cells,
         )?;
         self.count += 1;
         self.pvd.add(t, &file)
