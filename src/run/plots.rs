@@ -163,6 +163,10 @@ pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, Figur
             ("sw", |s| &s.sw, "water saturation S_w"),
         ];
         for (what, field, bar_label) in maps {
+            // A field every case has (the gas fields only in two-phase runs).
+            if !states.iter().all(|s| field(s).len() == s.d.len()) {
+                continue;
+            }
             let range = states
                 .iter()
                 .flat_map(|s| field(s).iter().copied())
