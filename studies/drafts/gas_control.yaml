@@ -1,4 +1,5 @@
-# DRAFT (issue #16): MODEL.md case 8, the control the paper describes in Sect. 6.2:
+# DRAFT (issue #16; ci 10/10, paper resolution not run): MODEL.md case 8, the control the
+# paper describes in Sect. 6.2:
 # with the matrix entry value (18 MPa) in the injection zone the gas can hardly enter the
 # pores there, so it adds little to the pore pressure π = p_g − S_w p_c the solid carries
 # (Eq. 58), against the fracturing case's 10 Pa, where π ≈ p_g. σ0 = 5.8 MPa, constant
