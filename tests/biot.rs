@@ -144,7 +144,9 @@ fn initial_stress_state_is_in_equilibrium() {
         let dp = p.iter().map(|v| (v - p0).abs()).fold(0.0, f64::max);
         assert!(dp < 1e-3, "max |p - p0| = {dp} Pa");
         // The total stress σ' − p I carries the boundary pressures.
-        for s in problem.element_total_stress(&x, &zeros(&problem)) {
+        let d = zeros(&problem);
+        let pore = problem.element_pore_pressure(&x, &d);
+        for s in problem.element_total_stress(&x, &d, pore.as_deref()) {
             let err = (s.xx + sh + p0).abs().max((s.yy + sv + p0).abs()).max(s.xy.abs());
             assert!(err < 1e-3, "(σv, σh) = ({sv}, {sh}): total stress {s:?}");
         }

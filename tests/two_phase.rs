@@ -444,7 +444,7 @@ fn two_phase_outputs_hold_gas_pressure_and_saturation() {
 /// q_g = −(k_rg/μ_g) k ∂p_g/∂x along x and none across.
 #[test]
 fn gas_flux_is_darcy_on_a_linear_pressure_field() {
-    use bentofrac::model::two_phase::pore_point;
+    use bentofrac::model::two_phase::{pore_point, OFF_PG, OFF_PW};
     let mut sim = simulation(&column_case(20, "1 s"));
     let hm = &sim.hm;
     let nodes = hm.setup.mesh.nodes().to_vec();
@@ -452,8 +452,8 @@ fn gas_flux_is_darcy_on_a_linear_pressure_field() {
     let (pg_left, drop, pc) = (1.5e6, 0.4e6, 0.3e6);
     for (n, p) in nodes.iter().enumerate() {
         let pg = pg_left - drop * p[0] / 0.05;
-        sim.state.x[nf * n + 3] = pg;
-        sim.state.x[nf * n + 2] = pg - pc;
+        sim.state.x[nf * n + OFF_PG] = pg;
+        sim.state.x[nf * n + OFF_PW] = pg - pc;
     }
     let q = hm.element_gas_flux(&sim.state.x, &sim.state.d).expect("two-phase");
     let m = &hm.setup.materials[0];

@@ -31,7 +31,13 @@ pub fn sample(sim: &Simulation, probes: &Probes) -> Sample {
     let (u, p) = sim.hm.split_state(&sim.state.x);
     let pg = sim.hm.gas_pressure(&sim.state.x);
     let s_w = sim.hm.saturation(&sim.state.x, &sim.state.d);
-    let stress = (!probes.monitors.is_empty()).then(|| sim.hm.element_total_stress(&sim.state.x, &sim.state.d));
+    // α π per element, for the monitors' total stress and the zone's pore pressure.
+    let pore = (pg.is_some() || !probes.monitors.is_empty())
+        .then(|| sim.hm.element_pore_pressure(&sim.state.x, &sim.state.d))
+        .flatten();
+    let zone_pore = pg.as_ref().and(pore.as_ref());
+    let stress =
+        (!probes.monitors.is_empty()).then(|| sim.hm.element_total_stress(&sim.state.x, &sim.state.d, pore.as_deref()));
     // Total vertical stress at a node: the mean over its elements, compression positive.
     let sigma_v = |n: usize| {
         let stress = stress.as_ref()?;
@@ -43,9 +49,6 @@ pub fn sample(sim: &Simulation, probes: &Probes) -> Sample {
             .fold((0.0, 0), |(s, c), (_, sig)| (s - sig.yy, c + 1));
         (count > 0).then(|| sum / count as f64)
     };
-    let pore = pg
-        .as_ref()
-        .and_then(|_| sim.hm.element_pore_pressure(&sim.state.x, &sim.state.d));
     let (mut pa, mut pga, mut pia, mut area) = (0.0, 0.0, 0.0, 0.0);
     for &e in &probes.injection_elems {
         let a = sim.hm.geometry.elems[e].area();
@@ -53,7 +56,7 @@ pub fn sample(sim: &Simulation, probes: &Probes) -> Sample {
         if let Some(pg) = &pg {
             pga += a * elem_mean(&mesh.elems()[e], pg);
         }
-        if let Some(pore) = &pore {
+        if let Some(pore) = zone_pore {
             pia += a * pore[e];
         }
         area += a;
@@ -63,7 +66,7 @@ pub fn sample(sim: &Simulation, probes: &Probes) -> Sample {
         t: sim.state.t,
         p_inj: zone_mean(pa),
         pg_inj: pg.as_ref().map(|_| zone_mean(pga)),
-        pi_inj: pore.as_ref().map(|_| zone_mean(pia)),
+        pi_inj: zone_pore.map(|_| zone_mean(pia)),
         max_d: sim.state.d.iter().copied().fold(0.0, f64::max),
         fracture_length: fracture_shape(sim, probes).map_or(0.0, |f| f.length),
         monitors: probes

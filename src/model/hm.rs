@@ -614,12 +614,12 @@ impl HmProblem {
     }
 
     /// Element-mean total stress σ = σ' − α π I (tension positive; Eq. 18 with U = 0, and
-    /// σ' of the fictitious strain, so it holds the initial stress), α π from
-    /// [`Self::element_pore_pressure`].
-    pub fn element_total_stress(&self, x: &[f64], d: &[f64]) -> Vec<Sym2> {
+    /// σ' of the fictitious strain, so it holds the initial stress), with `pore` the α π
+    /// of [`Self::element_pore_pressure`] (`None` without flow).
+    pub fn element_total_stress(&self, x: &[f64], d: &[f64], pore: Option<&[f64]>) -> Vec<Sym2> {
         let mut out = self.element_stress(x, d);
-        if let Some(pi) = self.element_pore_pressure(x, d) {
-            for (sigma, p) in out.iter_mut().zip(pi) {
+        if let Some(pi) = pore {
+            for (sigma, &p) in out.iter_mut().zip(pi) {
                 sigma.xx -= p;
                 sigma.yy -= p;
             }

@@ -51,6 +51,7 @@ pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, Figur
         let (header, cols) = read_columns(&ts)?;
         let col = |name: &str| header.iter().position(|h| h == name).map(|i| cols[i].clone());
         let t = col("t_s").unwrap_or_default();
+        let names = monitor_names(case);
         let curve = |y: Vec<f64>, reference: Option<f64>| Curve {
             label: id.clone(),
             t: t.clone(),
@@ -73,7 +74,7 @@ pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, Figur
             else {
                 continue;
             };
-            if !monitor_names(case).contains(&name) {
+            if !names.contains(&name) {
                 continue;
             }
             let key = (name, q);
