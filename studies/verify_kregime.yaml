@@ -40,6 +40,13 @@
 #   the ci mesh).
 # - A small phase-field viscosity (η = 0.1 s against the 100 s of the test) through the
 #   onset, where the staggered iteration otherwise crawls at steps of 0.01 s.
+# - Anderson acceleration of the staggered iteration (depth 3). Plain alternate
+#   minimisation contracts slowly during stable growth (increments falling by about 0.9
+#   per pass): on the ci mesh it took 30-45 passes per step, capped attempts cut the steps
+#   to 0.1-0.2 s, and 25-60 s cost 10 000 passes (1483 s). With depth 3 the steps stay at
+#   2.5 s with 6-18 passes; to 40 s, 143 passes against about 3 100 (24 s against about
+#   450 s), the injection pressure at 40 s 0.135434 MPa against 0.135445 and the same
+#   length (24.25 mm).
 name: verify_kregime
 description: Toughness-dominated volume-controlled propagation of a pressurised crack against the closed forms.
 base:
@@ -68,12 +75,12 @@ base:
     top: { mechanical: free, flow: no_flow }
   fracture: { criterion: griffith, gc: "1 J/m^2", length: "0.5 mm", split: isotropic, viscosity: "0.1 s" }
   hydraulics: { d_cr: 0.5, porosity_update: false, permeability: constant, fracture: multiplier, multiplier: 1e14 }
-  # Stable growth takes 20-30 staggered iterations per step whatever the step, so steps
-  # grow up to 30 (the default of 4 held them at the onset's 0.08 s).
+  # Stable growth takes up to about 20 staggered iterations per step whatever the step,
+  # so steps grow up to 30 (the default of 4 held them at the onset's 0.08 s).
   time: { end: "100 s", dt0: "0.5 s", dt_min: "1e-4 s", dt_max: "2.5 s", easy_iterations: 30 }
   # The 1e14 permeability contrast puts the round-off floor of the relative flow residual
   # near 1e-8, so Newton is converged to 1e-6.
-  solver: { rtol: 1e-6 }
+  solver: { rtol: 1e-6, anderson_depth: 3 }
 metrics:
   times: ["12.5 s", "60 s", "100 s"]
 profiles:
@@ -92,9 +99,6 @@ profiles:
     zones.injection.y: ["0 mm", "0.25 mm"]
     # Four times the zone area: the same volume rate.
     zones.injection.rate: "27.787 kg/(m^3 s)"
-    # CI time: growth takes 20-50 staggered iterations per 0.1 s step, so the coarse run
-    # stops at V = 2.4 V_c (about 10 minutes); the 4 V_c checks run at full resolution.
-    time.end: "60 s"
 checks:
   - name: "below V_c (V = 0.5 V_c): p = E'V/(2π a_eff²) within 10 %"
     kind: bounds
@@ -112,7 +116,6 @@ checks:
     expr: "p_inj_mpa_at_100s / 0.09069 - 1"
     min: -0.1
     max: 0.1
-    profiles: { ci: { skip: "the ci profile ends at 60 s" } }
   - name: "V = 2.4 V_c: a = [E'V²/(4πGc)]^(1/3) within 15 %"
     kind: bounds
     expr: "(fracture_length_mm_at_60s + 0.125) / 35.851 - 1"
@@ -124,4 +127,4 @@ checks:
     expr: "(fracture_length_mm_at_100s + 0.125) / 50.397 - 1"
     min: -0.15
     max: 0.15
-    profiles: { ci: { skip: "the ci profile ends at 60 s" } }
+    profiles: { ci: { expr: "(fracture_length_mm_at_100s + 0.25) / 50.397 - 1" } }

@@ -1,10 +1,10 @@
 version: 0.1.0
-commit: b1569712b47e29006fdd7128f29bcf65f7d7089d
+commit: 2ffcb685a4de71ea735dd6769f5c038f035bb2eb
 study: studies/verify_kregime.yaml
-study_hash: fnv1a64:5e285b70f42484df
+study_hash: fnv1a64:00761bf3283c4532
 profile: ci
 command:
-- /tmp/bf-ci
+- /tmp/bf_b
 - run
 - studies/verify_kregime.yaml
 - --profile
@@ -12,4 +12,4 @@ command:
 - --jobs
 - '1'
 - --out
-- /tmp/ci-runs/verify_kregime
+- /tmp/kr/ci100

@@ -522,8 +522,10 @@ pub struct SolverConfig {
     /// At the minimum step, accept a capped step whose last max|Δd| < stall_factor · d_tol.
     #[serde(default = "stall_factor")]
     pub stall_factor: f64,
-    /// Anderson acceleration depth of the staggered iteration (0: off, the default; it is
-    /// experimental: it speeds up crack growth but does not yet converge robustly).
+    /// Anderson acceleration depth of the staggered iteration (0: off, the default). It
+    /// pays where a crack grows stably and the plain iteration contracts slowly
+    /// (`verify_kregime`: depth 3, 20× fewer iterations, same results); on the gas cases'
+    /// ci meshes it cost more steps and time, and on the water RFC cases it was slower.
     #[serde(default = "anderson_depth")]
     pub anderson_depth: usize,
     /// Keep the history monotone over every staggered iteration of a step, not only at
