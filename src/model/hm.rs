@@ -215,7 +215,8 @@ struct LoadedEdge {
     kn: f64,
 }
 
-const OFF_P: usize = 2;
+/// A node's water pressure follows its two displacements in both flows.
+const OFF_P: usize = two_phase::OFF_PW;
 /// Gas pressure below which a gas row's equilibration weight 1/ρ_g stops growing (a
 /// Newton iterate may pass through p_g ≤ 0), Pa.
 const MIN_WEIGHT_PRESSURE: f64 = 1e3;

@@ -354,17 +354,14 @@ pub fn frame(rows: &[CaseRow]) -> PolarsResult<DataFrame> {
     DataFrame::new(cols)
 }
 
-/// A short text table of the summary: case, parameters, status and the headline metrics.
+/// A short text table of the summary: case, parameters, status and the headline metrics
+/// (with the gas-pressure peaks beside the water's when a case has them).
 pub fn brief(rows: &[CaseRow]) -> String {
-    const SHOWN: [&str; 7] = [
-        "peak1_mpa",
-        "peak2_mpa",
-        "fracture_length_mm",
-        "orientation",
-        "steps",
-        "rejected_steps",
-        "wall_s",
-    ];
+    const WATER: [&str; 2] = ["peak1_mpa", "peak2_mpa"];
+    const GAS: [&str; 2] = ["pg_peak1_mpa", "pg_peak2_mpa"];
+    const REST: [&str; 5] = ["fracture_length_mm", "orientation", "steps", "rejected_steps", "wall_s"];
+    let has_gas = rows.iter().any(|r| r.metrics.iter().any(|(k, _)| k == GAS[0]));
+    let gas: &[&str] = if has_gas { &GAS } else { &[] };
     let mut headers: Vec<String> = vec!["case".into()];
     for r in rows {
         for (n, _) in &r.params {
@@ -374,7 +371,7 @@ pub fn brief(rows: &[CaseRow]) -> String {
         }
     }
     headers.push("status".into());
-    headers.extend(SHOWN.iter().map(|s| s.to_string()));
+    headers.extend(WATER.iter().chain(gas).chain(&REST).map(|s| s.to_string()));
     let show = |c: Option<&Cell>| match c {
         Some(Cell::Num(x)) if *x == 0.0 || (1e-3..1e6).contains(&x.abs()) => format!("{x:.4}"),
         Some(Cell::Num(x)) => format!("{x:.4e}"),
@@ -470,6 +467,32 @@ mod tests {
         assert_eq!((get("pg_peak1_mpa"), get("pg_peak1_time_s")), (7.2, 1.0));
         assert_eq!((get("pg_peak2_mpa"), get("pg_peak2_time_s")), (8.3, 3.0));
         assert_eq!(get("pg_inj_mpa_end"), 7.9);
+    }
+
+    #[test]
+    fn the_brief_table_shows_gas_peaks_only_for_two_phase_cases() {
+        let row = |gas: bool| CaseRow {
+            case: "c".into(),
+            label: String::new(),
+            params: vec![],
+            status: "ok".into(),
+            message: String::new(),
+            metrics: [("peak1_mpa", 3.4)]
+                .into_iter()
+                .chain(gas.then_some(("pg_peak1_mpa", 7.418)))
+                .map(|(k, v)| (k.to_string(), Cell::Num(v)))
+                .collect(),
+        };
+        let water = brief(&[row(false)]);
+        assert!(
+            water.contains("peak1_mpa") && !water.contains("pg_peak1_mpa"),
+            "{water}"
+        );
+        let gas = brief(&[row(false), row(true)]);
+        assert!(
+            gas.contains("pg_peak1_mpa") && gas.contains("pg_peak2_mpa") && gas.contains("7.4180"),
+            "{gas}"
+        );
     }
 
     #[test]
