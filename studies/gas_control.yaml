@@ -1,10 +1,9 @@
-# DRAFT (issue #16; ci 10/10, paper resolution not run): MODEL.md case 8, the control the
-# paper describes in Sect. 6.2:
-# with the matrix entry value (18 MPa) in the injection zone the gas can hardly enter the
-# pores there, so it adds little to the pore pressure π = p_g − S_w p_c the solid carries
+# MODEL.md case 8 (issue #16), the control the paper describes in Sect. 6.2: with the
+# matrix entry value (18 MPa) in the injection zone the gas can hardly enter the pores
+# there, so it adds little to the pore pressure π = p_g − S_w p_c the solid carries
 # (Eq. 58), against the fracturing case's 10 Pa, where π ≈ p_g. σ0 = 5.8 MPa, constant
-# confining pressure, otherwise as gas_initial_stress.yaml. The zone's π is the series
-# pi_inj_mpa (summary pi_inj_max_mpa).
+# confining pressure, otherwise as studies/drafts/gas_initial_stress.yaml. The zone's π
+# is the series pi_inj_mpa (summary pi_inj_max_mpa).
 # Paper resolution by default; `--profile ci` is a 1 mm mesh with l = 2 mm.
 name: gas_control
 description: MODEL.md case 8, gas injection at σ0 = 5.8 MPa with the injection zone's entry value at 10 Pa (fracturing) and at the matrix's 18 MPa (control).
