@@ -1,15 +1,13 @@
 version: 0.1.0
-commit: 19a246f412f07d266fd87564ad3b49569109cc09
-study: studies/drafts/gas_control.yaml
-study_hash: fnv1a64:5631a0221f17266a
+commit: a03023b593bc15750b01447f2de9bb0a55f181ee
+study: studies/gas_control.yaml
+study_hash: fnv1a64:fce4f15e5cb4a950
 profile: ci
 command:
-- ./target/release/bentofrac
+- /work/main/target/release/bentofrac
 - run
-- studies/drafts/gas_control.yaml
+- studies/gas_control.yaml
 - --profile
 - ci
-- --jobs
-- '1'
 - --out
-- results/gas_control-ci
+- target/ci-results/gas_control
