@@ -1,15 +1,16 @@
 version: 0.1.0
-commit: 8a8d18a745b4c8f95acc4cf1d654e700883db082
+commit: 2ffcb685a4de71ea735dd6769f5c038f035bb2eb
 study: studies/drafts/gas_initial_stress.yaml
-study_hash: fnv1a64:ba44fa8417771ad4
+study_hash: fnv1a64:df269f66456a78b5
 profile: null
 command:
-- /tmp/bf_run
+- /tmp/bf_p
 - run
 - studies/drafts/gas_initial_stress.yaml
+- --resume
+- --only
+- '4.8'
 - --jobs
 - '1'
-- --only
-- sigma_v=5.8
 - --out
-- /tmp/paper/gis
+- /tmp/paper/gis_all

@@ -1,6 +1,6 @@
 # DRAFT (issue #16): not bundled yet; at ci 22/23 checks pass, the slope of pg_peak2
-# against σ0 is 1.29 and 1.28 (check 1 ± 0.15); at paper resolution σ0 = 5.8 MPa ran to
-# 20000 s (65 min), 4.8 and 6.8 MPa were stopped after their peaks (slope 1.09).
+# against σ0 is 1.29 and 1.28 (check 1 ± 0.15); at paper resolution 23/23 (all three
+# cases to 20000 s, 65-111 min each; slopes 1.05 and 1.13).
 # Sect. 6.2.1: helium injected into saturated bentonite under isotropic initial stress
 # σ0 = 4.8, 5.8, 6.8 MPa, constant confining pressure (k_n = 0), GFC (MODEL.md case 5).
 # Two-phase flow (water + gas): the injection zone (3 × 0.25 mm) has an entry value of
