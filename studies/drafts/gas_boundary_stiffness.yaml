@@ -1,5 +1,5 @@
 # DRAFT (issue #16): not bundled yet; the ci profile passes its checks (54/54, 5 skipped),
-# the paper resolution has not run to 20000 s (about an hour per case; README, gas-driven
+# the paper resolution has not run to 20000 s (one to two hours per case; README, gas-driven
 # studies).
 # Sect. 6.2.2: helium injected into saturated bentonite under σ0 = 5.8 MPa with normal
 # springs on top, bottom and right (MODEL.md case 6): k_n = 0 (constant confining
