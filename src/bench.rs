@@ -73,6 +73,7 @@ pub fn biot(n: usize, repeats: usize) -> BiotBench {
     setup.mesh = Mesh::uniform(0.05, 0.05, n, n);
     setup.elem_material = vec![0; n * n];
     setup.elem_source = vec![0.0; n * n];
+    setup.elem_gas_source = vec![0.0; n * n];
     let t = Instant::now();
     let problem = HmProblem::new(setup);
     let d = vec![0.0; problem.setup.mesh.n_nodes()];
@@ -540,5 +541,14 @@ mod tests {
             .and_then(|v| v.parse().ok())
             .unwrap_or(0.0);
         super::hm_factorisations(t, 3);
+    }
+
+    /// The u–p kernel row runs on a mesh other than Terzaghi's own (every per-element
+    /// input is resized with the mesh) and counts three dofs per node.
+    #[test]
+    fn the_biot_kernel_bench_runs_on_its_own_mesh() {
+        let row = super::biot(4, 1);
+        assert_eq!((row.elements, row.dofs), (16, 3 * 25));
+        assert!(row.numeric_s > 0.0 && row.solve_s > 0.0);
     }
 }

@@ -396,35 +396,40 @@ impl MultifrontalLu {
             counts.max_front = counts.max_front.max(m);
 
             // Assemble A's entries whose smaller index is in the block, then the children.
+            // (Plain slices, so that the scatter loops keep their bases in registers.)
             self.front.clear();
             self.front.resize(m * m, 0.0);
-            let fr = &mut self.front;
+            let fr = &mut self.front[..];
+            let (row_local, col_local) = (&self.row_local[..], &self.col_local[..]);
+            let (b_ptr, b_row, b_src) = (&self.b_ptr[..], &self.b_row[..], &self.b_src[..]);
+            let (bt_ptr, bt_col, bt_src) = (&self.bt_ptr[..], &self.bt_col[..], &self.bt_src[..]);
             for j in b..e {
-                let lj = self.col_local[j] * m;
-                for k in self.b_ptr[j]..self.b_ptr[j + 1] {
-                    let i = self.b_row[k];
+                let lj = col_local[j] * m;
+                let col = &mut fr[lj..lj + m];
+                for k in b_ptr[j]..b_ptr[j + 1] {
+                    let i = b_row[k];
                     if i >= b {
-                        fr[self.row_local[i] + lj] += av[self.b_src[k]];
+                        col[row_local[i]] += av[b_src[k]];
                     }
                 }
-                let li = self.row_local[j];
-                for k in self.bt_ptr[j]..self.bt_ptr[j + 1] {
-                    let c = self.bt_col[k];
+                let li = row_local[j];
+                for k in bt_ptr[j]..bt_ptr[j + 1] {
+                    let c = bt_col[k];
                     if c >= e {
-                        fr[li + self.col_local[c] * m] += av[self.bt_src[k]];
+                        fr[li + col_local[c] * m] += av[bt_src[k]];
                     }
                 }
             }
             for c in &self.stack[first_child..] {
                 let ids = &self.stack_ids[c.ids..c.ids + 2 * c.m];
                 self.local.clear();
-                self.local.extend(ids[..c.m].iter().map(|&i| self.row_local[i]));
+                self.local.extend(ids[..c.m].iter().map(|&i| row_local[i]));
                 let cv = &self.stack_val[c.val..c.val + c.m * c.m];
-                for jj in 0..c.m {
-                    let lj = self.col_local[ids[c.m + jj]] * m;
-                    let col = &cv[jj * c.m..(jj + 1) * c.m];
+                for (jj, col) in cv.chunks_exact(c.m).enumerate() {
+                    let lj = col_local[ids[c.m + jj]] * m;
+                    let dst = &mut fr[lj..lj + m];
                     for (&li, &v) in self.local.iter().zip(col) {
-                        fr[li + lj] += v;
+                        dst[li] += v;
                     }
                 }
             }

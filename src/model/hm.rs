@@ -458,7 +458,7 @@ impl HmProblem {
         let h = &s.hydraulics;
         let m = &s.materials[s.elem_material[self.node_elem[n]]];
         let z = transition(d, h.theta_t, h.d_cr);
-        two_phase::pore_point(&s.two_phase, m.entry_value, m.viscosity, pc, z).s_w
+        two_phase::pore_saturation(&s.two_phase, m.entry_value, pc, z).s_w
     }
 
     /// Nodal gas pressures of a state; `None` unless two-phase.
@@ -650,7 +650,7 @@ impl HmProblem {
                 let (alpha, p) = if self.is_two_phase() {
                     let pg = at(&|n| x[self.dofs.dof(n, OFF_PG)]);
                     let z = transition(dq, h.theta_t, h.d_cr);
-                    let s_w = two_phase::pore_point(&s.two_phase, m.entry_value, m.viscosity, pg - pw, z).s_w;
+                    let s_w = two_phase::pore_saturation(&s.two_phase, m.entry_value, pg - pw, z).s_w;
                     (1.0, pg - s_w * (pg - pw))
                 } else if m.biot_intact != 1.0 {
                     (

@@ -31,7 +31,7 @@ use crate::material::hydraulics::transition;
 use crate::material::relperm::{
     fourar_lenormand_gas, fourar_lenormand_water, matrix_gas, mualem_water, MatrixGasRelPerm,
 };
-use crate::material::retention::{van_genuchten, RetentionBlend, PE_FRACTURE, VG_M};
+use crate::material::retention::{van_genuchten, RetentionBlend, Saturation, PE_FRACTURE, VG_M};
 use crate::material::split::{degradation, split_stress, DegradedStress};
 
 /// Molar gas constant, J/(mol K).
@@ -104,16 +104,11 @@ pub struct PorePoint {
     pub dkrg_dpc: f64,
 }
 
-/// Retention (Eq. 58) and relative permeabilities (Eqs. 59–63) at capillary pressure
-/// `pc` where the transition function is `z` = Z(d) (Eq. 55) and the matrix entry value
-/// is `pe_matrix` (`water_viscosity` enters the viscosity ratio of Eq. 63). Each property is blended between its matrix and fracture value by
-/// Eq. 54: the relative permeabilities always, the retention by `params.blend`: with
-/// [`RetentionBlend::EntryValue`] one curve of the blended entry value gives one S_w for
-/// both relative-permeability laws; with [`RetentionBlend::Saturation`] each law takes the
-/// saturation of its own curve.
-pub fn pore_point(params: &TwoPhaseParams, pe_matrix: f64, water_viscosity: f64, pc: f64, z: f64) -> PorePoint {
+/// The retention curves of the matrix and of the fracture that Eq. 54 blends at `z`
+/// (one curve twice with [`RetentionBlend::EntryValue`]).
+fn retention_pair(params: &TwoPhaseParams, pe_matrix: f64, pc: f64, z: f64) -> (Saturation, Saturation) {
     let m = params.m;
-    let (sp, sf) = match params.blend {
+    match params.blend {
         RetentionBlend::EntryValue => {
             let pe = z * params.fracture_entry_value + (1.0 - z) * pe_matrix;
             let s = van_genuchten(pc, pe, m);
@@ -123,20 +118,46 @@ pub fn pore_point(params: &TwoPhaseParams, pe_matrix: f64, water_viscosity: f64,
             van_genuchten(pc, pe_matrix, m),
             van_genuchten(pc, params.fracture_entry_value, m),
         ),
-    };
+    }
+}
+
+/// Eq. 54's blend of a matrix value `p` and a fracture value `f` at Z = `z`.
+fn mix(z: f64, p: f64, f: f64) -> f64 {
+    z * f + (1.0 - z) * p
+}
+
+/// The saturation and its slope of [`pore_point`] alone, to the bit, without the relative
+/// permeabilities (the lumped storage and the outputs need only these).
+pub fn pore_saturation(params: &TwoPhaseParams, pe_matrix: f64, pc: f64, z: f64) -> Saturation {
+    let (sp, sf) = retention_pair(params, pe_matrix, pc, z);
+    Saturation {
+        s_w: mix(z, sp.s_w, sf.s_w),
+        ds_dpc: mix(z, sp.ds_dpc, sf.ds_dpc),
+    }
+}
+
+/// Retention (Eq. 58) and relative permeabilities (Eqs. 59–63) at capillary pressure
+/// `pc` where the transition function is `z` = Z(d) (Eq. 55) and the matrix entry value
+/// is `pe_matrix` (`water_viscosity` enters the viscosity ratio of Eq. 63). Each property is blended between its matrix and fracture value by
+/// Eq. 54: the relative permeabilities always, the retention by `params.blend`: with
+/// [`RetentionBlend::EntryValue`] one curve of the blended entry value gives one S_w for
+/// both relative-permeability laws; with [`RetentionBlend::Saturation`] each law takes the
+/// saturation of its own curve.
+pub fn pore_point(params: &TwoPhaseParams, pe_matrix: f64, water_viscosity: f64, pc: f64, z: f64) -> PorePoint {
+    let m = params.m;
+    let (sp, sf) = retention_pair(params, pe_matrix, pc, z);
     let (wp, wf) = (mualem_water(sp.s_w, m), fourar_lenormand_water(sf.s_w));
     let (gp, gf) = (
         matrix_gas(params.matrix_gas, sp.s_w, m),
         fourar_lenormand_gas(sf.s_w, params.gas.viscosity, water_viscosity),
     );
-    let mix = |p: f64, f: f64| z * f + (1.0 - z) * p;
     PorePoint {
-        s_w: mix(sp.s_w, sf.s_w),
-        ds_dpc: mix(sp.ds_dpc, sf.ds_dpc),
-        krw: mix(wp.kr, wf.kr),
-        dkrw_dpc: mix(wp.dkr_ds * sp.ds_dpc, wf.dkr_ds * sf.ds_dpc),
-        krg: mix(gp.kr, gf.kr),
-        dkrg_dpc: mix(gp.dkr_ds * sp.ds_dpc, gf.dkr_ds * sf.ds_dpc),
+        s_w: mix(z, sp.s_w, sf.s_w),
+        ds_dpc: mix(z, sp.ds_dpc, sf.ds_dpc),
+        krw: mix(z, wp.kr, wf.kr),
+        dkrw_dpc: mix(z, wp.dkr_ds * sp.ds_dpc, wf.dkr_ds * sf.ds_dpc),
+        krg: mix(z, gp.kr, gf.kr),
+        dkrg_dpc: mix(z, gp.dkr_ds * sp.ds_dpc, gf.dkr_ds * sf.ds_dpc),
     }
 }
 
@@ -334,8 +355,8 @@ pub fn two_phase_element(
             transition(d[a], hy.theta_t, hy.d_cr),
             transition(d_n[a], hy.theta_t, hy.d_cr),
         );
-        let pp = pore_point(tp, m.entry_value, muw, x[ga] - x[wa], z);
-        let s_n = pore_point(tp, m.entry_value, muw, xn[ga] - xn[wa], z_n).s_w;
+        let pp = pore_saturation(tp, m.entry_value, x[ga] - x[wa], z);
+        let s_n = pore_saturation(tp, m.entry_value, xn[ga] - xn[wa], z_n).s_w;
         let (s, sp, fphi) = (pp.s_w, pp.ds_dpc, phi_w[a]);
         let (rho, rho_n) = (c * x[ga], c * xn[ga]);
         // Water: ∫N_a φ (S_a − S_wₙ,a); gas: ∫N_a φ (ρ_a S_g,a − ρₙ S_gₙ,a).
@@ -492,6 +513,25 @@ mod tests {
                         "{blend:?}, {gas_law:?}, {fracture:?}: K[{i}][{j}] = {} vs fd {fd}",
                         k[i * 16 + j]
                     );
+                }
+            }
+        }
+    }
+
+    /// The saturation-only evaluation is pore_point's, bit for bit, for both blends across
+    /// full saturation, the matrix entry value and the fracture's.
+    #[test]
+    fn pore_saturation_is_pore_points_saturation() {
+        for blend in [RetentionBlend::EntryValue, RetentionBlend::Saturation] {
+            let tp = TwoPhaseParams {
+                blend,
+                ..TwoPhaseParams::default()
+            };
+            for pc in [-1e3, 0.0, 3.0, 5.0, 1e3, 0.3e6, 18e6, 1e8] {
+                for z in [0.0, 0.2, 0.7, 1.0] {
+                    let p = pore_point(&tp, 18e6, 1e-3, pc, z);
+                    let s = pore_saturation(&tp, 18e6, pc, z);
+                    assert_eq!((s.s_w, s.ds_dpc), (p.s_w, p.ds_dpc), "{blend:?}, p_c {pc}, Z {z}");
                 }
             }
         }
