@@ -134,22 +134,9 @@ fn two_phase_at_full_saturation_reproduces_single_phase() {
         .all(|&s| s == 1.0));
 }
 
-/// Sect. 6.2 on a coarse mesh: gas injected into a zone of 10 Pa entry value in a matrix
-/// of 18 MPa, both fluids leaving through the Eq. 69 right side, to 2000 s, through the
-/// zone's failure (about 900 s). Each step's balance of each fluid (injected = stored
-/// change + outflow) closes to 1e-6, the zone fills with gas, the gas pressure there rises
-/// and the clay fractures. With the history monotone within a step (`monotone_history`):
-/// otherwise the staggered iteration cycles once the zone fails (d lowers the entry value,
-/// the clay desaturates, π and with it the driving force change, and d falls back).
-/// The gas pressure stays physical at every step: no node falls more than 0.15 MPa below
-/// the initial 1.05 MPa (gas only enters; expanding pores may lower it a little), and no
-/// node holds more than 1.1 × the highest gas pressure in the injection zone, where all
-/// the gas enters. Before Newton rejected states with p_g ≤ 0, the step 846 → 946 s of
-/// this run converged from its extrapolated start to p_g = −58 MPa at the slot's edge and
-/// the field ended with −127 MPa at water-filled nodes and 27 MPa below the slot.
-#[test]
-fn gas_injection_conserves_both_fluids() {
-    let yaml = r#"
+/// Helium injected at 0.001 kg/(m³ s) into a slot of 10 Pa entry value on the paper's
+/// domain at 1.25 mm (2.5 mm outside the band), outflow at the right side.
+const GAS_INJECTION: &str = r#"
 geometry: { width: "25 mm", height: "50 mm" }
 mesh:
   x: [{ length: "25 mm", size: "1.25 mm" }]
@@ -177,7 +164,23 @@ fracture: { criterion: griffith, gc: "1 J/m^2", length: "2.5 mm" }
 solver: { monotone_history: true }
 time: { end: "2000 s", dt0: "5 s", dt_max: "100 s" }
 "#;
-    let mut sim = simulation(yaml);
+
+/// Sect. 6.2 on a coarse mesh: gas injected into a zone of 10 Pa entry value in a matrix
+/// of 18 MPa, both fluids leaving through the Eq. 69 right side, to 2000 s, through the
+/// zone's failure (about 900 s). Each step's balance of each fluid (injected = stored
+/// change + outflow) closes to 1e-6, the zone fills with gas, the gas pressure there rises
+/// and the clay fractures. With the history monotone within a step (`monotone_history`):
+/// otherwise the staggered iteration cycles once the zone fails (d lowers the entry value,
+/// the clay desaturates, π and with it the driving force change, and d falls back).
+/// The gas pressure stays physical at every step: no node falls more than 0.15 MPa below
+/// the initial 1.05 MPa (gas only enters; expanding pores may lower it a little), and no
+/// node holds more than 1.1 × the highest gas pressure in the injection zone, where all
+/// the gas enters. Before Newton rejected states with p_g ≤ 0, the step 846 → 946 s of
+/// this run converged from its extrapolated start to p_g = −58 MPa at the slot's edge and
+/// the field ended with −127 MPa at water-filled nodes and 27 MPa below the slot.
+#[test]
+fn gas_injection_conserves_both_fluids() {
+    let mut sim = simulation(GAS_INJECTION);
     let pg0 = sim.hm.max_gas_pressure(&sim.state.x).unwrap();
     let zone: Vec<usize> = (0..sim.hm.dofs.n_nodes())
         .filter(|&n| {
@@ -467,5 +470,52 @@ fn gas_flux_is_darcy_on_a_linear_pressure_field() {
             "element {e}: {qe:?} against {expected:e}"
         );
         assert!(qe[1].abs() < 1e-9 * expected, "element {e}: {qe:?}");
+    }
+}
+
+/// A residual-only assembly (the chord steps of modified Newton) gives the full
+/// assembly's right-hand side, scales and norms to the bit and leaves the matrix alone:
+/// for the two-phase element with outflow sides and boundary springs, after the gas has
+/// entered, and for the single-phase element with drained sides.
+#[test]
+fn residual_only_assembly_is_the_full_assemblys_residual() {
+    use bentofrac::fem::nonlinear::NonlinearProblem;
+    use bentofrac::fem::SparseSystem;
+    let springs = GAS_INJECTION.replace(
+        "top: { mechanical: confining }",
+        "top: { mechanical: { kind: confining, stiffness: \"120 GPa/m\" } }",
+    );
+    assert_ne!(springs, GAS_INJECTION);
+    let drained = "{ mechanical: confining, flow: drained }";
+    let water = water_case(
+        "water",
+        r#"{ pw: "1 MPa", sigma_v: "5 MPa", sigma_h: "5 MPa" }"#,
+        drained,
+        drained,
+    );
+    for (name, yaml, end) in [("two-phase", springs.as_str(), 300.0), ("water", water.as_str(), 40.0)] {
+        let mut sim = simulation(yaml);
+        run(&mut sim, end);
+        let x: Vec<f64> = sim
+            .state
+            .x
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v * (1.0 + 1e-3 * (i as f64).sin()))
+            .collect();
+        let step = sim.hm.step(&sim.state.x, &sim.state.d, sim.state.t + 10.0, 10.0);
+        let mut full = SparseSystem::new(&sim.hm.pattern);
+        let full_norms = step.assemble(&x, &mut full);
+        let mut residual = SparseSystem::new(&sim.hm.pattern);
+        residual.values.fill(7.0);
+        let norms = step.assemble_residual(&x, &mut residual);
+        assert_eq!(norms, full_norms, "{name}");
+        assert!(norms.iter().all(|n| n.residual > 0.0), "{name}: {norms:?}");
+        assert_eq!(residual.rhs, full.rhs, "{name}");
+        assert_eq!(residual.scale, full.scale, "{name}");
+        assert!(
+            residual.values.iter().all(|&v| v == 7.0),
+            "{name}: the matrix was touched"
+        );
     }
 }

@@ -128,6 +128,22 @@ impl SparseSystem {
         self.scale.fill(0.0);
     }
 
+    /// Zeroes the right-hand side and scales, leaving the matrix values (a residual-only
+    /// assembly, `NonlinearProblem::assemble_residual`).
+    pub fn clear_vectors(&mut self) {
+        self.rhs.fill(0.0);
+        self.scale.fill(0.0);
+    }
+
+    /// The vector half of [`Self::add_element`].
+    #[inline]
+    pub fn add_element_vectors(&mut self, dofs: &[usize], r: &[f64], rref: &[f64]) {
+        for ((&d, &v), &m) in dofs.iter().zip(r).zip(rref) {
+            self.rhs[d] += v;
+            self.scale[d] += m;
+        }
+    }
+
     /// Adds element `e`'s row-major matrix `k` (ne × ne), vector `r` (ne) and the
     /// magnitude `rref` of the terms that make up `r` (the residual's reference scale).
     #[inline]
@@ -135,10 +151,7 @@ impl SparseSystem {
         for (slot, v) in p.element_slots(e).iter().zip(k) {
             self.values[*slot as usize] += v;
         }
-        for ((&d, &v), &m) in dofs.iter().zip(r).zip(rref) {
-            self.rhs[d] += v;
-            self.scale[d] += m;
-        }
+        self.add_element_vectors(dofs, r, rref);
     }
 
     /// Adds a vector contribution (e.g. a residual part without tangent).
@@ -179,6 +192,11 @@ impl SparseSystem {
             }
         }
         self.values[p.diag_slots[dof]] = 1.0;
+        self.constrain_vector(dof, value);
+    }
+
+    /// The vector half of [`Self::constrain_row`]: right-hand side `value`, no scale.
+    pub fn constrain_vector(&mut self, dof: usize, value: f64) {
         self.rhs[dof] = value;
         self.scale[dof] = 0.0;
     }

@@ -34,6 +34,12 @@ pub trait NonlinearProblem {
     /// Fills `sys` with the tangent and −R (constrained rows already replaced by zero
     /// corrections) and returns the residual norms per group.
     fn assemble(&self, x: &[f64], sys: &mut SparseSystem) -> Vec<GroupNorm>;
+    /// As `assemble` for `sys.rhs`, `sys.scale` and the norms, to the bit, but the matrix
+    /// values may be left as they were: the residual of a modified-Newton (chord) step,
+    /// which solves with an earlier factorisation. The default assembles everything.
+    fn assemble_residual(&self, x: &[f64], sys: &mut SparseSystem) -> Vec<GroupNorm> {
+        self.assemble(x, sys)
+    }
     /// Shortens a Newton correction `dx` from `x` where the full step would carry an
     /// unknown far beyond the range its tangent describes; the default keeps it whole.
     fn limit_correction(&self, _x: &[f64], _dx: &mut [f64]) {}

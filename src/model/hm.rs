@@ -695,8 +695,8 @@ pub(super) fn modified_strain(grad: &[[f64; 2]; 4], nf: usize, u: impl Fn(usize)
 
 /// Adds one Gauss point's momentum terms (Eq. 64) to an element with `nf` fields per node
 /// and `ne` local dofs: the residual ∫ Bᵀσ' − π ∇·η + p_c N ∇d (weight `w`), its
-/// magnitudes, and the displacement tangent ∫ Bᵀ D B. The pore pressure's own derivative
-/// is the caller's (it differs between the flow models).
+/// magnitudes, and with `tangent` the displacement tangent ∫ Bᵀ D B. The pore pressure's
+/// own derivative is the caller's (it differs between the flow models).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn add_momentum(
     w: f64,
@@ -709,6 +709,7 @@ pub(super) fn add_momentum(
     crack_pressure: f64,
     grad_d: [f64; 2],
     ne: usize,
+    tangent: bool,
     k: &mut [f64],
     r: &mut [f64],
     rref: &mut [f64],
@@ -723,6 +724,9 @@ pub(super) fn add_momentum(
         r[ja] += w * (ay * sig[1] + ax * sig[2] - pi * ay + pcn * ddy);
         rref[ia] += w * ((ax * sig[0]).abs() + (ay * sig[2]).abs() + (pi * ax).abs() + (pcn * ddx).abs());
         rref[ja] += w * ((ay * sig[1]).abs() + (ax * sig[2]).abs() + (pi * ay).abs() + (pcn * ddy).abs());
+        if !tangent {
+            continue;
+        }
         for b in 0..4 {
             let (bx, by) = (dn[b][0], dn[b][1]);
             let (ib, jb) = (nf * b, nf * b + 1);
@@ -804,8 +808,9 @@ impl Default for ElementWork {
 }
 
 impl HmStep<'_> {
-    /// Element `e`'s residual, tangent, reference magnitudes and stored volume at state `x`.
-    fn element(&self, e: usize, x: &[f64], w: &mut ElementWork) {
+    /// Element `e`'s residual, reference magnitudes, stored volume and, with `tangent`,
+    /// tangent at state `x`.
+    fn element(&self, e: usize, x: &[f64], tangent: bool, w: &mut ElementWork) {
         let pb = self.problem;
         let s = &pb.setup;
         let ne = 4 * pb.nf;
@@ -828,6 +833,7 @@ impl HmStep<'_> {
                 &w.xn,
                 &de,
                 &dn,
+                tangent,
                 &mut w.k,
                 &mut w.r,
                 &mut w.rref,
@@ -840,6 +846,7 @@ impl HmStep<'_> {
                 &w.xe[..ne],
                 &w.xn[..ne],
                 &de,
+                tangent,
                 &mut w.k[..ne * ne],
                 &mut w.r[..ne],
                 &mut w.rref[..ne],
@@ -934,7 +941,7 @@ impl HmStep<'_> {
         let density = s.materials[0].fluid_density;
         let (mut water, mut gas) = (FluidBalance::default(), FluidBalance::default());
         for e in 0..s.mesh.n_elems() {
-            self.element(e, x, &mut w);
+            self.element(e, x, false, &mut w);
             water.stored += density * w.stored.water;
             gas.stored += w.stored.gas;
             water.moved += density * w.stored.water.abs();
@@ -1095,12 +1102,29 @@ impl NonlinearProblem for HmStep<'_> {
     }
 
     fn assemble(&self, x: &[f64], sys: &mut SparseSystem) -> Vec<GroupNorm> {
+        self.assemble_into(x, sys, true)
+    }
+
+    fn assemble_residual(&self, x: &[f64], sys: &mut SparseSystem) -> Vec<GroupNorm> {
+        self.assemble_into(x, sys, false)
+    }
+}
+
+impl HmStep<'_> {
+    /// −R (constrained rows zero), its reference magnitudes and, with `tangent`, the
+    /// tangent (constrained rows the identity); without, the matrix values stay as they
+    /// were. Returns the residual norms per field group.
+    fn assemble_into(&self, x: &[f64], sys: &mut SparseSystem, tangent: bool) -> Vec<GroupNorm> {
         let pb = self.problem;
         let s = &pb.setup;
         let nf = pb.nf;
         let ne = 4 * nf;
-        sys.clear();
-        if pb.is_two_phase() {
+        if tangent {
+            sys.clear();
+        } else {
+            sys.clear_vectors();
+        }
+        if tangent && pb.is_two_phase() {
             // A gas row in volume units (÷ ρ_g), as the water row, for the LU's
             // equilibration of the node's pressure rows (`pressure_row_groups`).
             let cg = s.two_phase.gas.density_slope();
@@ -1112,9 +1136,13 @@ impl NonlinearProblem for HmStep<'_> {
         }
         let mut w = ElementWork::default();
         for e in 0..s.mesh.n_elems() {
-            self.element(e, x, &mut w);
+            self.element(e, x, tangent, &mut w);
             let d = pb.element_dofs(e);
-            sys.add_element(&pb.pattern, e, d, &w.k[..ne * ne], &w.r[..ne], &w.rref[..ne]);
+            if tangent {
+                sys.add_element(&pb.pattern, e, d, &w.k[..ne * ne], &w.r[..ne], &w.rref[..ne]);
+            } else {
+                sys.add_element_vectors(d, &w.r[..ne], &w.rref[..ne]);
+            }
         }
         let (mut re, mut ke) = ([0.0; 4], [0.0; 16]);
         for edge in &pb.edges {
@@ -1122,12 +1150,20 @@ impl NonlinearProblem for HmStep<'_> {
             let dofs = [nf * a, nf * a + 1, nf * b, nf * b + 1];
             let u = [x[dofs[0]], x[dofs[1]], x[dofs[2]], x[dofs[3]]];
             spring_edge(edge.length, edge.normal, edge.pressure, edge.kn, &u, &mut re, &mut ke);
-            sys.add_dense(&pb.pattern, &dofs, &ke, &re);
+            if tangent {
+                sys.add_dense(&pb.pattern, &dofs, &ke, &re);
+            } else {
+                sys.add_vector(&dofs, &re);
+            }
         }
         for o in &pb.outflow {
             let t = self.outflow_node(o, x);
             let n = t.n;
-            sys.add_dense(&pb.pattern, &t.dofs[..n], &t.k[..n * n], &t.r[..n]);
+            if tangent {
+                sys.add_dense(&pb.pattern, &t.dofs[..n], &t.k[..n * n], &t.r[..n]);
+            } else {
+                sys.add_vector(&t.dofs[..n], &t.r[..n]);
+            }
         }
         // Residual norms per field group before the constrained rows are replaced.
         let mut norms = vec![GroupNorm::default(); nf - 1];
@@ -1150,7 +1186,11 @@ impl NonlinearProblem for HmStep<'_> {
             *v = -*v;
         }
         for c in &pb.constraints {
-            sys.constrain_row(&pb.pattern, c.dof, 0.0);
+            if tangent {
+                sys.constrain_row(&pb.pattern, c.dof, 0.0);
+            } else {
+                sys.constrain_vector(c.dof, 0.0);
+            }
         }
         norms
     }
@@ -1304,7 +1344,8 @@ pub struct ElementInput<'a> {
 /// sum of the magnitudes of the terms of the residual (including the stored fluid S·p),
 /// so that "converged" means small compared with the stresses and fluid volumes present
 /// even when they balance exactly. `stored` receives the water volume the element stores
-/// over the step, ∫ (α Δε_v + S Δp) (Eq. 50 in volume form; 0 without flow).
+/// over the step, ∫ (α Δε_v + S Δp) (Eq. 50 in volume form; 0 without flow). Without
+/// `tangent`, `k` is left untouched (the residual of a chord step).
 #[allow(clippy::too_many_arguments)]
 pub fn hm_element(
     g: &ElementGeometry,
@@ -1313,6 +1354,7 @@ pub fn hm_element(
     x: &[f64],
     xn: &[f64],
     d: &[f64; 4],
+    tangent: bool,
     k: &mut [f64],
     r: &mut [f64],
     rref: &mut [f64],
@@ -1320,7 +1362,9 @@ pub fn hm_element(
 ) {
     let ne = 4 * nf;
     let flow = nf == 3;
-    k.fill(0.0);
+    if tangent {
+        k.fill(0.0);
+    }
     r.fill(0.0);
     rref.fill(0.0);
     *stored = 0.0;
@@ -1369,6 +1413,7 @@ pub fn hm_element(
             inp.crack_pressure,
             [ddx, ddy],
             ne,
+            tangent,
             k,
             r,
             rref,
@@ -1398,6 +1443,10 @@ pub fn hm_element(
                     + flux.abs());
             mvec[a] += w * n[a];
             for b in 0..4 {
+                mass[a][b] += w * n[a] * n[b];
+                if !tangent {
+                    continue;
+                }
                 let (bx, by) = (dn[b][0], dn[b][1]);
                 let (ib, jb, pb) = (nf * b, nf * b + 1, nf * b + OFF_P);
                 // Coupling −∫ α p ∇·η and ∫ θ α ∇·u.
@@ -1411,7 +1460,6 @@ pub fn hm_element(
                 k[pa * ne + jb] += w * (alpha * n[a] * by + dstore * by + dt * dflux_y);
                 let kgrad = ax * (kxx * bx + kxy * by) + ay * (kxy * bx + kyy * by);
                 k[pa * ne + pb] += w * (storage * n[a] * n[b] + dt * kgrad / visc);
-                mass[a][b] += w * n[a] * n[b];
             }
         }
     }
@@ -1421,7 +1469,9 @@ pub fn hm_element(
             for b in 0..4 {
                 let s = st[a][b];
                 let (pa, pb) = (nf * a + OFF_P, nf * b + OFF_P);
-                k[pa * ne + pb] += s;
+                if tangent {
+                    k[pa * ne + pb] += s;
+                }
                 r[pa] += s * (x[pb] - xn[pb]);
                 rref[pa] += (s * (x[pb] - xn[pb])).abs();
             }
@@ -1473,15 +1523,39 @@ mod tests {
             }
             let (mut k, mut r, mut rref) = (vec![0.0; ne * ne], vec![0.0; ne], vec![0.0; ne]);
             let mut stored = 0.0;
-            hm_element(&g, &inp, nf, &x, &xn, &d, &mut k, &mut r, &mut rref, &mut stored);
+            hm_element(&g, &inp, nf, &x, &xn, &d, true, &mut k, &mut r, &mut rref, &mut stored);
             let (mut kp, mut rp, mut rm) = (vec![0.0; ne * ne], vec![0.0; ne], vec![0.0; ne]);
             for j in 0..ne {
                 let h = if nf == 3 && j % 3 == 2 { 1.0 } else { 1e-11 };
                 let (mut xp, mut xm) = (x.clone(), x.clone());
                 xp[j] += h;
                 xm[j] -= h;
-                hm_element(&g, &inp, nf, &xp, &xn, &d, &mut kp, &mut rp, &mut rref, &mut stored);
-                hm_element(&g, &inp, nf, &xm, &xn, &d, &mut kp, &mut rm, &mut rref, &mut stored);
+                hm_element(
+                    &g,
+                    &inp,
+                    nf,
+                    &xp,
+                    &xn,
+                    &d,
+                    true,
+                    &mut kp,
+                    &mut rp,
+                    &mut rref,
+                    &mut stored,
+                );
+                hm_element(
+                    &g,
+                    &inp,
+                    nf,
+                    &xm,
+                    &xn,
+                    &d,
+                    true,
+                    &mut kp,
+                    &mut rm,
+                    &mut rref,
+                    &mut stored,
+                );
                 for i in 0..ne {
                     let fd = (rp[i] - rm[i]) / (2.0 * h);
                     let row_max = (0..ne).map(|c| k[i * ne + c].abs()).fold(0.0, f64::max);

@@ -175,6 +175,7 @@ pub struct Stored {
 /// among them, as for the single-phase element; for gas the mass the pores would hold if
 /// full of gas, φ ρ_g, since a water-filled matrix holds almost none and every term of its
 /// gas rows may vanish (a residual is then judged against the gas it could hold).
+/// Without `tangent`, `k` is left untouched (the residual of a chord step).
 #[allow(clippy::too_many_arguments)]
 pub fn two_phase_element(
     g: &ElementGeometry,
@@ -184,13 +185,16 @@ pub fn two_phase_element(
     xn: &[f64],
     d: &[f64; 4],
     d_n: &[f64; 4],
+    tangent: bool,
     k: &mut [f64],
     r: &mut [f64],
     rref: &mut [f64],
 ) -> Stored {
     const NF: usize = 4;
     const NE: usize = 16;
-    k[..NE * NE].fill(0.0);
+    if tangent {
+        k[..NE * NE].fill(0.0);
+    }
     r[..NE].fill(0.0);
     rref[..NE].fill(0.0);
     let mut stored = Stored::default();
@@ -250,6 +254,7 @@ pub fn two_phase_element(
             inp.crack_pressure,
             grad_d,
             NE,
+            tangent,
             k,
             r,
             rref,
@@ -306,9 +311,13 @@ pub fn two_phase_element(
             let gw_dot = ax * kgw[0] + ay * kgw[1];
             let gg_dot = ax * kgg[0] + ay * kgg[1];
             for b in 0..4 {
+                let nab = n[a] * n[b];
+                mass[a][b] += w * nab;
+                if !tangent {
+                    continue;
+                }
                 let (bx, by) = (dn[b][0], dn[b][1]);
                 let (ib, jb, wb, gb) = (NF * b, NF * b + 1, NF * b + OFF_PW, NF * b + OFF_PG);
-                let nab = n[a] * n[b];
                 // Momentum coupling −∫ π ∇·η.
                 k[ia * NE + wb] -= w * ax * dpi_dpw * n[b];
                 k[ja * NE + wb] -= w * ay * dpi_dpw * n[b];
@@ -339,7 +348,6 @@ pub fn two_phase_element(
                     k[wa * NE + col] += w * (n[a] * dww_dev * dev + dt * mw * dfw);
                     k[ga * NE + col] += w * (n[a] * dwg_dev * dev + dt * mg * dfg);
                 }
-                mass[a][b] += w * nab;
             }
         }
     }
@@ -369,6 +377,9 @@ pub fn two_phase_element(
         r[ga] += fphi * bg;
         rref[wa] += fphi * bw.abs();
         rref[ga] += fphi * (rho + bg.abs());
+        if !tangent {
+            continue;
+        }
         k[wa * NE + wa] -= dww_dpc;
         k[wa * NE + ga] += dww_dpc;
         k[ga * NE + ga] += dwg_dpg + dwg_dpc;
@@ -393,17 +404,22 @@ pub fn two_phase_element(
                 let s = st[a][b];
                 let (wa, wb) = (NF * a + OFF_PW, NF * b + OFF_PW);
                 let (ga, gb) = (NF * a + OFF_PG, NF * b + OFF_PG);
-                k[wa * NE + wb] += s;
                 r[wa] += s * (x[wb] - xn[wb]);
                 rref[wa] += (s * (x[wb] - xn[wb])).abs();
                 sdp[a] += s * (x[gb] - xn[gb]);
-                k[ga * NE + gb] += rho_bar * s;
+                if tangent {
+                    k[wa * NE + wb] += s;
+                    k[ga * NE + gb] += rho_bar * s;
+                }
             }
         }
         for a in 0..4 {
             let ga = NF * a + OFF_PG;
             r[ga] += rho_bar * sdp[a];
             rref[ga] += (rho_bar * sdp[a]).abs();
+            if !tangent {
+                continue;
+            }
             for b in 0..4 {
                 k[ga * NE + NF * b + OFF_PG] += c * mvec[b] / vol * sdp[a];
             }
@@ -496,15 +512,15 @@ mod tests {
                 }
             }
             let (mut k, mut r, mut rref) = (vec![0.0; 256], vec![0.0; 16], vec![0.0; 16]);
-            two_phase_element(&g, &inp, &tp, &x, &xn, &d, &d_n, &mut k, &mut r, &mut rref);
+            two_phase_element(&g, &inp, &tp, &x, &xn, &d, &d_n, true, &mut k, &mut r, &mut rref);
             let (mut kp, mut rp, mut rm) = (vec![0.0; 256], vec![0.0; 16], vec![0.0; 16]);
             for j in 0..16 {
                 let h = if j % 4 >= 2 { 1.0 } else { 1e-11 };
                 let (mut xp, mut xm) = (x.clone(), x.clone());
                 xp[j] += h;
                 xm[j] -= h;
-                two_phase_element(&g, &inp, &tp, &xp, &xn, &d, &d_n, &mut kp, &mut rp, &mut rref);
-                two_phase_element(&g, &inp, &tp, &xm, &xn, &d, &d_n, &mut kp, &mut rm, &mut rref);
+                two_phase_element(&g, &inp, &tp, &xp, &xn, &d, &d_n, true, &mut kp, &mut rp, &mut rref);
+                two_phase_element(&g, &inp, &tp, &xm, &xn, &d, &d_n, true, &mut kp, &mut rm, &mut rref);
                 for i in 0..16 {
                     let fd = (rp[i] - rm[i]) / (2.0 * h);
                     let row_max = (0..16).map(|c| k[i * 16 + c].abs()).fold(0.0, f64::max);

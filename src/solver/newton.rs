@@ -19,7 +19,8 @@ pub struct NewtonSettings {
     /// Modified Newton: correct with the solver's last factorisation (possibly from an
     /// earlier solve) while each such chord step cuts the largest relative residual by at
     /// least `CHORD_RATIO`; otherwise refactorise. The converged state meets the same
-    /// `rtol` either way; only the path to it changes.
+    /// `rtol` either way; only the path to it changes. Before a likely chord step only the
+    /// residual is assembled (`NonlinearProblem::assemble_residual`).
     pub reuse_factorisation: bool,
     pub linear: LinearSolver,
 }
@@ -159,7 +160,17 @@ pub fn solve(
     // Halvings of the current fresh correction so far.
     let mut halvings = 0;
     loop {
-        let norms = problem.assemble(x, sys);
+        // Where the next correction is likely a chord step, the tangent is not assembled;
+        // should the step turn out fresh after all, it is assembled then at the same x.
+        let residual_only = settings.reuse_factorisation
+            && chord_ok
+            && chord_steps < MAX_CHORD_STEPS
+            && solver.has_factor(problem.pattern());
+        let norms = if residual_only {
+            problem.assemble_residual(x, sys)
+        } else {
+            problem.assemble(x, sys)
+        };
         let rel: Vec<f64> = norms.iter().map(GroupNorm::relative).collect();
         let finite = norms.iter().all(|n| n.residual.is_finite() && n.scale.is_finite());
         let worst = rel.iter().copied().fold(0.0, f64::max);
@@ -218,6 +229,9 @@ pub fn solve(
         } else {
             if report.factorisations == settings.max_iterations {
                 return Err(NewtonError::NotConverged(report));
+            }
+            if residual_only {
+                problem.assemble(x, sys);
             }
             // Near the tolerance the solve is as accurate as the solver allows, so that a
             // correction that fails to contract there is the residual's round-off floor
@@ -348,6 +362,93 @@ mod tests {
         let (r, x) = cubic(0.0, 1.5);
         let report = r.expect("converges");
         assert!((x - 2f64.sqrt()).abs() < 1e-8 && report.backtracks == 0, "{report:?}");
+    }
+
+    /// Two unknowns, R = (x₀³ + x₀ − 10, x₁ + x₀²/10 − 1), the tangent scaled by 1.5 so
+    /// that a chord step contracts but a fresh one is not exact. With residual-only
+    /// assemblies the chord steps' matrix is poison (NaN): the solve must not read it, and
+    /// the iterates must equal those of full assemblies bit for bit.
+    struct Chorded {
+        pattern: SparsePattern,
+        residual_only: bool,
+        tangents: std::cell::Cell<usize>,
+        residuals: std::cell::Cell<usize>,
+    }
+
+    impl Chorded {
+        fn residual(x: &[f64], sys: &mut SparseSystem) -> Vec<GroupNorm> {
+            let r = [x[0].powi(3) + x[0] - 10.0, x[1] + x[0] * x[0] / 10.0 - 1.0];
+            sys.rhs.copy_from_slice(&[-r[0], -r[1]]);
+            vec![GroupNorm {
+                residual: r[0].hypot(r[1]),
+                scale: 10.0,
+            }]
+        }
+    }
+
+    impl NonlinearProblem for Chorded {
+        fn pattern(&self) -> &SparsePattern {
+            &self.pattern
+        }
+        fn group_names(&self) -> &'static [&'static str] {
+            &["x"]
+        }
+        fn prepare(&self, _: &mut [f64]) {}
+        fn assemble(&self, x: &[f64], sys: &mut SparseSystem) -> Vec<GroupNorm> {
+            self.tangents.set(self.tangents.get() + 1);
+            sys.clear();
+            let p = &self.pattern;
+            let j = [[3.0 * x[0] * x[0] + 1.0, 0.0], [x[0] / 5.0, 1.0]];
+            for (r, row) in j.iter().enumerate() {
+                for (c, v) in row.iter().enumerate() {
+                    sys.values[p.slot(r, c).unwrap()] = 1.5 * v;
+                }
+            }
+            Self::residual(x, sys)
+        }
+        fn assemble_residual(&self, x: &[f64], sys: &mut SparseSystem) -> Vec<GroupNorm> {
+            if !self.residual_only {
+                return self.assemble(x, sys);
+            }
+            self.residuals.set(self.residuals.get() + 1);
+            sys.values.fill(f64::NAN);
+            Self::residual(x, sys)
+        }
+    }
+
+    #[test]
+    fn chord_steps_assemble_only_the_residual_and_take_the_same_path() {
+        let run = |residual_only: bool| {
+            let dofs = [0usize, 1];
+            let problem = Chorded {
+                pattern: SparsePattern::new(2, std::iter::once(&dofs[..])),
+                residual_only,
+                tangents: Default::default(),
+                residuals: Default::default(),
+            };
+            let mut x = vec![2.5, 0.0];
+            let mut sys = SparseSystem::new(&problem.pattern);
+            let mut solver = DirectSolver::new(Method::Lu);
+            let settings = NewtonSettings {
+                reuse_factorisation: true,
+                ..NewtonSettings::default()
+            };
+            let report = solve(&problem, &mut x, &mut solver, &mut sys, &mut Vec::new(), &settings).expect("converges");
+            (x, report, problem.tangents.get(), problem.residuals.get())
+        };
+        let (x_full, r_full, _, _) = run(false);
+        let (x, r, tangents, residuals) = run(true);
+        assert!((x[0] - 2.0).abs() < 1e-8 && (x[1] - 0.6).abs() < 1e-8, "{x:?}");
+        assert_eq!((x.clone(), r.history.clone()), (x_full, r_full.history));
+        let chords = r.iterations - r.factorisations;
+        assert!(chords >= 3 && r.factorisations >= 1, "{r:?}");
+        // Every chord step started from a residual-only assembly; a tangent was assembled
+        // once per fresh factorisation, plus where a likely chord step turned out fresh.
+        assert!(
+            residuals >= chords,
+            "{residuals} residual-only assemblies for {chords} chord steps"
+        );
+        assert!(tangents <= 2 * r.factorisations + 1, "{tangents} tangents for {r:?}");
     }
 
     /// R(x) = x² − 4 has the roots ±2; where only x > 0 is physical, the root −2 that
