@@ -68,6 +68,17 @@ time: {{ end: "120 s", dt0: "5 s", dt_max: "20 s" }}
     )
 }
 
+/// [`water_case`] with `flow: water`, p_w0 = 1 MPa, σ0 = 5 MPa and drained sides.
+fn drained_water_case() -> String {
+    let drained = "{ mechanical: confining, flow: drained }";
+    water_case(
+        "water",
+        r#"{ pw: "1 MPa", sigma_v: "5 MPa", sigma_h: "5 MPa" }"#,
+        drained,
+        drained,
+    )
+}
+
 /// With the gas pressure 0.1 MPa below the water pressure (held at one side) the pores
 /// stay full of water (p_c < 0: S_w = 1, dS_w/dp_c = 0) unless the water pressure drops
 /// by that much, so π = p_w and the water balance of Eq. 65 is the single-phase one: the
@@ -76,12 +87,7 @@ time: {{ end: "120 s", dt0: "5 s", dt_max: "20 s" }}
 #[test]
 fn two_phase_at_full_saturation_reproduces_single_phase() {
     let drained = "{ mechanical: confining, flow: drained }";
-    let water = water_case(
-        "water",
-        r#"{ pw: "1 MPa", sigma_v: "5 MPa", sigma_h: "5 MPa" }"#,
-        drained,
-        drained,
-    );
+    let water = drained_water_case();
     let two = water_case(
         "two_phase",
         r#"{ pw: "1 MPa", pg: "0.9 MPa", sigma_v: "5 MPa", sigma_h: "5 MPa" }"#,
@@ -486,13 +492,7 @@ fn residual_only_assembly_is_the_full_assemblys_residual() {
         "top: { mechanical: { kind: confining, stiffness: \"120 GPa/m\" } }",
     );
     assert_ne!(springs, GAS_INJECTION);
-    let drained = "{ mechanical: confining, flow: drained }";
-    let water = water_case(
-        "water",
-        r#"{ pw: "1 MPa", sigma_v: "5 MPa", sigma_h: "5 MPa" }"#,
-        drained,
-        drained,
-    );
+    let water = drained_water_case();
     for (name, yaml, end) in [("two-phase", springs.as_str(), 300.0), ("water", water.as_str(), 40.0)] {
         let mut sim = simulation(yaml);
         run(&mut sim, end);
