@@ -27,7 +27,7 @@
 
 use super::hm::{add_momentum, hydraulic_point, modified_strain, ppp_matrix, ElementInput, Stabilisation};
 use crate::fem::ElementGeometry;
-use crate::material::hydraulics::transition;
+use crate::material::hydraulics::{blend, transition};
 use crate::material::relperm::{
     fourar_lenormand_gas, fourar_lenormand_water, matrix_gas, mualem_water, MatrixGasRelPerm,
 };
@@ -121,18 +121,13 @@ fn retention_pair(params: &TwoPhaseParams, pe_matrix: f64, pc: f64, z: f64) -> (
     }
 }
 
-/// Eq. 54's blend of a matrix value `p` and a fracture value `f` at Z = `z`.
-fn mix(z: f64, p: f64, f: f64) -> f64 {
-    z * f + (1.0 - z) * p
-}
-
 /// The saturation and its slope of [`pore_point`] alone, to the bit, without the relative
 /// permeabilities (the lumped storage and the outputs need only these).
 pub fn pore_saturation(params: &TwoPhaseParams, pe_matrix: f64, pc: f64, z: f64) -> Saturation {
     let (sp, sf) = retention_pair(params, pe_matrix, pc, z);
     Saturation {
-        s_w: mix(z, sp.s_w, sf.s_w),
-        ds_dpc: mix(z, sp.ds_dpc, sf.ds_dpc),
+        s_w: blend(z, sf.s_w, sp.s_w),
+        ds_dpc: blend(z, sf.ds_dpc, sp.ds_dpc),
     }
 }
 
@@ -152,12 +147,12 @@ pub fn pore_point(params: &TwoPhaseParams, pe_matrix: f64, water_viscosity: f64,
         fourar_lenormand_gas(sf.s_w, params.gas.viscosity, water_viscosity),
     );
     PorePoint {
-        s_w: mix(z, sp.s_w, sf.s_w),
-        ds_dpc: mix(z, sp.ds_dpc, sf.ds_dpc),
-        krw: mix(z, wp.kr, wf.kr),
-        dkrw_dpc: mix(z, wp.dkr_ds * sp.ds_dpc, wf.dkr_ds * sf.ds_dpc),
-        krg: mix(z, gp.kr, gf.kr),
-        dkrg_dpc: mix(z, gp.dkr_ds * sp.ds_dpc, gf.dkr_ds * sf.ds_dpc),
+        s_w: blend(z, sf.s_w, sp.s_w),
+        ds_dpc: blend(z, sf.ds_dpc, sp.ds_dpc),
+        krw: blend(z, wf.kr, wp.kr),
+        dkrw_dpc: blend(z, wf.dkr_ds * sf.ds_dpc, wp.dkr_ds * sp.ds_dpc),
+        krg: blend(z, gf.kr, gp.kr),
+        dkrg_dpc: blend(z, gf.dkr_ds * sf.ds_dpc, gp.dkr_ds * sp.ds_dpc),
     }
 }
 
