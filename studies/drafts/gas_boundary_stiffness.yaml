@@ -1,6 +1,7 @@
-# DRAFT (issue #16): not bundled yet; the ci profile passes its checks (54/54, 5 skipped),
-# the paper resolution has not run to 20000 s (one to two hours per case; README, gas-driven
-# studies).
+# DRAFT (issue #16): not bundled yet; the ci profile passes its checks (54/54, 5 skipped).
+# At paper resolution (one to two hours per case) k_n = 480 GPa/m and infinite ran to
+# 20000 s; under CVC the gas pressure has no prominent peak and the A-B strain and
+# water-pressure checks fail (README, gas-driven studies).
 # Sect. 6.2.2: helium injected into saturated bentonite under σ0 = 5.8 MPa with normal
 # springs on top, bottom and right (MODEL.md case 6): k_n = 0 (constant confining
 # pressure, CCC), 60, 120, 240, 480 GPa/m and infinite (constant volume, CVC); the
