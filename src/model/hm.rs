@@ -975,6 +975,90 @@ impl HmStep<'_> {
         out.gas = pb.is_two_phase().then_some(gas);
         out
     }
+
+    /// −R (constrained rows zero), its reference magnitudes and, with `tangent`, the
+    /// tangent (constrained rows the identity); without, the matrix values stay as they
+    /// were. Returns the residual norms per field group.
+    fn assemble_into(&self, x: &[f64], sys: &mut SparseSystem, tangent: bool) -> Vec<GroupNorm> {
+        let pb = self.problem;
+        let s = &pb.setup;
+        let nf = pb.nf;
+        let ne = 4 * nf;
+        if tangent {
+            sys.clear();
+        } else {
+            sys.clear_vectors();
+        }
+        if tangent && pb.is_two_phase() {
+            // A gas row in volume units (÷ ρ_g), as the water row, for the LU's
+            // equilibration of the node's pressure rows (`pressure_row_groups`).
+            let cg = s.two_phase.gas.density_slope();
+            sys.row_weight.resize(x.len(), 1.0);
+            for n in 0..pb.dofs.n_nodes() {
+                let g = pb.dofs.dof(n, OFF_PG);
+                sys.row_weight[g] = 1.0 / (cg * x[g].abs().max(MIN_WEIGHT_PRESSURE));
+            }
+        }
+        let mut w = ElementWork::default();
+        for e in 0..s.mesh.n_elems() {
+            self.element(e, x, tangent, &mut w);
+            let d = pb.element_dofs(e);
+            if tangent {
+                sys.add_element(&pb.pattern, e, d, &w.k[..ne * ne], &w.r[..ne], &w.rref[..ne]);
+            } else {
+                sys.add_element_vectors(d, &w.r[..ne], &w.rref[..ne]);
+            }
+        }
+        let (mut re, mut ke) = ([0.0; 4], [0.0; 16]);
+        for edge in &pb.edges {
+            let [a, b] = edge.nodes;
+            let dofs = [nf * a, nf * a + 1, nf * b, nf * b + 1];
+            let u = [x[dofs[0]], x[dofs[1]], x[dofs[2]], x[dofs[3]]];
+            spring_edge(edge.length, edge.normal, edge.pressure, edge.kn, &u, &mut re, &mut ke);
+            if tangent {
+                sys.add_dense(&pb.pattern, &dofs, &ke, &re);
+            } else {
+                sys.add_vector(&dofs, &re);
+            }
+        }
+        for o in &pb.outflow {
+            let t = self.outflow_node(o, x);
+            let n = t.n;
+            if tangent {
+                sys.add_dense(&pb.pattern, &t.dofs[..n], &t.k[..n * n], &t.r[..n]);
+            } else {
+                sys.add_vector(&t.dofs[..n], &t.r[..n]);
+            }
+        }
+        // Residual norms per field group before the constrained rows are replaced.
+        let mut norms = vec![GroupNorm::default(); nf - 1];
+        let mut constrained = pb.constraints.iter().peekable();
+        for (i, (rv, sv)) in sys.rhs.iter().zip(&sys.scale).enumerate() {
+            if constrained.peek().is_some_and(|c| c.dof == i) {
+                constrained.next();
+                continue;
+            }
+            let g = (i % nf).saturating_sub(1);
+            norms[g].residual += rv * rv;
+            norms[g].scale += sv * sv;
+        }
+        for n in &mut norms {
+            n.residual = n.residual.sqrt();
+            n.scale = n.scale.sqrt();
+        }
+        // Newton: K Δx = −R, with zero corrections where values are imposed.
+        for v in sys.rhs.iter_mut() {
+            *v = -*v;
+        }
+        for c in &pb.constraints {
+            if tangent {
+                sys.constrain_row(&pb.pattern, c.dof, 0.0);
+            } else {
+                sys.constrain_vector(c.dof, 0.0);
+            }
+        }
+        norms
+    }
 }
 
 /// The balances of the fluids a run solves for.
@@ -1107,92 +1191,6 @@ impl NonlinearProblem for HmStep<'_> {
 
     fn assemble_residual(&self, x: &[f64], sys: &mut SparseSystem) -> Vec<GroupNorm> {
         self.assemble_into(x, sys, false)
-    }
-}
-
-impl HmStep<'_> {
-    /// −R (constrained rows zero), its reference magnitudes and, with `tangent`, the
-    /// tangent (constrained rows the identity); without, the matrix values stay as they
-    /// were. Returns the residual norms per field group.
-    fn assemble_into(&self, x: &[f64], sys: &mut SparseSystem, tangent: bool) -> Vec<GroupNorm> {
-        let pb = self.problem;
-        let s = &pb.setup;
-        let nf = pb.nf;
-        let ne = 4 * nf;
-        if tangent {
-            sys.clear();
-        } else {
-            sys.clear_vectors();
-        }
-        if tangent && pb.is_two_phase() {
-            // A gas row in volume units (÷ ρ_g), as the water row, for the LU's
-            // equilibration of the node's pressure rows (`pressure_row_groups`).
-            let cg = s.two_phase.gas.density_slope();
-            sys.row_weight.resize(x.len(), 1.0);
-            for n in 0..pb.dofs.n_nodes() {
-                let g = pb.dofs.dof(n, OFF_PG);
-                sys.row_weight[g] = 1.0 / (cg * x[g].abs().max(MIN_WEIGHT_PRESSURE));
-            }
-        }
-        let mut w = ElementWork::default();
-        for e in 0..s.mesh.n_elems() {
-            self.element(e, x, tangent, &mut w);
-            let d = pb.element_dofs(e);
-            if tangent {
-                sys.add_element(&pb.pattern, e, d, &w.k[..ne * ne], &w.r[..ne], &w.rref[..ne]);
-            } else {
-                sys.add_element_vectors(d, &w.r[..ne], &w.rref[..ne]);
-            }
-        }
-        let (mut re, mut ke) = ([0.0; 4], [0.0; 16]);
-        for edge in &pb.edges {
-            let [a, b] = edge.nodes;
-            let dofs = [nf * a, nf * a + 1, nf * b, nf * b + 1];
-            let u = [x[dofs[0]], x[dofs[1]], x[dofs[2]], x[dofs[3]]];
-            spring_edge(edge.length, edge.normal, edge.pressure, edge.kn, &u, &mut re, &mut ke);
-            if tangent {
-                sys.add_dense(&pb.pattern, &dofs, &ke, &re);
-            } else {
-                sys.add_vector(&dofs, &re);
-            }
-        }
-        for o in &pb.outflow {
-            let t = self.outflow_node(o, x);
-            let n = t.n;
-            if tangent {
-                sys.add_dense(&pb.pattern, &t.dofs[..n], &t.k[..n * n], &t.r[..n]);
-            } else {
-                sys.add_vector(&t.dofs[..n], &t.r[..n]);
-            }
-        }
-        // Residual norms per field group before the constrained rows are replaced.
-        let mut norms = vec![GroupNorm::default(); nf - 1];
-        let mut constrained = pb.constraints.iter().peekable();
-        for (i, (rv, sv)) in sys.rhs.iter().zip(&sys.scale).enumerate() {
-            if constrained.peek().is_some_and(|c| c.dof == i) {
-                constrained.next();
-                continue;
-            }
-            let g = (i % nf).saturating_sub(1);
-            norms[g].residual += rv * rv;
-            norms[g].scale += sv * sv;
-        }
-        for n in &mut norms {
-            n.residual = n.residual.sqrt();
-            n.scale = n.scale.sqrt();
-        }
-        // Newton: K Δx = −R, with zero corrections where values are imposed.
-        for v in sys.rhs.iter_mut() {
-            *v = -*v;
-        }
-        for c in &pb.constraints {
-            if tangent {
-                sys.constrain_row(&pb.pattern, c.dof, 0.0);
-            } else {
-                sys.constrain_vector(c.dof, 0.0);
-            }
-        }
-        norms
     }
 }
 
@@ -1427,9 +1425,11 @@ pub fn hm_element(
         // Darcy: q = −(K/μ_w)∇p; here the mobility flux (K/μ_w)∇p and its strain derivative.
         let (qx, qy) = ((kxx * gpx + kxy * gpy) / visc, (kxy * gpx + kyy * gpy) / visc);
         let mut dq_de = [[0.0; 3]; 2];
-        for j in 0..3 {
-            dq_de[0][j] = (hp.dk[0][j] * gpx + hp.dk[2][j] * gpy) / visc;
-            dq_de[1][j] = (hp.dk[2][j] * gpx + hp.dk[1][j] * gpy) / visc;
+        if tangent {
+            for j in 0..3 {
+                dq_de[0][j] = (hp.dk[0][j] * gpx + hp.dk[2][j] * gpy) / visc;
+                dq_de[1][j] = (hp.dk[2][j] * gpx + hp.dk[1][j] * gpy) / visc;
+            }
         }
         let storage = hp.storage;
         *stored += w * (alpha * div_inc + storage * dp);
@@ -1487,8 +1487,9 @@ mod tests {
         PoroMaterial::with_water(Elastic::from_young_poisson(307e6, 0.4), 0.044, 3.4e-21)
     }
 
-    /// The tangent is the exact derivative of the residual (central differences), with
-    /// and without flow, for a damaged element whose strain has mixed-sign principal values.
+    /// The tangent is the exact derivative of the residual (central differences of the
+    /// residual-only kernel, that of chord steps), with and without flow, for a damaged
+    /// element whose strain has mixed-sign principal values.
     #[test]
     fn element_tangent_matches_finite_differences() {
         let g = ElementGeometry::new(&[[0.0, 0.0], [1.1e-3, 0.1e-3], [1.2e-3, 0.9e-3], [-0.1e-3, 1.0e-3]]);
@@ -1537,7 +1538,7 @@ mod tests {
                     &xp,
                     &xn,
                     &d,
-                    true,
+                    false,
                     &mut kp,
                     &mut rp,
                     &mut rref,
@@ -1550,7 +1551,7 @@ mod tests {
                     &xm,
                     &xn,
                     &d,
-                    true,
+                    false,
                     &mut kp,
                     &mut rm,
                     &mut rref,

@@ -290,9 +290,11 @@ pub fn two_phase_element(
             let wn = w * n[a];
             // ∫ N_a φ and its strain derivative, the weights of the lumped storage.
             phi_w[a] += wn * phi;
-            for b in 0..4 {
-                dphi_w[a][2 * b] += wn * dphi * dn[b][0];
-                dphi_w[a][2 * b + 1] += wn * dphi * dn[b][1];
+            if tangent {
+                for b in 0..4 {
+                    dphi_w[a][2 * b] += wn * dphi * dn[b][0];
+                    dphi_w[a][2 * b + 1] += wn * dphi * dn[b][1];
+                }
             }
             let fw = dt * mw * (ax * kgw[0] + ay * kgw[1]);
             let fg = dt * mg * (ax * kgg[0] + ay * kgg[1]);
@@ -447,7 +449,7 @@ mod tests {
     }
 
     /// The two-phase tangent is the exact derivative of the residual (central
-    /// differences), on a damaged element partly desaturated (p_c across the entry value),
+    /// differences of the residual-only kernel, that of chord steps), on a damaged element partly desaturated (p_c across the entry value),
     /// for both retention blends, both matrix gas laws and both fracture permeabilities.
     #[test]
     fn two_phase_tangent_matches_finite_differences() {
@@ -514,8 +516,8 @@ mod tests {
                 let (mut xp, mut xm) = (x.clone(), x.clone());
                 xp[j] += h;
                 xm[j] -= h;
-                two_phase_element(&g, &inp, &tp, &xp, &xn, &d, &d_n, true, &mut kp, &mut rp, &mut rref);
-                two_phase_element(&g, &inp, &tp, &xm, &xn, &d, &d_n, true, &mut kp, &mut rm, &mut rref);
+                two_phase_element(&g, &inp, &tp, &xp, &xn, &d, &d_n, false, &mut kp, &mut rp, &mut rref);
+                two_phase_element(&g, &inp, &tp, &xm, &xn, &d, &d_n, false, &mut kp, &mut rm, &mut rref);
                 for i in 0..16 {
                     let fd = (rp[i] - rm[i]) / (2.0 * h);
                     let row_max = (0..16).map(|c| k[i * 16 + c].abs()).fold(0.0, f64::max);

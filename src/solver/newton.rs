@@ -159,13 +159,16 @@ pub fn solve(
     let mut last: Option<(f64, bool)> = None;
     // Halvings of the current fresh correction so far.
     let mut halvings = 0;
+    let chord_allowed = |chord_ok: bool, chord_steps: usize, solver: &DirectSolver| {
+        settings.reuse_factorisation
+            && chord_ok
+            && chord_steps < MAX_CHORD_STEPS
+            && solver.has_factor(problem.pattern())
+    };
     loop {
         // Where the next correction is likely a chord step, the tangent is not assembled;
         // should the step turn out fresh after all, it is assembled then at the same x.
-        let residual_only = settings.reuse_factorisation
-            && chord_ok
-            && chord_steps < MAX_CHORD_STEPS
-            && solver.has_factor(problem.pattern());
+        let residual_only = chord_allowed(chord_ok, chord_steps, solver);
         let norms = if residual_only {
             problem.assemble_residual(x, sys)
         } else {
@@ -217,10 +220,7 @@ pub fn solve(
                 None => Ok(report),
             };
         }
-        let chord = settings.reuse_factorisation
-            && chord_ok
-            && chord_steps < MAX_CHORD_STEPS
-            && solver.has_factor(problem.pattern());
+        let chord = chord_allowed(chord_ok, chord_steps, solver);
         if chord {
             chord_steps += 1;
             if let Err(e) = solver.solve_reusing(problem.pattern(), sys, dx) {
