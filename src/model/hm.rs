@@ -26,8 +26,10 @@ use crate::mesh::{Mesh, Rect, Side};
 use crate::model::boundary::{
     normal_component, spring_edge, Boundaries, FlowBc, Fluid, MechanicalBc, Outflow, Stiffness,
 };
-use crate::model::two_phase::{self, two_phase_element, Stored, TwoPhaseParams, OFF_PG};
+use crate::material::retention::Saturation;
+use crate::model::two_phase::{self, node_saturation, two_phase_element, NodeSaturation, Stored, TwoPhaseParams, OFF_PG};
 use nalgebra::{Matrix3, Vector3};
+use std::cell::OnceCell;
 
 /// Pressure stabilisation of the equal-order Q4P4 element.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -456,9 +458,14 @@ impl HmProblem {
     fn node_saturation(&self, n: usize, pc: f64, d: f64) -> f64 {
         let s = &self.setup;
         let h = &s.hydraulics;
-        let m = &s.materials[s.elem_material[self.node_elem[n]]];
         let z = transition(d, h.theta_t, h.d_cr);
-        two_phase::pore_saturation(&s.two_phase, m.entry_value, pc, z).s_w
+        two_phase::pore_saturation(&s.two_phase, self.node_entry_value(n), pc, z).s_w
+    }
+
+    /// The entry value of node `n`'s first element.
+    fn node_entry_value(&self, n: usize) -> f64 {
+        let s = &self.setup;
+        s.materials[s.elem_material[self.node_elem[n]]].entry_value
     }
 
     /// Nodal gas pressures of a state; `None` unless two-phase.
@@ -677,6 +684,7 @@ impl HmProblem {
             d_n: d,
             t,
             dt,
+            start_saturation: OnceCell::new(),
         }
     }
 }
@@ -772,6 +780,8 @@ pub struct HmStep<'a> {
     d_n: &'a [f64],
     t: f64,
     dt: f64,
+    /// Nodal S_w at the step's start (two-phase), evaluated at the first assembly.
+    start_saturation: OnceCell<Vec<f64>>,
 }
 
 impl<'a> HmStep<'a> {
@@ -779,7 +789,44 @@ impl<'a> HmStep<'a> {
     /// the two-phase storage uses it.
     pub fn with_start_damage(mut self, d_n: &'a [f64]) -> Self {
         self.d_n = d_n;
+        self.start_saturation = OnceCell::new();
         self
+    }
+
+    /// Capillary pressure and transition value Z(d) at node `n` of state `x`.
+    fn node_pc_z(&self, n: usize, x: &[f64], d: &[f64]) -> (f64, f64) {
+        let pb = self.problem;
+        let h = &pb.setup.hydraulics;
+        let pc = x[pb.dofs.dof(n, OFF_PG)] - x[pb.dofs.dof(n, OFF_P)];
+        (pc, transition(d[n], h.theta_t, h.d_cr))
+    }
+
+    /// S_w and its slope at every node of state `x`, for the entry value of the node's
+    /// first element (empty unless two-phase): the lumped storage's, once per node.
+    fn nodal_saturations(&self, x: &[f64]) -> Vec<Saturation> {
+        let pb = self.problem;
+        if !pb.is_two_phase() {
+            return Vec::new();
+        }
+        (0..pb.dofs.n_nodes())
+            .map(|n| {
+                let (pc, z) = self.node_pc_z(n, x, self.d);
+                two_phase::pore_saturation(&pb.setup.two_phase, pb.node_entry_value(n), pc, z)
+            })
+            .collect()
+    }
+
+    /// Nodal S_w at the step's start, as [`Self::nodal_saturations`].
+    fn start_saturations(&self) -> &[f64] {
+        self.start_saturation.get_or_init(|| {
+            let pb = self.problem;
+            (0..pb.dofs.n_nodes())
+                .map(|n| {
+                    let (pc, z) = self.node_pc_z(n, self.x_n, self.d_n);
+                    two_phase::pore_saturation(&pb.setup.two_phase, pb.node_entry_value(n), pc, z).s_w
+                })
+                .collect()
+        })
     }
 }
 
@@ -809,8 +856,9 @@ impl Default for ElementWork {
 
 impl HmStep<'_> {
     /// Element `e`'s residual, reference magnitudes, stored volume and, with `tangent`,
-    /// tangent at state `x`.
-    fn element(&self, e: usize, x: &[f64], tangent: bool, w: &mut ElementWork) {
+    /// tangent at state `x`; `now` holds the nodal saturations of `x`
+    /// ([`Self::nodal_saturations`]).
+    fn element(&self, e: usize, x: &[f64], now: &[Saturation], tangent: bool, w: &mut ElementWork) {
         let pb = self.problem;
         let s = &pb.setup;
         let ne = 4 * pb.nf;
@@ -824,7 +872,21 @@ impl HmStep<'_> {
         let de = nodes.map(|n| self.d[n]);
         let g = &pb.geometry.elems[e];
         if pb.is_two_phase() {
-            let dn = nodes.map(|n| self.d_n[n]);
+            let start = self.start_saturations();
+            let pe = input.mat.entry_value;
+            // A node whose first element has another entry value (at a material
+            // interface) takes this element's.
+            let nodal = nodes.map(|n| {
+                if pb.node_entry_value(n) == pe {
+                    NodeSaturation {
+                        now: now[n],
+                        start: start[n],
+                    }
+                } else {
+                    let ((pc, z), (pc_n, z_n)) = (self.node_pc_z(n, x, self.d), self.node_pc_z(n, self.x_n, self.d_n));
+                    node_saturation(&s.two_phase, pe, pc, z, pc_n, z_n)
+                }
+            });
             w.stored = two_phase_element(
                 g,
                 &input,
@@ -832,7 +894,7 @@ impl HmStep<'_> {
                 &w.xe,
                 &w.xn,
                 &de,
-                &dn,
+                &nodal,
                 tangent,
                 &mut w.k,
                 &mut w.r,
@@ -935,13 +997,14 @@ impl HmStep<'_> {
         let s = &pb.setup;
         let nf = pb.nf;
         let mut w = ElementWork::default();
+        let now = self.nodal_saturations(x);
         // Mass-balance rows of the whole mesh, before any is replaced by a constraint;
         // every material holds the same water, so one density turns volumes into mass.
         let mut rows = vec![0.0; pb.dofs.n_dofs()];
         let density = s.materials[0].fluid_density;
         let (mut water, mut gas) = (FluidBalance::default(), FluidBalance::default());
         for e in 0..s.mesh.n_elems() {
-            self.element(e, x, false, &mut w);
+            self.element(e, x, &now, false, &mut w);
             water.stored += density * w.stored.water;
             gas.stored += w.stored.gas;
             water.moved += density * w.stored.water.abs();
@@ -1000,8 +1063,9 @@ impl HmStep<'_> {
             }
         }
         let mut w = ElementWork::default();
+        let now = self.nodal_saturations(x);
         for e in 0..s.mesh.n_elems() {
-            self.element(e, x, tangent, &mut w);
+            self.element(e, x, &now, tangent, &mut w);
             let d = pb.element_dofs(e);
             if tangent {
                 sys.add_element(&pb.pattern, e, d, &w.k[..ne * ne], &w.r[..ne], &w.rref[..ne]);

@@ -131,6 +131,24 @@ pub fn pore_saturation(params: &TwoPhaseParams, pe_matrix: f64, pc: f64, z: f64)
     }
 }
 
+/// The saturations of the lumped storage at one node of an element: S_w and its slope at
+/// the trial state, and S_w at the step's start. Nodes shared by elements of one entry
+/// value share them, so a caller evaluates them once per node rather than per element.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NodeSaturation {
+    pub now: Saturation,
+    pub start: f64,
+}
+
+/// [`NodeSaturation`] of a node with capillary pressure `pc` and transition value `z`
+/// (`pc_n`, `z_n` at the step's start), for matrix entry value `pe_matrix`.
+pub fn node_saturation(params: &TwoPhaseParams, pe_matrix: f64, pc: f64, z: f64, pc_n: f64, z_n: f64) -> NodeSaturation {
+    NodeSaturation {
+        now: pore_saturation(params, pe_matrix, pc, z),
+        start: pore_saturation(params, pe_matrix, pc_n, z_n).s_w,
+    }
+}
+
 /// Retention (Eq. 58) and relative permeabilities (Eqs. 59–63) at capillary pressure
 /// `pc` where the transition function is `z` = Z(d) (Eq. 55) and the matrix entry value
 /// is `pe_matrix` (`water_viscosity` enters the viscosity ratio of Eq. 63). Each property is blended between its matrix and fracture value by
@@ -164,8 +182,9 @@ pub struct Stored {
 }
 
 /// Residual `r` and row-major tangent `k` (16 × 16) of one two-phase element; local dofs
-/// per node (u_x, u_y, p_w, p_g). `d` is the frozen nodal phase field and `d_n` the one at
-/// the step's start (for the old saturation). `rref` receives per row the sum of the
+/// per node (u_x, u_y, p_w, p_g). `d` is the frozen nodal phase field and `nodal` the
+/// saturations of the lumped storage at the element's nodes, for this element's entry
+/// value (see [`node_saturation`]). `rref` receives per row the sum of the
 /// magnitudes of the residual's terms, with the fluid present (φ S_w p_w/K_w for water)
 /// among them, as for the single-phase element; for gas the mass the pores would hold if
 /// full of gas, φ ρ_g, since a water-filled matrix holds almost none and every term of its
@@ -179,7 +198,7 @@ pub fn two_phase_element(
     x: &[f64],
     xn: &[f64],
     d: &[f64; 4],
-    d_n: &[f64; 4],
+    nodal: &[NodeSaturation; 4],
     tangent: bool,
     k: &mut [f64],
     r: &mut [f64],
@@ -356,12 +375,7 @@ pub fn two_phase_element(
     // a saturated run keeps the consistent storage of `flow: water` exactly.
     for a in 0..4 {
         let (wa, ga) = (NF * a + OFF_PW, NF * a + OFF_PG);
-        let (z, z_n) = (
-            transition(d[a], hy.theta_t, hy.d_cr),
-            transition(d_n[a], hy.theta_t, hy.d_cr),
-        );
-        let pp = pore_saturation(tp, m.entry_value, x[ga] - x[wa], z);
-        let s_n = pore_saturation(tp, m.entry_value, xn[ga] - xn[wa], z_n).s_w;
+        let NodeSaturation { now: pp, start: s_n } = nodal[a];
         let (s, sp, fphi) = (pp.s_w, pp.ds_dpc, phi_w[a]);
         let (rho, rho_n) = (c * x[ga], c * xn[ga]);
         // Water: ∫N_a φ (S_a − S_wₙ,a); gas: ∫N_a φ (ρ_a S_g,a − ρₙ S_gₙ,a).
@@ -509,15 +523,24 @@ mod tests {
                 }
             }
             let (mut k, mut r, mut rref) = (vec![0.0; 256], vec![0.0; 16], vec![0.0; 16]);
-            two_phase_element(&g, &inp, &tp, &x, &xn, &d, &d_n, true, &mut k, &mut r, &mut rref);
+            // The nodal saturations at a state, as a caller evaluates them.
+            let nodal = |x: &[f64]| {
+                std::array::from_fn(|a| {
+                    let (w, g) = (4 * a + OFF_PW, 4 * a + OFF_PG);
+                    let h = &inp.hydraulics;
+                    let z = |d: f64| transition(d, h.theta_t, h.d_cr);
+                    node_saturation(&tp, mat.entry_value, x[g] - x[w], z(d[a]), xn[g] - xn[w], z(d_n[a]))
+                })
+            };
+            two_phase_element(&g, &inp, &tp, &x, &xn, &d, &nodal(&x), true, &mut k, &mut r, &mut rref);
             let (mut kp, mut rp, mut rm) = (vec![0.0; 256], vec![0.0; 16], vec![0.0; 16]);
             for j in 0..16 {
                 let h = if j % 4 >= 2 { 1.0 } else { 1e-11 };
                 let (mut xp, mut xm) = (x.clone(), x.clone());
                 xp[j] += h;
                 xm[j] -= h;
-                two_phase_element(&g, &inp, &tp, &xp, &xn, &d, &d_n, false, &mut kp, &mut rp, &mut rref);
-                two_phase_element(&g, &inp, &tp, &xm, &xn, &d, &d_n, false, &mut kp, &mut rm, &mut rref);
+                two_phase_element(&g, &inp, &tp, &xp, &xn, &d, &nodal(&xp), false, &mut kp, &mut rp, &mut rref);
+                two_phase_element(&g, &inp, &tp, &xm, &xn, &d, &nodal(&xm), false, &mut kp, &mut rm, &mut rref);
                 for i in 0..16 {
                     let fd = (rp[i] - rm[i]) / (2.0 * h);
                     let row_max = (0..16).map(|c| k[i * 16 + c].abs()).fold(0.0, f64::max);
