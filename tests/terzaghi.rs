@@ -1,7 +1,7 @@
 //! Terzaghi consolidation against the closed-form series (see `verify::terzaghi` for the
 //! set-up and formula). Run: `cargo test --release --test terzaghi`.
 
-use bentofrac::solver::newton::NewtonSettings;
+use bentofrac::solver::newton::{Chord, NewtonSettings};
 use bentofrac::verify::terzaghi::Terzaghi;
 
 /// Time factors T = c t / H² and depths z/H below the drained face that are compared.
@@ -64,10 +64,16 @@ fn undrained_response_and_late_drainage() {
 
 #[test]
 fn modified_newton_reaches_the_same_solution_with_fewer_factorisations() {
-    let full = level(1);
+    let full = Terzaghi {
+        newton: NewtonSettings {
+            chord: Chord::Off,
+            ..NewtonSettings::default()
+        },
+        ..level(1)
+    };
     let chord = Terzaghi {
         newton: NewtonSettings {
-            reuse_factorisation: true,
+            chord: Chord::AcrossSolves,
             ..NewtonSettings::default()
         },
         ..level(1)

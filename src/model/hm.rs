@@ -20,14 +20,16 @@ use crate::fem::{DofMap, ElementGeometry, Field, MeshGeometry, SparsePattern, Sp
 use crate::linsolve::NO_GROUP;
 use crate::material::elasticity::{Elastic, Sym2};
 use crate::material::hydraulics::{blend, crack_normal, cubic_law, kozeny_carman, porosity, transition};
+use crate::material::retention::Saturation;
 use crate::material::retention::PE_MATRIX;
 use crate::material::split::{degradation, split_stress, DegradedStress, EnergySplit};
 use crate::mesh::{Mesh, Rect, Side};
 use crate::model::boundary::{
     normal_component, spring_edge, Boundaries, FlowBc, Fluid, MechanicalBc, Outflow, Stiffness,
 };
-use crate::material::retention::Saturation;
-use crate::model::two_phase::{self, node_saturation, two_phase_element, NodeSaturation, Stored, TwoPhaseParams, OFF_PG};
+use crate::model::two_phase::{
+    self, node_saturation, two_phase_element, NodeSaturation, Stored, TwoPhaseParams, OFF_PG,
+};
 use nalgebra::{Matrix3, Vector3};
 use std::cell::OnceCell;
 

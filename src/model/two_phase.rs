@@ -142,7 +142,14 @@ pub struct NodeSaturation {
 
 /// [`NodeSaturation`] of a node with capillary pressure `pc` and transition value `z`
 /// (`pc_n`, `z_n` at the step's start), for matrix entry value `pe_matrix`.
-pub fn node_saturation(params: &TwoPhaseParams, pe_matrix: f64, pc: f64, z: f64, pc_n: f64, z_n: f64) -> NodeSaturation {
+pub fn node_saturation(
+    params: &TwoPhaseParams,
+    pe_matrix: f64,
+    pc: f64,
+    z: f64,
+    pc_n: f64,
+    z_n: f64,
+) -> NodeSaturation {
     NodeSaturation {
         now: pore_saturation(params, pe_matrix, pc, z),
         start: pore_saturation(params, pe_matrix, pc_n, z_n).s_w,
@@ -539,8 +546,32 @@ mod tests {
                 let (mut xp, mut xm) = (x.clone(), x.clone());
                 xp[j] += h;
                 xm[j] -= h;
-                two_phase_element(&g, &inp, &tp, &xp, &xn, &d, &nodal(&xp), false, &mut kp, &mut rp, &mut rref);
-                two_phase_element(&g, &inp, &tp, &xm, &xn, &d, &nodal(&xm), false, &mut kp, &mut rm, &mut rref);
+                two_phase_element(
+                    &g,
+                    &inp,
+                    &tp,
+                    &xp,
+                    &xn,
+                    &d,
+                    &nodal(&xp),
+                    false,
+                    &mut kp,
+                    &mut rp,
+                    &mut rref,
+                );
+                two_phase_element(
+                    &g,
+                    &inp,
+                    &tp,
+                    &xm,
+                    &xn,
+                    &d,
+                    &nodal(&xm),
+                    false,
+                    &mut kp,
+                    &mut rm,
+                    &mut rref,
+                );
                 for i in 0..16 {
                     let fd = (rp[i] - rm[i]) / (2.0 * h);
                     let row_max = (0..16).map(|c| k[i * 16 + c].abs()).fold(0.0, f64::max);

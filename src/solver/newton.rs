@@ -16,13 +16,28 @@ pub struct NewtonSettings {
     pub rtol: f64,
     /// Cap on iterations with a fresh factorisation.
     pub max_iterations: usize,
-    /// Modified Newton: correct with the solver's last factorisation (possibly from an
-    /// earlier solve) while each such chord step cuts the largest relative residual by at
-    /// least `CHORD_RATIO`; otherwise refactorise. The converged state meets the same
-    /// `rtol` either way; only the path to it changes. Before a likely chord step only the
-    /// residual is assembled (`NonlinearProblem::assemble_residual`).
-    pub reuse_factorisation: bool,
+    /// Which factorisations chord steps (modified Newton) may reuse; see [`Chord`].
+    pub chord: Chord,
     pub linear: LinearSolver,
+}
+
+/// Modified Newton: a correction with a kept factorisation (a chord step) is taken while
+/// each such step cuts the largest relative residual by at least `CHORD_RATIO`;
+/// otherwise the Jacobian is refactorised. The converged state meets the same `rtol`
+/// either way; only the path to it changes. Before a likely chord step only the residual
+/// is assembled (`NonlinearProblem::assemble_residual`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Chord {
+    /// Every correction with a fresh factorisation (plain Newton).
+    Off,
+    /// Chord steps with a factorisation of the same solve only: its first correction is
+    /// fresh. The default: on the paper mesh's gas case to 900 s it took 151 instead of
+    /// 254 factorisations and 78 s instead of 101 s (side by side), with the same steps
+    /// and staggered iterations and p_inj within 7e-8 MPa of plain Newton's.
+    WithinSolve,
+    /// Chord steps with whatever factorisation the solver holds, also one of an earlier
+    /// solve (an earlier staggered pass or step).
+    AcrossSolves,
 }
 
 /// How each Newton correction is solved.
@@ -75,7 +90,7 @@ impl Default for NewtonSettings {
         Self {
             rtol: 1e-8,
             max_iterations: 25,
-            reuse_factorisation: false,
+            chord: Chord::WithinSolve,
             linear: LinearSolver::Lu,
         }
     }
@@ -159,16 +174,18 @@ pub fn solve(
     let mut last: Option<(f64, bool)> = None;
     // Halvings of the current fresh correction so far.
     let mut halvings = 0;
-    let chord_allowed = |chord_ok: bool, chord_steps: usize, solver: &DirectSolver| {
-        settings.reuse_factorisation
-            && chord_ok
-            && chord_steps < MAX_CHORD_STEPS
-            && solver.has_factor(problem.pattern())
+    let chord_allowed = |chord_ok: bool, chord_steps: usize, solver: &DirectSolver, fresh: usize| {
+        let held = match settings.chord {
+            Chord::Off => false,
+            Chord::WithinSolve => fresh > 0,
+            Chord::AcrossSolves => true,
+        };
+        held && chord_ok && chord_steps < MAX_CHORD_STEPS && solver.has_factor(problem.pattern())
     };
     loop {
         // Where the next correction is likely a chord step, the tangent is not assembled;
         // should the step turn out fresh after all, it is assembled then at the same x.
-        let residual_only = chord_allowed(chord_ok, chord_steps, solver);
+        let residual_only = chord_allowed(chord_ok, chord_steps, solver, report.factorisations);
         let norms = if residual_only {
             problem.assemble_residual(x, sys)
         } else {
@@ -220,7 +237,7 @@ pub fn solve(
                 None => Ok(report),
             };
         }
-        let chord = chord_allowed(chord_ok, chord_steps, solver);
+        let chord = chord_allowed(chord_ok, chord_steps, solver, report.factorisations);
         if chord {
             chord_steps += 1;
             if let Err(e) = solver.solve_reusing(problem.pattern(), sys, dx) {
@@ -315,7 +332,11 @@ mod tests {
         let mut x = vec![x0];
         let mut sys = SparseSystem::new(&problem.pattern);
         let mut solver = DirectSolver::new(Method::Lu);
-        let settings = NewtonSettings::default();
+        // Plain Newton: these tests are about its line search and floor.
+        let settings = NewtonSettings {
+            chord: Chord::Off,
+            ..NewtonSettings::default()
+        };
         let r = solve(&problem, &mut x, &mut solver, &mut sys, &mut Vec::new(), &settings);
         (r, x[0])
     }
@@ -430,7 +451,7 @@ mod tests {
             let mut sys = SparseSystem::new(&problem.pattern);
             let mut solver = DirectSolver::new(Method::Lu);
             let settings = NewtonSettings {
-                reuse_factorisation: true,
+                chord: Chord::AcrossSolves,
                 ..NewtonSettings::default()
             };
             let report = solve(&problem, &mut x, &mut solver, &mut sys, &mut Vec::new(), &settings).expect("converges");
@@ -449,6 +470,48 @@ mod tests {
             "{residuals} residual-only assemblies for {chords} chord steps"
         );
         assert!(tangents <= 2 * r.factorisations + 1, "{tangents} tangents for {r:?}");
+    }
+
+    /// Two solves of the `Chorded` problem in a row with one solver, so that the second
+    /// starts with the first one's LU held: within a solve the first correction is fresh
+    /// and chord steps follow; across solves the second takes chord steps from the start;
+    /// plain Newton never does. All three reach the root.
+    #[test]
+    fn chord_scopes_decide_which_factorisations_are_reused() {
+        let two_solves = |chord: Chord| {
+            let dofs = [0usize, 1];
+            let problem = Chorded {
+                pattern: SparsePattern::new(2, std::iter::once(&dofs[..])),
+                residual_only: true,
+                tangents: Default::default(),
+                residuals: Default::default(),
+            };
+            let mut sys = SparseSystem::new(&problem.pattern);
+            let mut solver = DirectSolver::new(Method::Lu);
+            let settings = NewtonSettings {
+                chord,
+                ..NewtonSettings::default()
+            };
+            [2.5, 2.2].map(|x0| {
+                let mut x = vec![x0, 0.0];
+                let r = solve(&problem, &mut x, &mut solver, &mut sys, &mut Vec::new(), &settings).expect("converges");
+                // rtol 1e-8 of the scale 10 leaves residuals of 1e-7.
+                assert!(
+                    (x[0] - 2.0).abs() < 1e-6 && (x[1] - 0.6).abs() < 1e-6,
+                    "{chord:?}: {x:?}"
+                );
+                r
+            })
+        };
+        for r in two_solves(Chord::Off) {
+            assert_eq!(r.iterations, r.factorisations, "plain Newton: {r:?}");
+        }
+        // The second solve holds an LU but must start fresh all the same.
+        for r in two_solves(Chord::WithinSolve) {
+            assert!(r.factorisations >= 1 && r.iterations > r.factorisations, "{r:?}");
+        }
+        let [_, second] = two_solves(Chord::AcrossSolves);
+        assert_eq!(second.factorisations, 0, "the first solve's LU serves: {second:?}");
     }
 
     /// R(x) = x² − 4 has the roots ±2; where only x > 0 is physical, the root −2 that

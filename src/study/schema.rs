@@ -505,13 +505,18 @@ pub struct SolverConfig {
     /// Cap on Newton iterations with a fresh factorisation, per HM solve.
     #[serde(default = "max_newton")]
     pub max_newton: usize,
-    /// Modified Newton: reuse the last LU while it cuts the residual fast enough, with
-    /// residual-only assemblies for those chord steps. Off by default: it speeds up smooth
-    /// runs (the paper mesh's gas case to 900 s: 150 s against 208 s, the same steps and
-    /// p_inj within 3e-6 MPa), but through crack jumps it takes other paths to the same
+    /// Modified Newton across solves: chord steps also with an LU of an earlier solve
+    /// (`newton::Chord::AcrossSolves`). Off by default: it speeds up smooth runs (the
+    /// paper mesh's gas case to 900 s: 150 s against 208 s, the same steps and p_inj
+    /// within 3e-6 MPa), but through crack jumps it takes other paths to the same
     /// tolerance and the coarse Sect. 6.1 cases then needed 2–3× the steps.
     #[serde(default)]
     pub reuse_factorisation: bool,
+    /// Chord steps within a Newton solve, with the LU of that solve's first correction
+    /// (`newton::Chord::WithinSolve`; ignored with `reuse_factorisation`). On by default;
+    /// false gives plain Newton.
+    #[serde(default = "yes")]
+    pub chord_within_solve: bool,
     /// HM linear solver.
     #[serde(default)]
     pub linear: LinearWord,
@@ -563,6 +568,7 @@ impl Default for SolverConfig {
             rtol: rtol(),
             max_newton: max_newton(),
             reuse_factorisation: false,
+            chord_within_solve: true,
             linear: LinearWord::default(),
             max_staggered: max_staggered(),
             d_tol: d_tol(),

@@ -15,7 +15,7 @@ use crate::model::boundary::{
 use crate::model::hm::{Flow, FracturePermeability, Hydraulics, Stabilisation};
 use crate::model::phase_field::{Criterion, RankineStress, ReactionMass};
 use crate::model::two_phase::{Gas, TwoPhaseParams};
-use crate::solver::newton::{LinearSolver, NewtonSettings};
+use crate::solver::newton::{Chord, LinearSolver, NewtonSettings};
 use crate::solver::staggered::{StaggeredSettings, TimeStepping};
 use crate::spec::{self, CaseSpec, Fluid, Fracture, Initial, Outputs, Zone};
 use crate::units::{Dimension, RawQuantity, Value};
@@ -770,7 +770,11 @@ fn solver_settings(ck: &mut Checker, t: &TimeConfig, s: &SolverConfig) -> (Stagg
         newton: NewtonSettings {
             rtol: ck.number_in("solver.rtol", s.rtol, 0.0, 1.0, "in (0, 1)"),
             max_iterations: s.max_newton,
-            reuse_factorisation: s.reuse_factorisation,
+            chord: match (s.reuse_factorisation, s.chord_within_solve) {
+                (true, _) => Chord::AcrossSolves,
+                (false, true) => Chord::WithinSolve,
+                (false, false) => Chord::Off,
+            },
             linear: match s.linear {
                 LinearWord::LdltGmres => LinearSolver::LdltGmres,
                 LinearWord::Lu => LinearSolver::Lu,
