@@ -1,5 +1,5 @@
 version: 0.1.0
-commit: a03023b593bc15750b01447f2de9bb0a55f181ee
+commit: aa9d4a73a7eede8c2fda0a0c02af798c8805fb9a
 study: studies/gas_control.yaml
 study_hash: fnv1a64:fce4f15e5cb4a950
 profile: ci

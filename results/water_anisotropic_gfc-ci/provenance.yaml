@@ -1,15 +1,13 @@
 version: 0.1.0
-commit: b1569712b47e29006fdd7128f29bcf65f7d7089d
+commit: aa9d4a73a7eede8c2fda0a0c02af798c8805fb9a
 study: studies/water_anisotropic_gfc.yaml
 study_hash: fnv1a64:45f942bd83a3b597
 profile: ci
 command:
-- /tmp/bf-ci
+- /work/main/target/release/bentofrac
 - run
 - studies/water_anisotropic_gfc.yaml
 - --profile
 - ci
-- --jobs
-- '1'
 - --out
-- /tmp/ci-runs/water_anisotropic_gfc
+- target/ci-results/water_anisotropic_gfc
