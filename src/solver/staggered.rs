@@ -544,7 +544,7 @@ impl Simulation {
         let mut last_dd = f64::INFINITY;
         let mut prev_dd = f64::INFINITY;
         let mut it = 0;
-        while it < cap {
+        while another_pass(it, cap, last_dd, prev_dd, s.d_tol) {
             it += 1;
             let step = self
                 .hm
@@ -611,7 +611,7 @@ impl Simulation {
                 *v = v.clamp(0.0, 1.0);
             }
             std::mem::swap(&mut self.d_mixed, &mut self.d_trial);
-            if crawl_ends(&s, it, cap, last_dd) {
+            if crawl_ends(&s, it, cap, last_dd) && !fixed_point_converged(last_dd, prev_dd, s.d_tol) {
                 cap = it;
                 break;
             }
@@ -625,6 +625,14 @@ impl Simulation {
             newton_iterations,
         })
     }
+}
+
+/// Whether a staggered attempt of at most `cap` passes takes pass `it + 1`: below the
+/// cap, and also at it when the phase field of the last pass is already the fixed point
+/// (whose HM state that pass then solves), so that a step converged at its last pass is
+/// not rejected.
+fn another_pass(it: usize, cap: usize, last_dd: f64, prev_dd: f64, d_tol: f64) -> bool {
+    it < cap || (it == cap && fixed_point_converged(last_dd, prev_dd, d_tol))
 }
 
 /// Whether an attempt given more than the ordinary cap (at the minimum step) ends after
@@ -649,7 +657,17 @@ fn update_history(trial: &mut [[f64; 4]], force: &[[f64; 4]], accepted: &[[f64; 
 
 #[cfg(test)]
 mod tests {
-    use super::{crawl_ends, fixed_point_converged, update_history, StaggeredSettings};
+    use super::{another_pass, crawl_ends, fixed_point_converged, update_history, StaggeredSettings};
+
+    #[test]
+    fn a_fixed_point_reached_at_the_cap_gets_its_final_solve() {
+        let (cap, tol) = (50, 1e-4);
+        assert!(another_pass(49, cap, 0.3, 0.4, tol), "below the cap");
+        assert!(another_pass(cap, cap, 1e-5, 1e-4, tol), "converged at the cap");
+        assert!(!another_pass(cap, cap, 1.1e-5, 1.2e-5, tol), "a crawl at the cap");
+        assert!(!another_pass(cap, cap, 0.3, 0.4, tol), "far off at the cap");
+        assert!(!another_pass(cap + 1, cap, 1e-5, 1e-4, tol), "one final solve only");
+    }
 
     #[test]
     fn past_the_ordinary_cap_a_crawl_ends_the_attempt() {
