@@ -1,15 +1,13 @@
 version: 0.1.0
-commit: b1569712b47e29006fdd7128f29bcf65f7d7089d
+commit: 435752c53232dd8bcb37b8cee0d3a3c7e9688ade
 study: studies/water_anisotropic_rfc.yaml
 study_hash: fnv1a64:d1c86aec3d8afa25
 profile: ci
 command:
-- /tmp/bf-ci
+- /work/main/target/release/bentofrac
 - run
 - studies/water_anisotropic_rfc.yaml
 - --profile
 - ci
-- --jobs
-- '1'
 - --out
-- /tmp/ci-runs/water_anisotropic_rfc
+- target/ci-results/water_anisotropic_rfc
