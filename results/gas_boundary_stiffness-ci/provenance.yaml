@@ -1,10 +1,10 @@
 version: 0.1.0
-commit: 19a246f412f07d266fd87564ad3b49569109cc09
+commit: 435752c53232dd8bcb37b8cee0d3a3c7e9688ade
 study: studies/drafts/gas_boundary_stiffness.yaml
-study_hash: fnv1a64:ad900f442dcd661b
+study_hash: fnv1a64:c8ea565e679ec776
 profile: ci
 command:
-- ./target/release/bentofrac
+- /tmp/bf_head
 - run
 - studies/drafts/gas_boundary_stiffness.yaml
 - --profile
@@ -12,4 +12,4 @@ command:
 - --jobs
 - '1'
 - --out
-- results/gas_boundary_stiffness-ci
+- /tmp/ci_head/gas_boundary_stiffness
