@@ -397,6 +397,16 @@ mod tests {
     }
 
     impl Chorded {
+        fn new(residual_only: bool) -> Self {
+            let dofs = [0usize, 1];
+            Self {
+                pattern: SparsePattern::new(2, std::iter::once(&dofs[..])),
+                residual_only,
+                tangents: Default::default(),
+                residuals: Default::default(),
+            }
+        }
+
         fn residual(x: &[f64], sys: &mut SparseSystem) -> Vec<GroupNorm> {
             let r = [x[0].powi(3) + x[0] - 10.0, x[1] + x[0] * x[0] / 10.0 - 1.0];
             sys.rhs.copy_from_slice(&[-r[0], -r[1]]);
@@ -440,13 +450,7 @@ mod tests {
     #[test]
     fn chord_steps_assemble_only_the_residual_and_take_the_same_path() {
         let run = |residual_only: bool| {
-            let dofs = [0usize, 1];
-            let problem = Chorded {
-                pattern: SparsePattern::new(2, std::iter::once(&dofs[..])),
-                residual_only,
-                tangents: Default::default(),
-                residuals: Default::default(),
-            };
+            let problem = Chorded::new(residual_only);
             let mut x = vec![2.5, 0.0];
             let mut sys = SparseSystem::new(&problem.pattern);
             let mut solver = DirectSolver::new(Method::Lu);
@@ -479,13 +483,7 @@ mod tests {
     #[test]
     fn chord_scopes_decide_which_factorisations_are_reused() {
         let two_solves = |chord: Chord| {
-            let dofs = [0usize, 1];
-            let problem = Chorded {
-                pattern: SparsePattern::new(2, std::iter::once(&dofs[..])),
-                residual_only: true,
-                tangents: Default::default(),
-                residuals: Default::default(),
-            };
+            let problem = Chorded::new(true);
             let mut sys = SparseSystem::new(&problem.pattern);
             let mut solver = DirectSolver::new(Method::Lu);
             let settings = NewtonSettings {
