@@ -213,6 +213,16 @@ fn bad_input_is_rejected_naming_the_key() {
         e.contains("boundaries.top.mechanical.stiffness") && e.contains("negative"),
         "{e}"
     );
+    // Chord steps across solves include those within one: switching the latter off
+    // beside them is a contradiction.
+    let e = load_err(&STUDY.replace(
+        "solver: { rtol: 1e-8 }",
+        "solver: { rtol: 1e-8, reuse_factorisation: true, chord_within_solve: false }",
+    ));
+    assert!(
+        e.contains("solver.chord_within_solve") && e.contains("reuse_factorisation"),
+        "{e}"
+    );
     // An unknown word, with a suggestion.
     let e = load_err(&STUDY.replace("flow: water", "flow: watr"));
     assert!(e.contains("flow") && e.contains("did you mean `water`"), "{e}");

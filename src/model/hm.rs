@@ -447,21 +447,23 @@ impl HmProblem {
     pub fn saturation(&self, x: &[f64], d: &[f64]) -> Option<Vec<f64>> {
         self.is_two_phase().then(|| {
             (0..self.dofs.n_nodes())
-                .map(|n| {
-                    let pc = x[self.dofs.dof(n, OFF_PG)] - x[self.dofs.dof(n, OFF_P)];
-                    self.node_saturation(n, pc, d[n])
-                })
+                .map(|n| self.node_saturation(n, self.node_pc(n, x), d[n]).s_w)
                 .collect()
         })
     }
 
-    /// S_w at node `n` for capillary pressure `pc` and phase field `d`, with the material
-    /// of the node's first element.
-    fn node_saturation(&self, n: usize, pc: f64, d: f64) -> f64 {
+    /// Capillary pressure p_g − p_w at node `n` of state `x`.
+    fn node_pc(&self, n: usize, x: &[f64]) -> f64 {
+        x[self.dofs.dof(n, OFF_PG)] - x[self.dofs.dof(n, OFF_P)]
+    }
+
+    /// S_w and its slope at node `n` for capillary pressure `pc` and phase field `d`, with
+    /// the material of the node's first element.
+    fn node_saturation(&self, n: usize, pc: f64, d: f64) -> Saturation {
         let s = &self.setup;
         let h = &s.hydraulics;
         let z = transition(d, h.theta_t, h.d_cr);
-        two_phase::pore_saturation(&s.two_phase, self.node_entry_value(n), pc, z).s_w
+        two_phase::pore_saturation(&s.two_phase, self.node_entry_value(n), pc, z)
     }
 
     /// The entry value of node `n`'s first element.
@@ -795,14 +797,6 @@ impl<'a> HmStep<'a> {
         self
     }
 
-    /// Capillary pressure and transition value Z(d) at node `n` of state `x`.
-    fn node_pc_z(&self, n: usize, x: &[f64], d: &[f64]) -> (f64, f64) {
-        let pb = self.problem;
-        let h = &pb.setup.hydraulics;
-        let pc = x[pb.dofs.dof(n, OFF_PG)] - x[pb.dofs.dof(n, OFF_P)];
-        (pc, transition(d[n], h.theta_t, h.d_cr))
-    }
-
     /// S_w and its slope at every node of state `x`, for the entry value of the node's
     /// first element (empty unless two-phase): the lumped storage's, once per node.
     fn nodal_saturations(&self, x: &[f64]) -> Vec<Saturation> {
@@ -811,10 +805,7 @@ impl<'a> HmStep<'a> {
             return Vec::new();
         }
         (0..pb.dofs.n_nodes())
-            .map(|n| {
-                let (pc, z) = self.node_pc_z(n, x, self.d);
-                two_phase::pore_saturation(&pb.setup.two_phase, pb.node_entry_value(n), pc, z)
-            })
+            .map(|n| pb.node_saturation(n, pb.node_pc(n, x), self.d[n]))
             .collect()
     }
 
@@ -823,10 +814,7 @@ impl<'a> HmStep<'a> {
         self.start_saturation.get_or_init(|| {
             let pb = self.problem;
             (0..pb.dofs.n_nodes())
-                .map(|n| {
-                    let (pc, z) = self.node_pc_z(n, self.x_n, self.d_n);
-                    two_phase::pore_saturation(&pb.setup.two_phase, pb.node_entry_value(n), pc, z).s_w
-                })
+                .map(|n| pb.node_saturation(n, pb.node_pc(n, self.x_n), self.d_n[n]).s_w)
                 .collect()
         })
     }
@@ -885,8 +873,9 @@ impl HmStep<'_> {
                         start: start[n],
                     }
                 } else {
-                    let ((pc, z), (pc_n, z_n)) = (self.node_pc_z(n, x, self.d), self.node_pc_z(n, self.x_n, self.d_n));
-                    node_saturation(&s.two_phase, pe, pc, z, pc_n, z_n)
+                    let z = |d: f64| transition(d, s.hydraulics.theta_t, s.hydraulics.d_cr);
+                    let (pc, pc_n) = (pb.node_pc(n, x), pb.node_pc(n, self.x_n));
+                    node_saturation(&s.two_phase, pe, pc, z(self.d[n]), pc_n, z(self.d_n[n]))
                 }
             });
             w.stored = two_phase_element(
@@ -1211,7 +1200,7 @@ impl NonlinearProblem for HmStep<'_> {
         for n in 0..pb.dofs.n_nodes() {
             let (w, g) = (pb.dofs.dof(n, OFF_P), pb.dofs.dof(n, OFF_PG));
             let (pc, dpc) = (x[g] - x[w], dx[g] - dx[w]);
-            let s = |pc: f64| pb.node_saturation(n, pc, self.d[n]);
+            let s = |pc: f64| pb.node_saturation(n, pc, self.d[n]).s_w;
             let s0 = s(pc);
             if (s(pc + dpc) - s0).abs() <= MAX_SATURATION_CHANGE {
                 continue;

@@ -470,8 +470,9 @@ mod tests {
     }
 
     /// The two-phase tangent is the exact derivative of the residual (central
-    /// differences of the residual-only kernel, that of chord steps), on a damaged element partly desaturated (p_c across the entry value),
-    /// for both retention blends, both matrix gas laws and both fracture permeabilities.
+    /// differences of the residual-only kernel, that of chord steps), on a damaged
+    /// element partly desaturated (p_c across the entry value), for both retention
+    /// blends, both matrix gas laws and both fracture permeabilities.
     #[test]
     fn two_phase_tangent_matches_finite_differences() {
         let g = ElementGeometry::new(&[[0.0, 0.0], [1.1e-3, 0.1e-3], [1.2e-3, 0.9e-3], [-0.1e-3, 1.0e-3]]);

@@ -513,8 +513,8 @@ pub struct SolverConfig {
     #[serde(default)]
     pub reuse_factorisation: bool,
     /// Chord steps within a Newton solve, with the LU of that solve's first correction
-    /// (`newton::Chord::WithinSolve`; ignored with `reuse_factorisation`). On by default;
-    /// false gives plain Newton.
+    /// (`newton::Chord::WithinSolve`, implied by `reuse_factorisation`, so false with it
+    /// is rejected). On by default; false gives plain Newton.
     #[serde(default = "yes")]
     pub chord_within_solve: bool,
     /// HM linear solver.

@@ -766,14 +766,23 @@ fn solver_settings(ck: &mut Checker, t: &TimeConfig, s: &SolverConfig) -> (Stagg
         ck.fail("solver.stall_factor", s.stall_factor, "must be 0 or positive");
         f64::NAN
     };
+    if s.reuse_factorisation && !s.chord_within_solve {
+        ck.fail(
+            "solver.chord_within_solve",
+            "false",
+            "reuse_factorisation: true reuses LUs across solves, which includes within one; drop one of the two",
+        );
+    }
     let settings = StaggeredSettings {
         newton: NewtonSettings {
             rtol: ck.number_in("solver.rtol", s.rtol, 0.0, 1.0, "in (0, 1)"),
             max_iterations: s.max_newton,
-            chord: match (s.reuse_factorisation, s.chord_within_solve) {
-                (true, _) => Chord::AcrossSolves,
-                (false, true) => Chord::WithinSolve,
-                (false, false) => Chord::Off,
+            chord: if s.reuse_factorisation {
+                Chord::AcrossSolves
+            } else if s.chord_within_solve {
+                Chord::WithinSolve
+            } else {
+                Chord::Off
             },
             linear: match s.linear {
                 LinearWord::LdltGmres => LinearSolver::LdltGmres,
