@@ -234,8 +234,13 @@ pub struct Simulation {
     x_trial: Vec<f64>,
     d_trial: Vec<f64>,
     /// Rate of change of x over the last accepted step, if any: the first HM iterate of
-    /// a step extrapolates it (the predictor). Extrapolating d as well was tried: on the
-    /// paper's mesh it more than tripled the LU fallbacks (47 against 13 in 20 steps).
+    /// a step extrapolates it (the predictor). Extrapolating d as well (bounded by the
+    /// accepted d and 1) was tried twice: with LDLᵀ and GMRES it more than tripled the LU
+    /// fallbacks on the paper's mesh (47 against 13 in 20 steps); with the LU and chord
+    /// steps it cut the ci gas case's staggered iterations from 709 to 523 but not its
+    /// factorisations (975 against 979; another path, L 11.5 mm at the end against 10.5),
+    /// and on the paper gas case to 900 s it took 207 factorisations and 3 rejections
+    /// against 151 and 2.
     x_rate: Vec<f64>,
     have_rate: bool,
     /// Highest water pressure of the accepted state and its rate over the last accepted
