@@ -1,5 +1,6 @@
-//! `bentofrac bench`: where the time goes, single-threaded — a u–p Newton iteration on
-//! square meshes of growing size, and staggered HM–phase-field steps on the paper's mesh.
+//! `bentofrac bench`: where the time goes, single-threaded — a u–p Newton iteration and a
+//! phase-field solve on square meshes of growing size, staggered HM–phase-field steps on
+//! the paper's mesh, and whole cases of study files (optionally refined or cut short).
 //! Prints tables and returns the same figures as [`BenchRow`]s, which `bentofrac bench`
 //! writes to a CSV; nothing here is a test.
 
@@ -104,6 +105,63 @@ pub fn biot(n: usize, repeats: usize) -> BiotBench {
     }
 }
 
+/// Timings of one phase-field solve on a square mesh of `n` × `n` elements (a uniform history that damages it partly), per call, seconds.
+pub struct PhaseFieldBench {
+    pub dofs: usize,
+    pub nnz: usize,
+    pub assembly_s: f64,
+    pub symbolic_s: f64,
+    pub numeric_s: f64,
+    pub solve_s: f64,
+}
+
+/// Times `repeats` phase-field solves (assembly, Cholesky, substitution); the first
+/// factorisation also pays for the symbolic analysis.
+pub fn phase_field_kernel(n: usize, repeats: usize) -> PhaseFieldBench {
+    let mesh = Mesh::uniform(0.05, 0.05, n, n);
+    let geometry = crate::fem::geometry::MeshGeometry::new(&mesh);
+    let h = 0.05 / n as f64;
+    let pf = PhaseFieldProblem::new(
+        &mesh,
+        PhaseFieldSetup {
+            length: 2.0 * h,
+            criterion: Criterion::Rankine {
+                sigma_cr: 0.5e6,
+                zeta: 1.0,
+                stress: RankineStress::Undegraded,
+            },
+            initial_damage: vec![],
+            mass: ReactionMass::Lumped,
+            viscosity: 0.0,
+        },
+    )
+    .expect("phase-field set-up");
+    let history = vec![[0.5; 4]; mesh.n_elems()];
+    let mut sys = SparseSystem::new(&pf.pattern);
+    let mut solver = DirectSolver::new(Method::Cholesky);
+    let mut d = vec![0.0; mesh.n_nodes()];
+    let t = Instant::now();
+    for _ in 0..repeats {
+        let input = crate::model::phase_field::PhaseFieldInput {
+            history: &history,
+            previous: None,
+        };
+        pf.solve(&geometry, &mesh, input, &mut solver, &mut sys, &mut d)
+            .expect("benchmark phase-field solve");
+    }
+    let total = t.elapsed().as_secs_f64();
+    let st = solver.stats;
+    let r = repeats as f64;
+    PhaseFieldBench {
+        dofs: pf.pattern.n(),
+        nnz: pf.pattern.nnz(),
+        assembly_s: (total - st.symbolic_s - st.numeric_s - st.solve_s) / r,
+        symbolic_s: st.symbolic_s,
+        numeric_s: st.numeric_s / r,
+        solve_s: st.solve_s / r,
+    }
+}
+
 /// Runs the u–p benchmark at about 10k, 40k and 160k DOFs and prints the table, then the
 /// factorisations of the paper mesh's HM Jacobian ([`hm_factorisations`]).
 pub fn run(repeats: usize) -> Vec<BenchRow> {
@@ -136,6 +194,35 @@ pub fn run(repeats: usize) -> Vec<BenchRow> {
             BenchRow::new("u-p", &case, "symbolic factorisation", b.symbolic_s, "s"),
             BenchRow::new("u-p", &case, "numeric factorisation", b.numeric_s, "s"),
             BenchRow::new("u-p", &case, "solve", b.solve_s, "s"),
+        ]);
+    }
+    println!(
+        "\nPhase field (Q1, Cholesky) at about 10k, 40k and 160k DOFs, single-threaded, mean of {repeats} repeats"
+    );
+    println!(
+        "{:>9} {:>8} {:>10} {:>12} {:>12} {:>12} {:>10}",
+        "elements", "dofs", "nnz", "assembly_ms", "symbolic_ms", "numeric_ms", "solve_ms"
+    );
+    for n in [100, 200, 400] {
+        let b = phase_field_kernel(n, repeats);
+        println!(
+            "{:>9} {:>8} {:>10} {:>12.1} {:>12.1} {:>12.1} {:>10.1}",
+            n * n,
+            b.dofs,
+            b.nnz,
+            1e3 * b.assembly_s,
+            1e3 * b.symbolic_s,
+            1e3 * b.numeric_s,
+            1e3 * b.solve_s
+        );
+        let case = format!("{} dofs", b.dofs);
+        rows.extend([
+            BenchRow::new("phase-field", &case, "elements", (n * n) as f64, ""),
+            BenchRow::new("phase-field", &case, "nnz", b.nnz as f64, ""),
+            BenchRow::new("phase-field", &case, "assembly", b.assembly_s, "s"),
+            BenchRow::new("phase-field", &case, "symbolic factorisation", b.symbolic_s, "s"),
+            BenchRow::new("phase-field", &case, "numeric factorisation", b.numeric_s, "s"),
+            BenchRow::new("phase-field", &case, "solve", b.solve_s, "s"),
         ]);
     }
     rows.extend(hm_factorisations(0.0, repeats));
@@ -349,10 +436,88 @@ fn peak_memory_mib() -> Option<f64> {
     Some(kib / 1024.0)
 }
 
+/// How `bench` changes a whole case before timing it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CaseVariant {
+    /// Every mesh segment's element sizes divided by this (1: the study's mesh; a
+    /// uniform segment gets this many times its elements, a graded one about as many);
+    /// the zones' edges stay mesh lines, and the phase-field length stays.
+    pub refine: usize,
+    /// End the case here if it ends later, s.
+    pub until: Option<f64>,
+}
+
+impl CaseVariant {
+    pub const AS_IS: Self = Self { refine: 1, until: None };
+
+    /// The case's name in the bench table: its label and what was changed.
+    fn label(&self, case: &str) -> String {
+        let mut name = case.to_string();
+        if self.refine > 1 {
+            name.push_str(&format!(" h/{}", self.refine));
+        }
+        if let Some(t) = self.until {
+            name.push_str(&format!(" to {t} s"));
+        }
+        name
+    }
+
+    fn apply(&self, spec: &mut crate::spec::CaseSpec) {
+        let k = self.refine as f64;
+        for seg in spec.mesh.x.iter_mut().chain(spec.mesh.y.iter_mut()) {
+            seg.size /= k;
+            seg.grade_to = seg.grade_to.map(|g| g / k);
+        }
+        if let Some(t) = self.until {
+            spec.end = spec.end.min(t);
+        }
+    }
+}
+
+const ELEMENTS: &str = "elements";
+const MEAN_FACTORISATION: &str = "mean HM numeric factorisation";
+const STEP_WALL: &str = "wall time per step";
+
+/// Times a whole case in each variant ([`whole_case`]) and, for each refined variant, the
+/// exponents p of cost ∝ (elements)^p against the first variant: of the wall time per
+/// step and of the mean HM factorisation (#19: a step should grow no faster than the
+/// factorisation).
+pub fn whole_case_variants(sel: &CaseSelector, variants: &[CaseVariant]) -> Result<Vec<BenchRow>, String> {
+    let mut rows = Vec::new();
+    let mut first: Option<(String, f64, f64, f64)> = None;
+    for &v in variants {
+        let r = whole_case(sel, v)?;
+        let get = |q: &str| r.iter().find(|b| b.quantity == q).map_or(f64::NAN, |b| b.value);
+        let (n, f, w) = (get(ELEMENTS), get(MEAN_FACTORISATION), get(STEP_WALL));
+        let name = r.first().map(|b| b.case.clone()).unwrap_or_default();
+        rows.extend(r);
+        match &first {
+            None => first = Some((name, n, f, w)),
+            Some((base, n0, f0, w0)) => {
+                let exponent = |a: f64, a0: f64| (a / a0).ln() / (n / n0).ln();
+                for (q, p) in [
+                    (
+                        format!("exponent of the wall time per step against {base}"),
+                        exponent(w, *w0),
+                    ),
+                    (
+                        format!("exponent of the mean HM factorisation against {base}"),
+                        exponent(f, *f0),
+                    ),
+                ] {
+                    println!("{q}: {p:.2}");
+                    rows.push(BenchRow::new("case", &name, &q, p, ""));
+                }
+            }
+        }
+    }
+    Ok(rows)
+}
+
 /// Runs one whole case single-threaded (its files go to a scratch folder that is removed)
 /// and reports wall time, steps, iterations per step, factorisations, the split of the
 /// time and the cost of a step in units of one HM factorisation plus one solve.
-pub fn whole_case(sel: &CaseSelector) -> Result<Vec<BenchRow>, String> {
+fn whole_case(sel: &CaseSelector, variant: CaseVariant) -> Result<Vec<BenchRow>, String> {
     faer::set_global_parallelism(faer::Par::Seq);
     let study =
         crate::run::load(&sel.study, sel.profile.as_deref()).map_err(|e| crate::chain::Chain(&e).to_string())?;
@@ -369,16 +534,21 @@ pub fn whole_case(sel: &CaseSelector) -> Result<Vec<BenchRow>, String> {
         })?;
     let dir = std::env::temp_dir().join(format!("bentofrac-bench-case-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let name = format!(
+    let name = variant.label(&format!(
         "{} {}{}",
         study.name,
         case.expanded.id,
         sel.profile.as_deref().map(|p| format!(" @{p}")).unwrap_or_default()
-    );
+    ));
+    let mut spec = case.spec.clone();
+    variant.apply(&mut spec);
+    let elements = Mesh::build(&spec.mesh)
+        .map_err(|e| format!("{name}: the mesh at h/{}: {e:?}", variant.refine))?
+        .n_elems();
     println!("\nWhole case {name}:");
     let mut last = std::time::Instant::now();
     let o = crate::case::run(
-        &case.spec,
+        &spec,
         &dir,
         &study.metric_times,
         |p| {
@@ -414,15 +584,24 @@ pub fn whole_case(sel: &CaseSelector) -> Result<Vec<BenchRow>, String> {
         "",
     );
     add("Newton iterations per step", tm.newton_iterations as f64 / steps, "");
+    add(ELEMENTS, elements as f64, "");
     // With `lu` every numeric factorisation is an LU; with `ldlt_gmres` an LDLT, and the
     // LU fallbacks are counted apart.
     add("HM numeric factorisations", hs.n_numeric as f64, "");
     add("LU fallbacks (ldlt_gmres)", hs.n_fallback as f64, "");
     add("GMRES iterations", hs.krylov_iterations as f64, "");
-    add("HM assembly (Newton)", tm.hm_newton_s - hm_factor - hs.solve_s, "s");
+    let assembly = tm.hm_newton_s - hm_factor - hs.solve_s;
+    add("HM assembly (Newton)", assembly, "s");
     add("HM factorisations", hm_factor, "s");
     add("HM solves (substitution, GMRES)", hs.solve_s, "s");
     add("phase field and driving force", tm.pf_total_s + tm.driving_force_s, "s");
+    add(
+        "HM assembly per Newton correction",
+        assembly / tm.newton_iterations.max(1) as f64,
+        "s",
+    );
+    add(MEAN_FACTORISATION, hs.numeric_s / factorisations, "s");
+    add(STEP_WALL, o.wall_s / steps, "s");
     add(
         "per step / (one factorisation + one solve)",
         o.wall_s / steps / unit,
@@ -436,7 +615,33 @@ pub fn whole_case(sel: &CaseSelector) -> Result<Vec<BenchRow>, String> {
 
 #[cfg(test)]
 mod case_selector_tests {
-    use super::CaseSelector;
+    use super::{CaseSelector, CaseVariant};
+    use crate::mesh::Mesh;
+
+    #[test]
+    fn a_refined_variant_has_about_four_times_the_elements_and_ends_early() {
+        let study = crate::run::load(std::path::Path::new("studies/water_isotropic_rfc.yaml"), Some("ci"))
+            .expect("bundled study");
+        let spec = &study.cases[0].spec;
+        let elements = |s: &crate::spec::CaseSpec| Mesh::build(&s.mesh).expect("mesh").n_elems();
+        let mut refined = spec.clone();
+        let v = CaseVariant {
+            refine: 2,
+            until: Some(300.0),
+        };
+        v.apply(&mut refined);
+        // Uniform segments get exactly twice the elements, graded ones about twice.
+        let ratio = elements(&refined) as f64 / elements(spec) as f64;
+        assert!((3.8..=4.0).contains(&ratio), "{ratio}");
+        let columns = |s: &crate::spec::CaseSpec| s.mesh.x.iter().map(|g| (g.length / g.size).round()).sum::<f64>();
+        assert_eq!(columns(&refined), 2.0 * columns(spec));
+        assert_eq!((spec.end, refined.end), (1000.0, 300.0));
+        assert_eq!(v.label("c"), "c h/2 to 300 s");
+        let mut same = spec.clone();
+        CaseVariant::AS_IS.apply(&mut same);
+        assert_eq!(&same, spec);
+        assert_eq!(CaseVariant::AS_IS.label("c"), "c");
+    }
 
     #[test]
     fn a_case_selector_names_study_case_and_profile() {

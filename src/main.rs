@@ -99,6 +99,13 @@ enum Command {
         /// repeatable.
         #[arg(long = "case")]
         cases: Vec<bentofrac::bench::CaseSelector>,
+        /// Time every `--case` with its element sizes divided by each of these (1: the
+        /// study's mesh; `--refine 1 --refine 2` times h and h/2 in one run).
+        #[arg(long = "refine", value_parser = clap::value_parser!(u32).range(1..), default_value = "1")]
+        refine: Vec<u32>,
+        /// End every `--case` at this time if it ends later, e.g. `300 s`.
+        #[arg(long, value_parser = parse_time)]
+        until: Option<f64>,
         /// Folder of `bench.csv`.
         #[arg(long, default_value = "results/bench")]
         out: PathBuf,
@@ -130,6 +137,16 @@ fn parse_shard(s: &str) -> Result<(usize, usize), String> {
         return Err(format!("`{s}`: need 0 ≤ I < N"));
     }
     Ok((i, n))
+}
+
+/// A positive finite time with its unit (`300 s`, `5 min`), in seconds.
+fn parse_time(s: &str) -> Result<f64, String> {
+    use bentofrac::units::{parse_quantity, Dimension, Value};
+    match parse_quantity(s, Dimension::Time) {
+        Ok(Value::Finite(t)) if t > 0.0 => Ok(t),
+        Ok(_) => Err(format!("`{s}`: expected a positive finite time")),
+        Err(e) => Err(format!("`{s}`: {e}")),
+    }
 }
 
 /// Exit codes: 0 all good, 1 a check or a case failed, 2 bad input or I/O, 130 a run
@@ -188,13 +205,22 @@ fn main() -> ExitCode {
             steps,
             linear,
             cases,
+            refine,
+            until,
             out,
         } => {
             let linear = match linear {
                 LinearArg::Lu => LinearSolver::Lu,
                 LinearArg::LdltGmres => LinearSolver::LdltGmres,
             };
-            code(workflow::bench(repeats, steps, linear, &cases, &out).map(|()| true))
+            let variants: Vec<_> = refine
+                .iter()
+                .map(|&k| bentofrac::bench::CaseVariant {
+                    refine: k as usize,
+                    until,
+                })
+                .collect();
+            code(workflow::bench(repeats, steps, linear, &cases, &variants, &out).map(|()| true))
         }
     }
 }

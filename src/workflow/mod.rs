@@ -153,6 +153,7 @@ pub fn bench(
     steps: usize,
     linear: LinearSolver,
     cases: &[crate::bench::CaseSelector],
+    variants: &[crate::bench::CaseVariant],
     out: &Path,
 ) -> Result<()> {
     let mut rows = crate::bench::machine();
@@ -163,7 +164,7 @@ pub fn bench(
         rows.extend(crate::bench::staggered(steps, linear));
     }
     for c in cases {
-        rows.extend(crate::bench::whole_case(c).map_err(Error::Bench)?);
+        rows.extend(crate::bench::whole_case_variants(c, variants).map_err(Error::Bench)?);
     }
     create_dir(out)?;
     let path = out.join("bench.csv");
