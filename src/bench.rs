@@ -428,6 +428,12 @@ impl std::str::FromStr for CaseSelector {
     }
 }
 
+/// Restarts the count of [`peak_memory_mib`] (Linux: writing 5 to `clear_refs` resets
+/// the peak resident set), so that a whole case reports its own peak.
+fn reset_peak_memory() {
+    let _ = std::fs::write("/proc/self/clear_refs", "5");
+}
+
 /// Peak resident memory of this process so far, MiB (Linux; `None` elsewhere).
 fn peak_memory_mib() -> Option<f64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
@@ -546,6 +552,7 @@ fn whole_case(sel: &CaseSelector, variant: CaseVariant) -> Result<Vec<BenchRow>,
         .map_err(|e| format!("{name}: the mesh at h/{}: {e:?}", variant.refine))?
         .n_elems();
     println!("\nWhole case {name}:");
+    reset_peak_memory();
     let mut last = std::time::Instant::now();
     let o = crate::case::run(
         &spec,
@@ -608,7 +615,7 @@ fn whole_case(sel: &CaseSelector, variant: CaseVariant) -> Result<Vec<BenchRow>,
         "",
     );
     if let Some(m) = peak_memory_mib() {
-        add("peak resident memory of the process", m, "MiB");
+        add("peak resident memory of the case", m, "MiB");
     }
     Ok(rows)
 }

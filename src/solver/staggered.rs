@@ -65,6 +65,8 @@ pub struct TimeStepping {
     /// falls steadily; a reported peak then lies within about this much of the sampled
     /// curve's. A deviation that a cut step leaves above `JUMP_RATIO` of the previous
     /// attempt's is a jump (a pressure drop as a crack breaks through) and is accepted.
+    /// With a limit, a capped attempt of a step whose pressure change stays within it is
+    /// retried as at the minimum step (`pressure_resolved`): the crack jumps there.
     pub max_pressure_turn: f64,
 }
 
@@ -371,11 +373,20 @@ impl Simulation {
         let mut rejected_dd: Option<f64> = None;
         let mut rejected_turn: Option<f64> = None;
         let mut capped_crawls = 0;
+        // Set when a capped attempt is retried at the same step as a resolved jump.
+        let mut jump_retry = false;
         loop {
             let mut cut = ts.cut;
             let remaining = t_stop - self.state.t;
             let dt = self.dt.min(remaining);
-            let at_min = dt <= ts.dt_min * (1.0 + 1e-12);
+            let at_min_step = dt <= ts.dt_min * (1.0 + 1e-12);
+            // A jump retry is treated as the minimum step: its cap, history and acceptance.
+            let at_min = at_min_step || jump_retry;
+            let min_why = if at_min_step {
+                "the minimum step"
+            } else {
+                "a jump at a resolved pressure"
+            };
             let cap = if at_min {
                 self.settings.max_iterations * MIN_STEP_CAP_FACTOR
             } else {
@@ -405,7 +416,7 @@ impl Simulation {
                             let why = if jump {
                                 "a crack jump (a smaller step did not make it smaller)"
                             } else {
-                                "the minimum step"
+                                min_why
                             };
                             format!("accepted with max|Δd| = {max_dd:.3} > {}: {why}", ts.max_dd)
                         });
@@ -413,7 +424,7 @@ impl Simulation {
                             let why = if turn_jump {
                                 "a pressure jump (a smaller step did not make it smaller)"
                             } else {
-                                "the minimum step"
+                                min_why
                             };
                             format!(
                                 "accepted with a pressure deviation of {:.4} MPa > {:.4} MPa: {why}",
@@ -446,13 +457,24 @@ impl Simulation {
                     if crawl {
                         capped_crawls += 1;
                     }
+                    let resolved = pressure_resolved(ts.max_pressure_turn, self.pressure_trend, dt);
+                    if e.stalled.is_some() && !crawl && !at_min && resolved {
+                        jump_retry = true;
+                        self.times.rejected_steps += 1;
+                        rejections.push(Rejection {
+                            t: self.state.t,
+                            dt,
+                            reason: format!("{}; retried as a jump at a resolved pressure", e.reason),
+                        });
+                        continue;
+                    }
                     if crawl && (at_min || capped_crawls > CRAWL_CUTS) {
                         let a = Attempt {
                             iterations: e.iterations,
                             newton_iterations: e.newton_iterations,
                         };
                         let when = if at_min {
-                            "at the minimum step".to_string()
+                            format!("at {min_why}")
                         } else {
                             format!("after {CRAWL_CUTS} smaller steps crawled too")
                         };
@@ -468,7 +490,8 @@ impl Simulation {
                 dt,
                 reason: reason.clone(),
             });
-            if at_min {
+            jump_retry = false;
+            if at_min_step {
                 return Err(Failure {
                     t: self.state.t,
                     dt,
@@ -632,6 +655,17 @@ impl Simulation {
     }
 }
 
+/// Whether a step of `dt` is short enough for the highest water pressure, whose last
+/// accepted value and rate are `trend`: its change along that trend is within `limit`
+/// (`TimeStepping::max_pressure_turn`; never without a limit or a trend). A staggered
+/// attempt of such a step that reaches the cap without crawling (no fixed point nearby:
+/// the crack jumps at a fold of the equilibrium path) is retried at the same step as at
+/// the minimum step, instead of being cut down to it, which would locate the fold in
+/// time far more closely than the pressure needs.
+fn pressure_resolved(limit: f64, trend: Option<(f64, f64)>, dt: f64) -> bool {
+    limit.is_finite() && trend.is_some_and(|(_, rate)| rate.abs() * dt <= limit)
+}
+
 /// Whether a staggered attempt of at most `cap` passes takes pass `it + 1`: below the
 /// cap, and also at it when the phase field of the last pass is already the fixed point
 /// (whose HM state that pass then solves), so that a step converged at its last pass is
@@ -662,7 +696,22 @@ fn update_history(trial: &mut [[f64; 4]], force: &[[f64; 4]], accepted: &[[f64; 
 
 #[cfg(test)]
 mod tests {
-    use super::{another_pass, crawl_ends, fixed_point_converged, update_history, StaggeredSettings};
+    use super::{
+        another_pass, crawl_ends, fixed_point_converged, pressure_resolved, update_history, StaggeredSettings,
+    };
+
+    #[test]
+    fn a_step_is_pressure_resolved_when_its_trend_stays_within_the_limit() {
+        let trend = Some((6.7e6, 0.01e6)); // 0.01 MPa/s
+        assert!(pressure_resolved(0.04e6, trend, 3.9));
+        assert!(!pressure_resolved(0.04e6, trend, 4.1));
+        assert!(
+            pressure_resolved(0.04e6, Some((6.7e6, -0.01e6)), 3.9),
+            "a falling pressure too"
+        );
+        assert!(!pressure_resolved(f64::INFINITY, trend, 1e-3), "no limit: never");
+        assert!(!pressure_resolved(0.04e6, None, 1e-3), "no trend yet: never");
+    }
 
     #[test]
     fn a_fixed_point_reached_at_the_cap_gets_its_final_solve() {
