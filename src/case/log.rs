@@ -122,7 +122,8 @@ impl CaseLog {
         self.line(format_args!(
             "time: HM Newton {:.2} s (factorisations {:.2} s: {} numeric; solves {:.2} s, {} GMRES iterations, \
              {} LU fallbacks), phase field {:.2} s (factorisations {:.2} s), driving force {:.2} s; \
-             {} staggered iterations in all ({} Newton solves accepted at the round-off floor)",
+             {} staggered iterations in all ({} Newton solves accepted at the round-off floor, \
+             {} redone with plain Newton after chord steps failed)",
             tm.hm_newton_s,
             hs.symbolic_s + hs.numeric_s,
             hs.n_numeric,
@@ -133,7 +134,8 @@ impl CaseLog {
             ps.symbolic_s + ps.numeric_s,
             tm.driving_force_s,
             tm.staggered_iterations,
-            tm.newton_at_floor
+            tm.newton_at_floor,
+            tm.plain_newton_retries
         ));
     }
 }

@@ -149,6 +149,33 @@ impl fmt::Display for NewtonError {
 
 impl std::error::Error for NewtonError {}
 
+/// [`solve`], and where chord steps did not converge, [`solve`] again from the same
+/// start with plain Newton (chord steps only shorten the path, so they must not lose a
+/// solve that plain Newton finds: the paper-resolution σ0 = 3 MPa case of
+/// `water_isotropic_rfc` failed at its breakthrough without this). `start` is a work
+/// buffer for the starting state. Returns the result and whether plain Newton redid it.
+pub fn solve_or_plain(
+    problem: &impl NonlinearProblem,
+    x: &mut [f64],
+    start: &mut [f64],
+    solver: &mut DirectSolver,
+    sys: &mut SparseSystem,
+    dx: &mut Vec<f64>,
+    settings: &NewtonSettings,
+) -> (Result<NewtonReport, NewtonError>, bool) {
+    start.copy_from_slice(x);
+    let r = solve(problem, x, solver, sys, dx, settings);
+    if r.is_ok() || settings.chord == Chord::Off {
+        return (r, false);
+    }
+    x.copy_from_slice(start);
+    let plain = NewtonSettings {
+        chord: Chord::Off,
+        ..*settings
+    };
+    (solve(problem, x, solver, sys, dx, &plain), true)
+}
+
 /// Solves R(x) = 0 starting from `x`, which holds the solution on success. `sys` and
 /// `dx` are caller-owned work buffers, reused across steps.
 pub fn solve(
@@ -510,6 +537,75 @@ mod tests {
         }
         let [_, second] = two_solves(Chord::AcrossSolves);
         assert_eq!(second.factorisations, 0, "the first solve's LU serves: {second:?}");
+    }
+
+    /// `Chorded` whose residual-only assemblies are broken (NaN): every solve that takes
+    /// a chord step fails, and plain Newton, which never takes one, does not.
+    struct ChordTrap(Chorded);
+
+    impl NonlinearProblem for ChordTrap {
+        fn pattern(&self) -> &SparsePattern {
+            self.0.pattern()
+        }
+        fn group_names(&self) -> &'static [&'static str] {
+            self.0.group_names()
+        }
+        fn prepare(&self, _: &mut [f64]) {}
+        fn assemble(&self, x: &[f64], sys: &mut SparseSystem) -> Vec<GroupNorm> {
+            self.0.assemble(x, sys)
+        }
+        fn assemble_residual(&self, x: &[f64], sys: &mut SparseSystem) -> Vec<GroupNorm> {
+            let norms = self.0.assemble(x, sys);
+            sys.rhs.fill(f64::NAN);
+            norms
+                .into_iter()
+                .map(|g| GroupNorm {
+                    residual: f64::NAN,
+                    ..g
+                })
+                .collect()
+        }
+    }
+
+    #[test]
+    fn a_solve_that_chord_steps_lose_is_redone_with_plain_newton_from_its_start() {
+        let problem = ChordTrap(Chorded::new(true));
+        let mut sys = SparseSystem::new(&problem.0.pattern);
+        let mut solver = DirectSolver::new(Method::Lu);
+        let chorded = NewtonSettings::default();
+        assert_eq!(chorded.chord, Chord::WithinSolve);
+        let mut x = vec![2.5, 0.0];
+        let lost = solve(&problem, &mut x, &mut solver, &mut sys, &mut Vec::new(), &chorded);
+        assert!(lost.is_err(), "the trap works: {lost:?}");
+        for (settings, redone) in [
+            (chorded, true),
+            (
+                NewtonSettings {
+                    chord: Chord::Off,
+                    ..chorded
+                },
+                false,
+            ),
+        ] {
+            let (mut x, mut start) = (vec![2.5, 0.0], vec![0.0; 2]);
+            let (r, was_redone) = solve_or_plain(
+                &problem,
+                &mut x,
+                &mut start,
+                &mut solver,
+                &mut sys,
+                &mut Vec::new(),
+                &settings,
+            );
+            let r = r.expect("plain Newton converges");
+            assert_eq!(
+                (was_redone, r.iterations),
+                (redone, r.factorisations),
+                "{settings:?}: {r:?}"
+            );
+            assert!((x[0] - 2.0).abs() < 1e-6 && (x[1] - 0.6).abs() < 1e-6, "{x:?}");
+            assert_eq!(start, [2.5, 0.0], "the start it was redone from");
+        }
     }
 
     /// R(x) = x² − 4 has the roots ±2; where only x > 0 is physical, the root −2 that

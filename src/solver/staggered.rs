@@ -217,6 +217,8 @@ pub struct Timings {
     pub newton_iterations: usize,
     /// Newton solves accepted at the residual's round-off floor (`newton::ROUND_OFF_FACTOR`).
     pub newton_at_floor: usize,
+    /// Solves that chord steps did not converge, redone with plain Newton.
+    pub plain_newton_retries: usize,
     pub accepted_steps: usize,
     pub rejected_steps: usize,
 }
@@ -233,6 +235,8 @@ pub struct Simulation {
     hm_sys: SparseSystem,
     pf_sys: SparseSystem,
     dx: Vec<f64>,
+    /// Work buffer: where the current HM solve started (`newton::solve_or_plain`).
+    x_start: Vec<f64>,
     x_trial: Vec<f64>,
     d_trial: Vec<f64>,
     /// Rate of change of x over the last accepted step, if any: the first HM iterate of
@@ -329,6 +333,7 @@ impl Simulation {
             },
             pf_solver: DirectSolver::new(Method::Cholesky),
             dx: vec![0.0; x.len()],
+            x_start: vec![0.0; x.len()],
             x_rate: vec![0.0; x.len()],
             have_rate: false,
             pressure_trend: None,
@@ -584,14 +589,16 @@ impl Simulation {
             // safe start.
             let mut safe_start = !(it == 1 && predicted);
             let report = loop {
-                let r = newton::solve(
+                let (r, redone) = newton::solve_or_plain(
                     &step,
                     &mut self.x_trial,
+                    &mut self.x_start,
                     &mut self.hm_solver,
                     &mut self.hm_sys,
                     &mut self.dx,
                     &s.newton,
                 );
+                self.times.plain_newton_retries += usize::from(redone);
                 if r.is_ok() || safe_start {
                     break r;
                 }
