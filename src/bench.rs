@@ -53,9 +53,10 @@ pub fn machine() -> Vec<BenchRow> {
     vec![BenchRow::new("machine", &cpu, "cores", cores as f64, "")]
 }
 
-/// Timings of one mesh size, seconds (assembly and factorisation are per call).
+/// Timings of one kernel on one mesh size, seconds (assembly and factorisation are per
+/// call; `pattern_s` is the set-up of the problem with its sparsity pattern).
 #[derive(Clone, Debug)]
-pub struct BiotBench {
+pub struct KernelBench {
     pub elements: usize,
     pub dofs: usize,
     pub nnz: usize,
@@ -68,7 +69,7 @@ pub struct BiotBench {
 
 /// Times pattern construction once, then `repeats` assemblies and factorisations
 /// (the first factorisation also pays for the symbolic analysis).
-pub fn biot(n: usize, repeats: usize) -> BiotBench {
+pub fn biot(n: usize, repeats: usize) -> KernelBench {
     let base = Terzaghi::default();
     let mut setup = base.setup();
     setup.mesh = Mesh::uniform(0.05, 0.05, n, n);
@@ -93,7 +94,7 @@ pub fn biot(n: usize, repeats: usize) -> BiotBench {
     }
     let st = solver.stats;
     let r = repeats as f64;
-    BiotBench {
+    KernelBench {
         elements: n * n,
         dofs: problem.dofs.n_dofs(),
         nnz: problem.pattern.nnz(),
@@ -105,24 +106,10 @@ pub fn biot(n: usize, repeats: usize) -> BiotBench {
     }
 }
 
-/// Timings of one phase-field solve on a square mesh of `n` × `n` elements (a uniform history that damages it partly), per call, seconds.
-pub struct PhaseFieldBench {
-    pub dofs: usize,
-    pub nnz: usize,
-    pub assembly_s: f64,
-    pub symbolic_s: f64,
-    pub numeric_s: f64,
-    pub solve_s: f64,
-}
-
-/// Times `repeats` phase-field solves (assembly, Cholesky, substitution); the first
-/// factorisation also pays for the symbolic analysis.
-pub fn phase_field_kernel(n: usize, repeats: usize) -> PhaseFieldBench {
-    let mesh = Mesh::uniform(0.05, 0.05, n, n);
-    let geometry = crate::fem::geometry::MeshGeometry::new(&mesh);
-    let h = 0.05 / n as f64;
-    let pf = PhaseFieldProblem::new(
-        &mesh,
+/// The paper's phase field (RFC, σ_cr = 0.5 MPa, ζ = 1) with l = 2h on `mesh`.
+fn paper_phase_field(mesh: &Mesh, h: f64) -> PhaseFieldProblem {
+    PhaseFieldProblem::new(
+        mesh,
         PhaseFieldSetup {
             length: 2.0 * h,
             criterion: Criterion::Rankine {
@@ -135,7 +122,19 @@ pub fn phase_field_kernel(n: usize, repeats: usize) -> PhaseFieldBench {
             viscosity: 0.0,
         },
     )
-    .expect("phase-field set-up");
+    .expect("no initial damage to place")
+}
+
+/// Times `repeats` phase-field solves (assembly, Cholesky, substitution) on a square mesh
+/// of `n` × `n` elements with a uniform history that damages it partly; the first
+/// factorisation also pays for the symbolic analysis.
+pub fn phase_field_kernel(n: usize, repeats: usize) -> KernelBench {
+    let mesh = Mesh::uniform(0.05, 0.05, n, n);
+    let geometry = crate::fem::geometry::MeshGeometry::new(&mesh);
+    let h = 0.05 / n as f64;
+    let t = Instant::now();
+    let pf = paper_phase_field(&mesh, h);
+    let pattern_s = t.elapsed().as_secs_f64();
     let history = vec![[0.5; 4]; mesh.n_elems()];
     let mut sys = SparseSystem::new(&pf.pattern);
     let mut solver = DirectSolver::new(Method::Cholesky);
@@ -152,9 +151,11 @@ pub fn phase_field_kernel(n: usize, repeats: usize) -> PhaseFieldBench {
     let total = t.elapsed().as_secs_f64();
     let st = solver.stats;
     let r = repeats as f64;
-    PhaseFieldBench {
+    KernelBench {
+        elements: n * n,
         dofs: pf.pattern.n(),
         nnz: pf.pattern.nnz(),
+        pattern_s,
         assembly_s: (total - st.symbolic_s - st.numeric_s - st.solve_s) / r,
         symbolic_s: st.symbolic_s,
         numeric_s: st.numeric_s / r,
@@ -166,64 +167,50 @@ pub fn phase_field_kernel(n: usize, repeats: usize) -> PhaseFieldBench {
 /// factorisations of the paper mesh's HM Jacobian ([`hm_factorisations`]).
 pub fn run(repeats: usize) -> Vec<BenchRow> {
     faer::set_global_parallelism(faer::Par::Seq);
-    println!("u–p (Q4P4 + PPP) Newton iteration, single-threaded, mean of {repeats} repeats");
-    println!(
-        "{:>9} {:>8} {:>10} {:>11} {:>12} {:>12} {:>12} {:>10}",
-        "elements", "dofs", "nnz", "pattern_ms", "assembly_ms", "symbolic_ms", "numeric_ms", "solve_ms"
-    );
     let mut rows = Vec::new();
-    for n in [57, 115, 230] {
-        let b = biot(n, repeats);
+    for (table, title, sizes, kernel) in [
+        (
+            "u-p",
+            "u–p (Q4P4 + PPP) Newton iteration",
+            [57, 115, 230],
+            biot as fn(usize, usize) -> KernelBench,
+        ),
+        (
+            "phase-field",
+            "Phase field (Q1, Cholesky) solve",
+            [100, 200, 400],
+            phase_field_kernel,
+        ),
+    ] {
+        println!("\n{title} at about 10k, 40k and 160k DOFs, single-threaded, mean of {repeats} repeats");
         println!(
-            "{:>9} {:>8} {:>10} {:>11.1} {:>12.1} {:>12.1} {:>12.1} {:>10.1}",
-            b.elements,
-            b.dofs,
-            b.nnz,
-            1e3 * b.pattern_s,
-            1e3 * b.assembly_s,
-            1e3 * b.symbolic_s,
-            1e3 * b.numeric_s,
-            1e3 * b.solve_s
+            "{:>9} {:>8} {:>10} {:>11} {:>12} {:>12} {:>12} {:>10}",
+            "elements", "dofs", "nnz", "pattern_ms", "assembly_ms", "symbolic_ms", "numeric_ms", "solve_ms"
         );
-        let case = format!("{} dofs", b.dofs);
-        rows.extend([
-            BenchRow::new("u-p", &case, "elements", b.elements as f64, ""),
-            BenchRow::new("u-p", &case, "nnz", b.nnz as f64, ""),
-            BenchRow::new("u-p", &case, "pattern", b.pattern_s, "s"),
-            BenchRow::new("u-p", &case, "assembly", b.assembly_s, "s"),
-            BenchRow::new("u-p", &case, "symbolic factorisation", b.symbolic_s, "s"),
-            BenchRow::new("u-p", &case, "numeric factorisation", b.numeric_s, "s"),
-            BenchRow::new("u-p", &case, "solve", b.solve_s, "s"),
-        ]);
-    }
-    println!(
-        "\nPhase field (Q1, Cholesky) at about 10k, 40k and 160k DOFs, single-threaded, mean of {repeats} repeats"
-    );
-    println!(
-        "{:>9} {:>8} {:>10} {:>12} {:>12} {:>12} {:>10}",
-        "elements", "dofs", "nnz", "assembly_ms", "symbolic_ms", "numeric_ms", "solve_ms"
-    );
-    for n in [100, 200, 400] {
-        let b = phase_field_kernel(n, repeats);
-        println!(
-            "{:>9} {:>8} {:>10} {:>12.1} {:>12.1} {:>12.1} {:>10.1}",
-            n * n,
-            b.dofs,
-            b.nnz,
-            1e3 * b.assembly_s,
-            1e3 * b.symbolic_s,
-            1e3 * b.numeric_s,
-            1e3 * b.solve_s
-        );
-        let case = format!("{} dofs", b.dofs);
-        rows.extend([
-            BenchRow::new("phase-field", &case, "elements", (n * n) as f64, ""),
-            BenchRow::new("phase-field", &case, "nnz", b.nnz as f64, ""),
-            BenchRow::new("phase-field", &case, "assembly", b.assembly_s, "s"),
-            BenchRow::new("phase-field", &case, "symbolic factorisation", b.symbolic_s, "s"),
-            BenchRow::new("phase-field", &case, "numeric factorisation", b.numeric_s, "s"),
-            BenchRow::new("phase-field", &case, "solve", b.solve_s, "s"),
-        ]);
+        for n in sizes {
+            let b = kernel(n, repeats);
+            println!(
+                "{:>9} {:>8} {:>10} {:>11.1} {:>12.1} {:>12.1} {:>12.1} {:>10.1}",
+                b.elements,
+                b.dofs,
+                b.nnz,
+                1e3 * b.pattern_s,
+                1e3 * b.assembly_s,
+                1e3 * b.symbolic_s,
+                1e3 * b.numeric_s,
+                1e3 * b.solve_s
+            );
+            let case = format!("{} dofs", b.dofs);
+            rows.extend([
+                BenchRow::new(table, &case, "elements", b.elements as f64, ""),
+                BenchRow::new(table, &case, "nnz", b.nnz as f64, ""),
+                BenchRow::new(table, &case, "pattern", b.pattern_s, "s"),
+                BenchRow::new(table, &case, "assembly", b.assembly_s, "s"),
+                BenchRow::new(table, &case, "symbolic factorisation", b.symbolic_s, "s"),
+                BenchRow::new(table, &case, "numeric factorisation", b.numeric_s, "s"),
+                BenchRow::new(table, &case, "solve", b.solve_s, "s"),
+            ]);
+        }
     }
     rows.extend(hm_factorisations(0.0, repeats));
     rows
@@ -272,21 +259,7 @@ pub fn paper_water_simulation(sigma_v: f64, sigma_h: f64, hydraulics: Hydraulics
     );
     setup.elem_source = source;
     setup.hydraulics = hydraulics;
-    let pf = PhaseFieldProblem::new(
-        &mesh,
-        PhaseFieldSetup {
-            length: 2.0 * h,
-            criterion: Criterion::Rankine {
-                sigma_cr: 0.5e6,
-                zeta: 1.0,
-                stress: RankineStress::Undegraded,
-            },
-            initial_damage: vec![],
-            mass: ReactionMass::Lumped,
-            viscosity: 0.0,
-        },
-    )
-    .expect("phase-field zones");
+    let pf = paper_phase_field(&mesh, h);
     let settings = StaggeredSettings {
         newton: NewtonSettings {
             linear,
