@@ -1,5 +1,5 @@
 version: 0.1.0
-commit: aa9d4a73a7eede8c2fda0a0c02af798c8805fb9a
+commit: c3746d4b3a3797fc9bbf6352ea4dec1919424c75
 study: studies/verify_two_phase.yaml
 study_hash: fnv1a64:fa38dd947a7f253b
 profile: ci
