@@ -1,10 +1,10 @@
 version: 0.1.0
-commit: 435752c53232dd8bcb37b8cee0d3a3c7e9688ade
+commit: c3746d4b3a3797fc9bbf6352ea4dec1919424c75
 study: studies/drafts/gas_boundary_stiffness.yaml
 study_hash: fnv1a64:c8ea565e679ec776
 profile: ci
 command:
-- /tmp/bf_head
+- /tmp/bf_c374
 - run
 - studies/drafts/gas_boundary_stiffness.yaml
 - --profile
@@ -12,4 +12,4 @@ command:
 - --jobs
 - '1'
 - --out
-- /tmp/ci_head/gas_boundary_stiffness
+- /tmp/dci_gas_boundary_stiffness
