@@ -1,16 +1,13 @@
 version: 0.1.0
-commit: 2ffcb685a4de71ea735dd6769f5c038f035bb2eb
-study: studies/drafts/gas_control.yaml
-study_hash: fnv1a64:21e17fe875b41f3f
+commit: c3746d4b3a3797fc9bbf6352ea4dec1919424c75
+study: studies/gas_control.yaml
+study_hash: fnv1a64:fce4f15e5cb4a950
 profile: null
 command:
-- /tmp/bf_p
+- /tmp/bf_c374
 - run
-- studies/drafts/gas_control.yaml
-- --resume
-- --only
-- fracturing
+- studies/gas_control.yaml
 - --jobs
-- '1'
+- '2'
 - --out
-- /tmp/paper/gas_control
+- /tmp/paper/gc_fix
