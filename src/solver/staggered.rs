@@ -382,6 +382,7 @@ impl Simulation {
         let mut jump_retry = false;
         loop {
             let mut cut = ts.cut;
+            let mut retry_same_step = false;
             let remaining = t_stop - self.state.t;
             let dt = self.dt.min(remaining);
             let at_min_step = dt <= ts.dt_min * (1.0 + 1e-12);
@@ -464,16 +465,9 @@ impl Simulation {
                     }
                     let resolved = pressure_resolved(ts.max_pressure_turn, self.pressure_trend, dt);
                     if e.stalled.is_some() && !crawl && !at_min && resolved {
-                        jump_retry = true;
-                        self.times.rejected_steps += 1;
-                        rejections.push(Rejection {
-                            t: self.state.t,
-                            dt,
-                            reason: format!("{}; retried as a jump at a resolved pressure", e.reason),
-                        });
-                        continue;
-                    }
-                    if crawl && (at_min || capped_crawls > CRAWL_CUTS) {
+                        retry_same_step = true;
+                        format!("{}; retried as a jump at a resolved pressure", e.reason)
+                    } else if crawl && (at_min || capped_crawls > CRAWL_CUTS) {
                         let a = Attempt {
                             iterations: e.iterations,
                             newton_iterations: e.newton_iterations,
@@ -485,8 +479,9 @@ impl Simulation {
                         };
                         let note = Some(format!("accepted {when}: {}", e.reason));
                         return Ok(self.accept(dt, a, rejections, note));
+                    } else {
+                        e.reason
                     }
-                    e.reason
                 }
             };
             self.times.rejected_steps += 1;
@@ -495,7 +490,10 @@ impl Simulation {
                 dt,
                 reason: reason.clone(),
             });
-            jump_retry = false;
+            jump_retry = retry_same_step;
+            if jump_retry {
+                continue;
+            }
             if at_min_step {
                 return Err(Failure {
                     t: self.state.t,
