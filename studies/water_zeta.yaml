@@ -38,7 +38,9 @@ base:
   # fracture could not drain through its mouth at the drained side (see README, breakthrough).
   hydraulics: { residual_aperture: "1e-6 m" }
   fracture: { criterion: rankine, sigma_cr: "0.5 MPa", zeta: 1.0, length: "0.5 mm", viscosity: "1 s" }
-  time: { end: "4000 s", dt0: "1 s", dt_min: "1e-3 s", dt_max: "50 s" }
+  # Steps shrink where p_inj turns, so that the summary's peaks are resolved in time
+  # (README, "Resolved peaks"; the ci profile keeps the sampled steps).
+  time: { end: "4000 s", dt0: "1 s", dt_min: "1e-3 s", dt_max: "50 s", max_pressure_turn: "0.04 MPa" }
   outputs:
     fields_at: ["2000 s"]
 metrics:
@@ -59,6 +61,9 @@ profiles:
     "mesh.y[2].grade_to": "4 mm"
     fracture.length: "2 mm"
     time.end: "1000 s"
+    # The ci steps sample the peaks as they land (no turn limit): its checks were set on
+    # those, and on the 1 mm mesh a resolved onset overshoots (README, "Resolved peaks").
+    time.max_pressure_turn: null
     "outputs.fields_at": ["500 s"]
 checks:
   - name: "(3,5): ζ = 0.1 gives a shorter fracture at 1000 s (a smaller driving force above the threshold)"
