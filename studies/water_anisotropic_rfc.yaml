@@ -92,7 +92,7 @@ checks:
   # peak lies between the vertical-opening level pw0 + σ_h + σ_cr and the horizontal one
   # pw0 + σ_v + σ_cr (as a fraction of the way from the first to the second), and the
   # pressure then falls by at least 0.5 MPa as the fracture opens against σ_h. The
-  # paper's 8.5 MPa is reproduced with ten times the rate (studies/drafts/water_75_rate_x10.yaml).
+  # paper's 8.5 MPa is reproduced with ten times the rate (studies/water_75_rate_x10.yaml).
   - name: "(7,5): the peak lies between pw0 + σ_h + σ_cr and pw0 + σ_v + σ_cr"
     kind: bounds
     expr: "(peak1_mpa - 1 - 0.5 - sigma_h_mpa) / (sigma_v_mpa - sigma_h_mpa)"

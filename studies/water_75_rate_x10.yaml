@@ -1,11 +1,16 @@
-# DRAFT: the (7,5) case of `water_anisotropic_rfc` with ten times the injection rate
-# (3 kg/(m^3 s)), run to 400 s, the mass injected by 4000 s at the paper's rate. It
-# tests the explanation of the (7,5) peak in the README ("Known limitations"): with the
-# slot's pressure confined ten times better than the paper's parameters give, does the
-# slot open horizontally first and then turn vertical, as the paper describes? This is
-# a departure from the paper's set-up, not a reading of it. Paper resolution only (the
-# 1 mm ci mesh cannot resolve the slot's stress: there the fracture stays horizontal).
-# Try: cargo run --release -- run studies/drafts/water_75_rate_x10.yaml (about 45 minutes).
+# Sensitivity of the (7,5) case of `water_anisotropic_rfc` to the injection rate: ten
+# times the paper's (3 kg/(m^3 s)), run to 400 s, the mass injected by 4000 s at the
+# paper's rate. It tests the README's explanation of the (7,5) peak ("Known limitations"):
+# with the slot's pressure confined ten times better than the paper's parameters give, the
+# slot cracks along its length first and the fracture then turns vertical from its end,
+# at the paper's 8.5 MPa. A departure from the paper's set-up, not a reading of it.
+# Paper resolution by default (about 45 minutes). `--profile ci` (about 2 minutes) keeps
+# h = 0.25 mm where the slot's stress and the vertical fracture's onset are decided
+# (x < 4 mm, |y - 25 mm| < 2.125 mm), 0.5 mm along the fracture's path (5 mm further up
+# and down) and graded to 2 mm beyond, to 200 s. The 1 mm mesh of the other ci profiles
+# cannot resolve the slot: there the fracture stays horizontal. Measured on this ci mesh:
+# peaks 8.1710 MPa at 9.41 s and 8.5499 MPa at 26.17 s, against 8.1708 and 8.5498 MPa at
+# the same times on the paper's mesh.
 name: water_75_rate_x10
 description: (7,5) RFC with ten times the injection rate.
 base:
@@ -48,6 +53,20 @@ metrics:
 sweep:
   cases:
     - { label: "7-5", set: {} }
+profiles:
+  ci:
+    mesh:
+      x:
+        - { length: "4 mm", size: "0.25 mm" }
+        - { length: "21 mm", size: "0.25 mm", grade_to: "2 mm" }
+      y:
+        - { length: "17.875 mm", size: "2 mm", grade_to: "0.5 mm" }
+        - { length: "5 mm", size: "0.5 mm" }
+        - { length: "4.25 mm", size: "0.25 mm" }
+        - { length: "5 mm", size: "0.5 mm" }
+        - { length: "17.875 mm", size: "0.5 mm", grade_to: "2 mm" }
+    time.end: "200 s"
+    "outputs.fields_at": ["30 s", "60 s", "100 s"]
 checks:
   - name: "vertical fracture at the end"
     kind: equals
