@@ -1,13 +1,13 @@
 version: 0.1.0
-commit: 02164ca32b4853f8f042c5338b01d97dfc86b18c
+commit: fcb369862f1908419ecff358db111830c3a061ca
 study: studies/water_isotropic_rfc.yaml
-study_hash: fnv1a64:8f5d0e04dbf43a60
+study_hash: fnv1a64:8913687aef1e1d3f
 profile: null
 command:
-- /tmp/bf_fix
+- /tmp/h/bf2
 - run
 - studies/water_isotropic_rfc.yaml
 - --jobs
-- '2'
+- '1'
 - --out
-- /tmp/paper/wir_fix
+- /tmp/paper/wir_t04
