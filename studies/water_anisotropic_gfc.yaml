@@ -35,7 +35,7 @@ base:
   fracture: { criterion: griffith, gc: "1 J/m^2", length: "0.5 mm" }
   # Steps shrink where p_inj turns, so that the summary's peaks are resolved in time
   # (README, "Resolved peaks"; the ci profile keeps the sampled steps).
-  time: { end: "4000 s", dt0: "1 s", dt_min: "1e-3 s", dt_max: "50 s", max_pressure_turn: "0.04 MPa" }
+  time: { end: "4000 s", dt0: "1 s", dt_min: "1e-3 s", dt_max: "50 s", max_pressure_turn: "0.04 MPa", min_turn_step: "0.1 s" }
   outputs:
     fields_at: ["1 s", "2000 s"]
     # Far from the injection zone, to see the damage of the Poisson effect at t = 0+.
@@ -59,6 +59,7 @@ profiles:
     # The ci steps sample the peaks as they land (no turn limit): its checks were set on
     # those, and on the 1 mm mesh a resolved onset overshoots (README, "Resolved peaks").
     time.max_pressure_turn: null
+    time.min_turn_step: null
     "outputs.fields_at": ["1 s", "500 s"]
 checks:
   - name: "(3,5): the GFC damages the clay far from the injection zone at the first step (d > 0.05)"

@@ -41,7 +41,7 @@ base:
   solver: { monotone_history: true }
   # Steps shrink where p_inj turns, so that the summary's peaks are resolved in time
   # (README, "Resolved peaks"; the ci profile keeps the sampled steps).
-  time: { end: "4000 s", dt0: "1 s", dt_min: "1e-3 s", dt_max: "50 s", max_pressure_turn: "0.04 MPa" }
+  time: { end: "4000 s", dt0: "1 s", dt_min: "1e-3 s", dt_max: "50 s", max_pressure_turn: "0.04 MPa", min_turn_step: "0.1 s" }
   outputs:
     fields_at: ["2000 s"]
 metrics:
@@ -72,6 +72,7 @@ profiles:
     # The ci steps sample the peaks as they land (no turn limit): its checks were set on
     # those, and on the 1 mm mesh a resolved onset overshoots (README, "Resolved peaks").
     time.max_pressure_turn: null
+    time.min_turn_step: null
     "outputs.fields_at": ["500 s"]
 checks:
   - name: "σ_h > σ_v: peak within 0.3 MPa of pw0 + σ_v + σ_cr, the horizontal slot opening against σ_v"

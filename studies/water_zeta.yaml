@@ -40,7 +40,7 @@ base:
   fracture: { criterion: rankine, sigma_cr: "0.5 MPa", zeta: 1.0, length: "0.5 mm", viscosity: "1 s" }
   # Steps shrink where p_inj turns, so that the summary's peaks are resolved in time
   # (README, "Resolved peaks"; the ci profile keeps the sampled steps).
-  time: { end: "4000 s", dt0: "1 s", dt_min: "1e-3 s", dt_max: "50 s", max_pressure_turn: "0.04 MPa" }
+  time: { end: "4000 s", dt0: "1 s", dt_min: "1e-3 s", dt_max: "50 s", max_pressure_turn: "0.04 MPa", min_turn_step: "0.1 s" }
   outputs:
     fields_at: ["2000 s"]
 metrics:
@@ -64,6 +64,7 @@ profiles:
     # The ci steps sample the peaks as they land (no turn limit): its checks were set on
     # those, and on the 1 mm mesh a resolved onset overshoots (README, "Resolved peaks").
     time.max_pressure_turn: null
+    time.min_turn_step: null
     "outputs.fields_at": ["500 s"]
 checks:
   - name: "(3,5): ζ = 0.1 gives a shorter fracture at 1000 s (a smaller driving force above the threshold)"

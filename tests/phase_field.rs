@@ -42,6 +42,7 @@ fn settings(dt: f64) -> StaggeredSettings {
             easy_iterations: 5,
             max_dd: 1.0,
             max_pressure_turn: f64::INFINITY,
+            min_turn_step: 0.0,
         },
     }
 }
@@ -453,10 +454,12 @@ fn viscous_phase_field_step_matches_backward_euler() {
 /// With `max_pressure_turn`, every accepted step's highest pressure lies within the limit
 /// of its linear extrapolation over the step before (checked here from the states), the
 /// steps that bend too much are retried, and the steps grow once the curve flattens;
-/// without the limit the same case breaks it.
+/// without the limit the same case breaks it. With `min_turn_step` no step is cut below
+/// that floor, the steps at the floor are accepted with a note, and the longer ones keep
+/// the limit.
 #[test]
 fn pressure_turn_limit_shrinks_the_steps_where_the_pressure_bends() {
-    let run = |limit: f64| {
+    let run = |limit: f64, floor: f64| {
         let mesh = Mesh::uniform(1.0, 1.0, 4, 4);
         let drained = SideBc::new(MechanicalBc::Symmetry, FlowBc::Pressure(0.0));
         let bcs = Boundaries {
@@ -492,28 +495,32 @@ fn pressure_turn_limit_shrinks_the_steps_where_the_pressure_bends() {
         s.time.dt_max = 1e4;
         s.time.growth = 1.5;
         s.time.max_pressure_turn = limit;
+        s.time.min_turn_step = floor;
         let mut sim = Simulation::new(hm, pf, s, 0.0);
-        // (t, dt, highest pressure) per accepted step, and the rejections' reasons.
+        // (t, dt, highest pressure) per accepted step, the rejections' reasons, the notes.
         let mut samples = vec![(0.0, 0.0, sim.hm.max_pressure(&sim.state.x).unwrap())];
-        let mut reasons = Vec::new();
+        let (mut reasons, mut notes) = (Vec::new(), Vec::new());
         while sim.state.t < 2e4 {
             let log = sim.advance(2e4).unwrap();
-            assert!(log.note.is_none(), "{:?}", log.note);
+            notes.extend(log.note);
             reasons.extend(log.rejections.into_iter().map(|r| r.reason));
             samples.push((log.t, log.dt, sim.hm.max_pressure(&sim.state.x).unwrap()));
         }
+        // The worst deviation over the steps longer than the floor.
         let worst = samples
             .windows(3)
+            .filter(|w| w[2].1 > floor * (1.0 + 1e-12))
             .map(|w| {
                 let rate = (w[1].2 - w[0].2) / w[1].1;
                 (w[2].2 - (w[1].2 + rate * w[2].1)).abs()
             })
             .fold(0.0, f64::max);
-        (samples, reasons, worst)
+        (samples, reasons, notes, worst)
     };
     let limit = 1e4;
-    let (free, _, free_worst) = run(f64::INFINITY);
-    let (samples, reasons, worst) = run(limit);
+    let (free, _, free_notes, free_worst) = run(f64::INFINITY, 0.0);
+    let (samples, reasons, notes, worst) = run(limit, 0.0);
+    assert!(free_notes.is_empty() && notes.is_empty(), "{free_notes:?} {notes:?}");
     println!(
         "free: {} steps, worst {free_worst:.0} Pa; limited: {} steps, worst {worst:.0} Pa",
         free.len(),
@@ -533,5 +540,25 @@ fn pressure_turn_limit_shrinks_the_steps_where_the_pressure_bends() {
     assert!(
         dts.last().unwrap() > &(10.0 * shortest),
         "steps grow as the curve flattens: {dts:?}"
+    );
+
+    let floor = 4.0 * shortest;
+    let (floored, _, notes, worst) = run(limit, floor);
+    let fdts: Vec<f64> = floored.iter().skip(1).map(|s| s.1).collect();
+    let last = fdts.len() - 1; // may end short at t_stop
+    assert!(
+        fdts[..last].iter().all(|&dt| dt >= floor * (1.0 - 1e-12)),
+        "floor {floor}: {fdts:?}"
+    );
+    assert!(notes.iter().any(|n| n.contains("min_turn_step")), "{notes:?}");
+    assert!(
+        worst <= limit * (1.0 + 1e-9),
+        "above the floor the limit holds: {worst} Pa"
+    );
+    assert!(
+        floored.len() < samples.len(),
+        "{} steps against {}",
+        floored.len(),
+        samples.len()
     );
 }

@@ -143,6 +143,32 @@ fn a_misspelt_choice_is_rejected_with_the_nearest_word() {
 }
 
 #[test]
+fn a_turn_floor_needs_a_turn_limit_and_a_step_within_the_bounds() {
+    let with = |time: &str| {
+        load_err(&STUDY.replace(
+            "time: { end: \"2 s\", dt0: \"0.1 s\", dt_min: \"0.025 s\", dt_max: \"0.5 s\" }",
+            time,
+        ))
+    };
+    let e = with(r#"time: { end: "2 s", dt0: "0.1 s", dt_min: "0.025 s", dt_max: "0.5 s", min_turn_step: "0.1 s" }"#);
+    assert!(
+        e.contains("time.min_turn_step") && e.contains("needs time.max_pressure_turn"),
+        "{e}"
+    );
+    let e = with(
+        r#"time: { end: "2 s", dt0: "0.1 s", dt_min: "0.025 s", dt_max: "0.5 s", max_pressure_turn: "1 kPa", min_turn_step: "1 s" }"#,
+    );
+    assert!(
+        e.contains("time.min_turn_step") && e.contains("[time.dt_min, time.dt_max]"),
+        "{e}"
+    );
+    let e = with(
+        r#"time: { end: "2 s", dt0: "0.1 s", dt_min: "0.025 s", dt_max: "0.5 s", max_pressure_turn: "1 kPa", min_turn_step: "0.1 kPa" }"#,
+    );
+    assert!(e.contains("time.min_turn_step"), "wrong unit: {e}");
+}
+
+#[test]
 fn every_bad_value_of_every_case_is_reported_at_once() {
     let e = load_err(
         &STUDY

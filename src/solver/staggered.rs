@@ -68,6 +68,12 @@ pub struct TimeStepping {
     /// With a limit, a capped attempt of a step whose pressure change stays within it is
     /// retried as at the minimum step (`pressure_resolved`): the crack jumps there.
     pub max_pressure_turn: f64,
+    /// Shortest step the pressure-turn limit asks for, s: a step this short is accepted
+    /// whatever its deviation, and the limit neither cuts nor bounds a step below it. A
+    /// peak narrower than this is not resolved; without a floor a millisecond transient
+    /// (the pressure spike as a crack reaches a drained side) is stepped through at
+    /// `dt_min`. 0: the limit acts down to `dt_min`.
+    pub min_turn_step: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -115,6 +121,7 @@ impl Default for StaggeredSettings {
                 easy_iterations: 4,
                 max_dd: 0.5,
                 max_pressure_turn: f64::INFINITY,
+                min_turn_step: 0.0,
             },
         }
     }
@@ -404,14 +411,18 @@ impl Simulation {
                     let jump = rejected_dd.is_some_and(|prev| max_dd > JUMP_RATIO * prev);
                     let turn = self.pressure_turn(dt);
                     let turn_jump = rejected_turn.is_some_and(|prev| turn > JUMP_RATIO * prev);
-                    let turn_ok = turn <= ts.max_pressure_turn || at_min || turn_jump;
+                    let at_turn_floor = dt <= ts.min_turn_step * (1.0 + 1e-12);
+                    let turn_ok = turn <= ts.max_pressure_turn || at_min || turn_jump || at_turn_floor;
                     if !(max_dd <= ts.max_dd || at_min || jump) {
                         rejected_dd = Some(max_dd);
                         format!("max|Δd| = {max_dd:.3} over the step exceeds {}", ts.max_dd)
                     } else if !turn_ok {
                         rejected_turn = Some(turn);
-                        // To the step that would have met the limit, but 0.2 to 0.9 of it.
-                        cut = turn_factor(ts.max_pressure_turn, turn).clamp(0.2, 0.9);
+                        // To the step that would have met the limit, but 0.2 to 0.9 of it,
+                        // and not below the floor.
+                        cut = turn_factor(ts.max_pressure_turn, turn)
+                            .clamp(0.2, 0.9)
+                            .max(ts.min_turn_step / dt);
                         format!(
                             "the highest water pressure deviates by {:.4} MPa from its trend over the step (limit {:.4} MPa)",
                             1e-6 * turn,
@@ -429,8 +440,10 @@ impl Simulation {
                         let turn_note = (turn > ts.max_pressure_turn).then(|| {
                             let why = if turn_jump {
                                 "a pressure jump (a smaller step did not make it smaller)"
-                            } else {
+                            } else if at_min {
                                 min_why
+                            } else {
+                                "the shortest step the turn limit asks for (time.min_turn_step)"
                             };
                             format!(
                                 "accepted with a pressure deviation of {:.4} MPa > {:.4} MPa: {why}",
@@ -451,7 +464,7 @@ impl Simulation {
                         }
                         if turn > 0.0 && !turn_jump {
                             let bound = dt * turn_factor(ts.max_pressure_turn, turn);
-                            self.dt = self.dt.min(bound.max(ts.dt_min));
+                            self.dt = self.dt.min(bound.max(ts.dt_min).max(ts.min_turn_step));
                         }
                         return Ok(self.accept(dt, a, rejections, note));
                     }

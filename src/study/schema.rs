@@ -421,6 +421,9 @@ pub struct TimeConfig {
     /// A pressure, or absent for no limit (`TimeStepping::max_pressure_turn`).
     #[serde(default)]
     pub max_pressure_turn: Option<RawQuantity>,
+    /// A time, or absent for none (`TimeStepping::min_turn_step`); needs a turn limit.
+    #[serde(default)]
+    pub min_turn_step: Option<RawQuantity>,
 }
 
 fn dt0() -> RawQuantity {

@@ -805,6 +805,24 @@ fn solver_settings(ck: &mut Checker, t: &TimeConfig, s: &SolverConfig) -> (Stagg
             max_pressure_turn: t.max_pressure_turn.as_ref().map_or(f64::INFINITY, |q| {
                 ck.positive("time.max_pressure_turn", q, Dimension::Pressure)
             }),
+            min_turn_step: t.min_turn_step.as_ref().map_or(0.0, |q| {
+                let key = "time.min_turn_step";
+                let v = ck.positive(key, q, Dimension::Time);
+                if t.max_pressure_turn.is_none() {
+                    ck.fail(
+                        key,
+                        shown(q),
+                        "needs time.max_pressure_turn (it floors that limit's steps)",
+                    );
+                } else if !(dt_min..=dt_max).contains(&v) {
+                    ck.fail(
+                        key,
+                        shown(q),
+                        format!("must lie within [time.dt_min, time.dt_max] = [{dt_min}, {dt_max}] s"),
+                    );
+                }
+                v
+            }),
         },
     };
     (settings, end)
