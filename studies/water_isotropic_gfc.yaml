@@ -30,6 +30,9 @@ base:
   # fracture could not drain through its mouth at the drained side (see README, breakthrough).
   hydraulics: { residual_aperture: "1e-6 m" }
   fracture: { criterion: griffith, gc: "1 J/m^2", length: "0.5 mm" }
+  # d only grows over a step's iterations: with resolved peaks the σ0 = 3 MPa breakthrough
+  # otherwise falls into staggered two-cycles at 2-20 ms steps (README, water_isotropic_gfc).
+  solver: { monotone_history: true }
   # Steps shrink where p_inj turns, so that the summary's peaks are resolved in time
   # (README, "Resolved peaks"; the ci profile keeps the sampled steps).
   time: { end: "5000 s", dt0: "1 s", dt_min: "1e-3 s", dt_max: "50 s", max_pressure_turn: "0.04 MPa", min_turn_step: "0.1 s" }
