@@ -1,10 +1,10 @@
 version: 0.1.0
-commit: b1569712b47e29006fdd7128f29bcf65f7d7089d
+commit: 476a11ab953755e63412f67c2234492e36aa140d
 study: studies/water_isotropic_gfc.yaml
-study_hash: fnv1a64:2cfb137222b2dc63
+study_hash: fnv1a64:3c1df92b2a1d8d28
 profile: ci
 command:
-- /tmp/bf-ci
+- /tmp/h/bf31
 - run
 - studies/water_isotropic_gfc.yaml
 - --profile
@@ -12,4 +12,4 @@ command:
 - --jobs
 - '1'
 - --out
-- /tmp/ci-runs/water_isotropic_gfc
+- /tmp/paper/wigfc_ci
