@@ -1,8 +1,8 @@
 # Sect. 6.1.1 with the Griffith-type criterion (GFC, Eq. 40): water injected into saturated
 # bentonite under isotropic initial stress σ0 = 3, 5, 7 MPa (MODEL.md, case 1).
 # Paper resolution by default (h = 0.25 mm in the band around mid-height, l = 0.5 mm);
-# `--profile ci` is a 1 mm mesh with l = 2 mm to 1000 s, too short for the breakthrough,
-# whose check it skips.
+# `--profile ci` is a 1 mm mesh with l = 2 mm to 1500 s (past the σ0 = 7 MPa propagation
+# peak), too short for the breakthrough, whose checks it skips.
 name: water_isotropic_gfc
 description: Sect. 6.1.1, GFC (Gc = 1 J/m²), isotropic initial stress 3, 5, 7 MPa.
 base:
@@ -53,17 +53,19 @@ profiles:
     "mesh.y[2].size": "1 mm"
     "mesh.y[2].grade_to": "4 mm"
     fracture.length: "2 mm"
-    time.end: "1000 s"
+    time.end: "1500 s"
     # The ci steps sample the peaks as they land (no turn limit): its checks were set on
     # those, and on the 1 mm mesh a resolved onset overshoots (README, "Resolved peaks").
     time.max_pressure_turn: null
     time.min_turn_step: null
     "outputs.fields_at": ["500 s"]
 checks:
-  # The paper's first peak is the failure of the injection zone. At σ0 = 5 and 7 MPa the
-  # failed zone's dilation does not outpace the injection, so the pressure keeps rising past
-  # the failure (a shoulder) to the propagation peak; `p_fail_mpa` (highest pressure up to the
-  # first d ≥ 0.9) measures the failure either way, `peak1_mpa` is the first prominent peak.
+  # The paper's first peak is the failure of the injection zone, its second the propagation
+  # peak. Where the failed zone's dilation does not outpace the injection (σ0 = 7 MPa; 5 MPa
+  # with sampled steps) the pressure keeps rising past the failure (a shoulder), so the first
+  # prominent peak (`peak1_mpa`) is the failure in one case and the propagation peak in
+  # another. The checks use the measures that hold either way: `p_fail_mpa` (the highest
+  # pressure up to the first d ≥ 0.9) and `p_prop_mpa` (the highest peak after it).
   - name: "the injection zone fails above pw0 + σ0 and within 1 MPa of it (GFC: the energy criterion fails it once its effective stress turns tensile)"
     kind: bounds
     expr: "excess_fail_mpa"
@@ -75,10 +77,10 @@ checks:
     y: p_fail_mpa
     expected: 1.0
     tolerance: 0.15
-  - name: the first pressure peak steps with σ0 (slope 1 ± 0.15)
+  - name: the propagation peak steps with σ0 (slope 1 ± 0.15; the paper's curves after the second peak run about 2 MPa apart)
     kind: slope
     x: sigma_v_mpa
-    y: peak1_mpa
+    y: p_prop_mpa
     expected: 1.0
     tolerance: 0.15
   - name: a higher σ0 gives a shorter fracture at 1000 s
@@ -102,10 +104,10 @@ checks:
     min: 0
     max: 5000
     where: { sigma_v_mpa: 3 }
-    profiles: { ci: { skip: "ci ends at 1000 s, before any breakthrough" } }
+    profiles: { ci: { skip: "ci ends at 1500 s, before any breakthrough" } }
   - name: after breakthrough the σ0 = 3 MPa fracture drains, its pressure at the end below pw0 + σ0 (the paper's abrupt drop)
     kind: bounds
     expr: "p_inj_mpa_end - 1 - sigma_v_mpa"
     max: 0.0
     where: { sigma_v_mpa: 3 }
-    profiles: { ci: { skip: "ci ends at 1000 s, before any breakthrough" } }
+    profiles: { ci: { skip: "ci ends at 1500 s, before any breakthrough" } }

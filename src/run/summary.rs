@@ -5,7 +5,7 @@
 use super::{param_cell, MetricsConfig};
 use crate::case::cut::CutMetrics;
 use crate::case::{orientation, CaseOutcome, FractureShape, Sample, Status, CRACKED};
-use crate::report::peaks::first_two;
+use crate::report::peaks::{first_two, peaks, Peak};
 use crate::study::sweep::ExpandedCase;
 use crate::units::Dimension;
 use polars::prelude::*;
@@ -111,6 +111,11 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
         ]);
     }
     let fail = failure(&o.samples);
+    let prop = if p.iter().all(|v| v.is_finite()) {
+        propagation_peak(&t, &p, prominence, &o.samples)
+    } else {
+        None
+    };
     m.extend([
         ("p_fail_mpa".into(), opt(fail.map(|s| s.p_inj / 1e6))),
         ("p_fail_time_s".into(), opt(fail.map(|s| s.t))),
@@ -118,6 +123,8 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
             "excess_fail_mpa".into(),
             opt(fail.map(|s| (s.p_inj - o.pw0 - o.least_stress) / 1e6)),
         ),
+        ("p_prop_mpa".into(), opt(prop.map(|k| k.value / 1e6))),
+        ("p_prop_time_s".into(), opt(prop.map(|k| k.t))),
         ("p_inj_mpa_end".into(), opt(o.samples.last().map(|s| s.p_inj / 1e6))),
         (
             "fracture_length_mm".into(),
@@ -230,6 +237,17 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
 pub fn failure(samples: &[Sample]) -> Option<&Sample> {
     let end = samples.iter().position(|s| s.max_d >= CRACKED)?;
     samples[..=end].iter().max_by(|a, b| a.p_inj.total_cmp(&b.p_inj))
+}
+
+/// The propagation peak (Sect. 6.1.1's second peak): the highest prominent peak of `p(t)`
+/// after the injection zone's [`failure`]. Unlike `peak1`/`peak2` it does not depend on
+/// whether the failure shows as a peak or as a shoulder.
+fn propagation_peak(t: &[f64], p: &[f64], min_prominence: f64, samples: &[Sample]) -> Option<Peak> {
+    let fail_t = failure(samples)?.t;
+    peaks(t, p, min_prominence)
+        .into_iter()
+        .filter(|k| k.t > fail_t)
+        .max_by(|a, b| a.value.total_cmp(&b.value))
 }
 
 /// Rebuilds a stored row from the case's time series (`monitor_names`, `samples`) with the
@@ -433,6 +451,40 @@ mod tests {
         ];
         assert_eq!(failure(&shoulder).map(|s| s.t), Some(2.0));
         assert!(failure(&shoulder[..2]).is_none());
+    }
+
+    #[test]
+    fn propagation_peak_is_the_highest_peak_after_the_failure() {
+        let at = |s: &[Sample]| {
+            let t: Vec<f64> = s.iter().map(|s| s.t).collect();
+            let p: Vec<f64> = s.iter().map(|s| s.p_inj).collect();
+            propagation_peak(&t, &p, 0.05e6, s).map(|k| (k.t, k.value / 1e6))
+        };
+        // The failure is a peak (4.8 at t = 2): the propagation peak is the highest later
+        // one (4.7 at t = 6, not the first, 4.6 at t = 4), though lower than the failure.
+        let peak = [
+            sample(0.0, 1.0, 0.0),
+            sample(1.0, 4.0, 0.1),
+            sample(2.0, 4.8, 0.95),
+            sample(3.0, 4.5, 0.99),
+            sample(4.0, 4.6, 0.99),
+            sample(5.0, 4.5, 0.99),
+            sample(6.0, 4.7, 0.99),
+            sample(7.0, 4.2, 0.99),
+        ];
+        assert_eq!(at(&peak), Some((6.0, 4.7)));
+        // A shoulder: the first prominent peak is already the propagation peak.
+        let shoulder = [
+            sample(0.0, 1.0, 0.0),
+            sample(1.0, 6.0, 0.3),
+            sample(2.0, 6.6, 0.92),
+            sample(3.0, 6.9, 0.99),
+            sample(4.0, 6.7, 0.99),
+        ];
+        assert_eq!(at(&shoulder), Some((3.0, 6.9)));
+        // No failure, or no peak after it: none.
+        assert_eq!(at(&shoulder[..2]), None);
+        assert_eq!(at(&peak[..4]), None);
     }
 
     /// A two-phase row takes the gas pressure's first two prominent peaks and its last
