@@ -429,6 +429,17 @@ mod tests {
         }
     }
 
+    /// The zone cracks at t = 2 (6.6 MPa) while the pressure rises on to 6.9 MPa at t = 3.
+    fn shoulder() -> Vec<Sample> {
+        vec![
+            sample(0.0, 1.0, 0.0),
+            sample(1.0, 6.0, 0.3),
+            sample(2.0, 6.6, 0.92),
+            sample(3.0, 6.9, 0.99),
+            sample(4.0, 6.7, 0.99),
+        ]
+    }
+
     #[test]
     fn failure_is_the_highest_pressure_until_the_zone_cracks() {
         // A first peak (4.8 at t = 2) before the crack at t = 4: the peak.
@@ -443,12 +454,7 @@ mod tests {
         assert_eq!(failure(&peak).map(|s| s.t), Some(2.0));
         // A shoulder: the pressure keeps rising past the crack; the failure is the sample
         // that cracks, not the later maximum.
-        let shoulder = [
-            sample(0.0, 1.0, 0.0),
-            sample(1.0, 6.0, 0.3),
-            sample(2.0, 6.6, 0.92),
-            sample(3.0, 6.9, 0.99),
-        ];
+        let shoulder = shoulder();
         assert_eq!(failure(&shoulder).map(|s| s.t), Some(2.0));
         assert!(failure(&shoulder[..2]).is_none());
     }
@@ -474,13 +480,7 @@ mod tests {
         ];
         assert_eq!(at(&peak), Some((6.0, 4.7)));
         // A shoulder: the first prominent peak is already the propagation peak.
-        let shoulder = [
-            sample(0.0, 1.0, 0.0),
-            sample(1.0, 6.0, 0.3),
-            sample(2.0, 6.6, 0.92),
-            sample(3.0, 6.9, 0.99),
-            sample(4.0, 6.7, 0.99),
-        ];
+        let shoulder = shoulder();
         assert_eq!(at(&shoulder), Some((3.0, 6.9)));
         // No failure, or no peak after it: none.
         assert_eq!(at(&shoulder[..2]), None);
