@@ -1,5 +1,5 @@
 version: 0.1.0
-commit: c3746d4b3a3797fc9bbf6352ea4dec1919424c75
+commit: 41efc7075c8d2a5db4e98f97928f6e65067263e4
 study: studies/gas_control.yaml
 study_hash: fnv1a64:fce4f15e5cb4a950
 profile: ci

@@ -1,15 +1,13 @@
 version: 0.1.0
-commit: 2ffcb685a4de71ea735dd6769f5c038f035bb2eb
+commit: 41efc7075c8d2a5db4e98f97928f6e65067263e4
 study: studies/verify_kregime.yaml
 study_hash: fnv1a64:00761bf3283c4532
 profile: ci
 command:
-- /tmp/bf_b
+- /work/main/target/release/bentofrac
 - run
 - studies/verify_kregime.yaml
 - --profile
 - ci
-- --jobs
-- '1'
 - --out
-- /tmp/kr/ci100
+- target/ci-results/verify_kregime

@@ -1,5 +1,5 @@
 version: 0.1.0
-commit: f6a27c2a4ef9b4c7cd314966a42819ebcedb1aab
+commit: 41efc7075c8d2a5db4e98f97928f6e65067263e4
 study: studies/water_75_rate_x10.yaml
 study_hash: fnv1a64:c75e8a1a9c291155
 profile: ci

@@ -1,7 +1,7 @@
 version: 0.1.0
-commit: aa9d4a73a7eede8c2fda0a0c02af798c8805fb9a
+commit: 41efc7075c8d2a5db4e98f97928f6e65067263e4
 study: studies/water_anisotropic_gfc.yaml
-study_hash: fnv1a64:45f942bd83a3b597
+study_hash: fnv1a64:cf43f9507120e436
 profile: ci
 command:
 - /work/main/target/release/bentofrac

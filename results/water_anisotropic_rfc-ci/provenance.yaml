@@ -1,7 +1,7 @@
 version: 0.1.0
-commit: 435752c53232dd8bcb37b8cee0d3a3c7e9688ade
+commit: 41efc7075c8d2a5db4e98f97928f6e65067263e4
 study: studies/water_anisotropic_rfc.yaml
-study_hash: fnv1a64:d1c86aec3d8afa25
+study_hash: fnv1a64:47721699bbee157f
 profile: ci
 command:
 - /work/main/target/release/bentofrac

@@ -1,15 +1,13 @@
 version: 0.1.0
-commit: 476a11ab953755e63412f67c2234492e36aa140d
+commit: 41efc7075c8d2a5db4e98f97928f6e65067263e4
 study: studies/water_isotropic_gfc.yaml
-study_hash: fnv1a64:3c1df92b2a1d8d28
+study_hash: fnv1a64:1096c90b8dbd8459
 profile: ci
 command:
-- /tmp/h/bf31
+- /work/main/target/release/bentofrac
 - run
 - studies/water_isotropic_gfc.yaml
 - --profile
 - ci
-- --jobs
-- '1'
 - --out
-- /tmp/paper/wigfc_ci
+- target/ci-results/water_isotropic_gfc

@@ -1,15 +1,13 @@
 version: 0.1.0
-commit: b1569712b47e29006fdd7128f29bcf65f7d7089d
+commit: 41efc7075c8d2a5db4e98f97928f6e65067263e4
 study: studies/water_isotropic_rfc.yaml
-study_hash: fnv1a64:8f5d0e04dbf43a60
+study_hash: fnv1a64:0ff7bed3b6de5ff5
 profile: ci
 command:
-- /tmp/bf-ci
+- /work/main/target/release/bentofrac
 - run
 - studies/water_isotropic_rfc.yaml
 - --profile
 - ci
-- --jobs
-- '1'
 - --out
-- /tmp/ci-runs/water_isotropic_rfc
+- target/ci-results/water_isotropic_rfc

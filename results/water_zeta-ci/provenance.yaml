@@ -1,15 +1,13 @@
 version: 0.1.0
-commit: b1569712b47e29006fdd7128f29bcf65f7d7089d
+commit: 41efc7075c8d2a5db4e98f97928f6e65067263e4
 study: studies/water_zeta.yaml
-study_hash: fnv1a64:9ddc59463ca01d69
+study_hash: fnv1a64:7c77cf63f4f3ba60
 profile: ci
 command:
-- /tmp/bf-ci
+- /work/main/target/release/bentofrac
 - run
 - studies/water_zeta.yaml
 - --profile
 - ci
-- --jobs
-- '1'
 - --out
-- /tmp/ci-runs/water_zeta
+- target/ci-results/water_zeta
