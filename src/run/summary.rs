@@ -78,19 +78,21 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
         .unwrap_or(DEFAULT_PROMINENCE);
     let t: Vec<f64> = o.samples.iter().map(|s| s.t).collect();
     let p: Vec<f64> = o.samples.iter().map(|s| s.p_inj).collect();
-    let (p1, p2) = if p.iter().all(|v| v.is_finite()) {
-        first_two(&t, &p, prominence)
+    // The injection pressure's prominent peaks, none if a sample is not finite.
+    let water_peaks = if p.iter().all(|v| v.is_finite()) {
+        peaks(&t, &p, prominence)
     } else {
-        (None, None)
+        Vec::new()
     };
+    let (p1, p2) = (water_peaks.first(), water_peaks.get(1));
     let mut m: Vec<(String, Cell)> = vec![
-        ("peak1_mpa".into(), opt(p1.as_ref().map(|k| k.value / 1e6))),
-        ("peak1_time_s".into(), opt(p1.as_ref().map(|k| k.t))),
-        ("peak2_mpa".into(), opt(p2.as_ref().map(|k| k.value / 1e6))),
-        ("peak2_time_s".into(), opt(p2.as_ref().map(|k| k.t))),
+        ("peak1_mpa".into(), opt(p1.map(|k| k.value / 1e6))),
+        ("peak1_time_s".into(), opt(p1.map(|k| k.t))),
+        ("peak2_mpa".into(), opt(p2.map(|k| k.value / 1e6))),
+        ("peak2_time_s".into(), opt(p2.map(|k| k.t))),
         (
             "excess1_mpa".into(),
-            opt(p1.as_ref().map(|k| (k.value - o.pw0 - o.least_stress) / 1e6)),
+            opt(p1.map(|k| (k.value - o.pw0 - o.least_stress) / 1e6)),
         ),
     ];
     // The zone's mean gas pressure over the samples that have it (two-phase runs).
@@ -111,11 +113,7 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
         ]);
     }
     let fail = failure(&o.samples);
-    let prop = if p.iter().all(|v| v.is_finite()) {
-        propagation_peak(&t, &p, prominence, &o.samples)
-    } else {
-        None
-    };
+    let prop = fail.and_then(|f| propagation_peak(&water_peaks, f.t));
     m.extend([
         ("p_fail_mpa".into(), opt(fail.map(|s| s.p_inj / 1e6))),
         ("p_fail_time_s".into(), opt(fail.map(|s| s.t))),
@@ -239,13 +237,12 @@ pub fn failure(samples: &[Sample]) -> Option<&Sample> {
     samples[..=end].iter().max_by(|a, b| a.p_inj.total_cmp(&b.p_inj))
 }
 
-/// The propagation peak (Sect. 6.1.1's second peak): the highest prominent peak of `p(t)`
-/// after the injection zone's [`failure`]. Unlike `peak1`/`peak2` it does not depend on
-/// whether the failure shows as a peak or as a shoulder.
-fn propagation_peak(t: &[f64], p: &[f64], min_prominence: f64, samples: &[Sample]) -> Option<Peak> {
-    let fail_t = failure(samples)?.t;
-    peaks(t, p, min_prominence)
-        .into_iter()
+/// The propagation peak (Sect. 6.1.1's second peak): the highest of the prominent `peaks`
+/// after the injection zone's [`failure`] at `fail_t`. Unlike `peak1`/`peak2` it does not
+/// depend on whether the failure shows as a peak or as a shoulder.
+fn propagation_peak(peaks: &[Peak], fail_t: f64) -> Option<&Peak> {
+    peaks
+        .iter()
         .filter(|k| k.t > fail_t)
         .max_by(|a, b| a.value.total_cmp(&b.value))
 }
@@ -464,7 +461,9 @@ mod tests {
         let at = |s: &[Sample]| {
             let t: Vec<f64> = s.iter().map(|s| s.t).collect();
             let p: Vec<f64> = s.iter().map(|s| s.p_inj).collect();
-            propagation_peak(&t, &p, 0.05e6, s).map(|k| (k.t, k.value / 1e6))
+            let all = peaks(&t, &p, 0.05e6);
+            let fail_t = failure(s)?.t;
+            propagation_peak(&all, fail_t).map(|k| (k.t, k.value / 1e6))
         };
         // The failure is a peak (4.8 at t = 2): the propagation peak is the highest later
         // one (4.7 at t = 6, not the first, 4.6 at t = 4), though lower than the failure.
