@@ -86,12 +86,13 @@ struct Part {
 /// Tensile part of the split. Tangent (tensor form, ŝ = s/r, P the 2-D deviatoric projector):
 /// D⁺ = λ H(tr) I⊗I + 2μ [½A' I⊗I + ¼(H1 − H2)(I⊗ŝ + ŝ⊗I) + ½(A' − B) ŝ⊗ŝ + B P],
 /// A' = ½(H1 + H2); the ŝ terms vanish unless the principal strains straddle zero.
-fn positive_part(lambda: f64, mu: f64, eps: &Vector3<f64>) -> Part {
+/// `r` is the radius of Mohr's circle of `eps`, |((ε_xx − ε_yy)/2, ε_xy)|, the same for
+/// ε and −ε (so the two parts share it); the tangent is zero unless asked for.
+fn positive_part(lambda: f64, mu: f64, eps: &Vector3<f64>, r: f64, tangent: bool) -> Part {
     let (exx, eyy, exy) = (eps[0], eps[1], 0.5 * eps[2]);
     let tr = exx + eyy;
     let m = 0.5 * tr;
     let a = 0.5 * (exx - eyy);
-    let r = a.hypot(exy);
     let tol = ZERO_SNAP * (m.abs() + r);
     let snap = |x: f64| if x.abs() <= tol { 0.0 } else { x };
     let (e1, e2) = (snap(m + r), snap(m - r));
@@ -107,13 +108,17 @@ fn positive_part(lambda: f64, mu: f64, eps: &Vector3<f64>) -> Part {
 
     let psi = 0.5 * lambda * tp * tp + mu * (p1 * p1 + p2 * p2);
     let stress = i * (lambda * tp + mu * (p1 + p2)) + s * (2.0 * mu * b);
-    let dev = Matrix3::new(0.5, -0.5, 0.0, -0.5, 0.5, 0.0, 0.0, 0.0, 0.5);
-    let ii = i * i.transpose();
-    let eig = ii * (0.5 * am)
-        + (i * s_hat.transpose() + s_hat * i.transpose()) * (0.25 * (h1 - h2))
-        + s_hat * s_hat.transpose() * (0.5 * (am - b))
-        + dev * b;
-    let tangent = ii * (lambda * heaviside(tr)) + eig * (2.0 * mu);
+    let tangent = if tangent {
+        let dev = Matrix3::new(0.5, -0.5, 0.0, -0.5, 0.5, 0.0, 0.0, 0.0, 0.5);
+        let ii = i * i.transpose();
+        let eig = ii * (0.5 * am)
+            + (i * s_hat.transpose() + s_hat * i.transpose()) * (0.25 * (h1 - h2))
+            + s_hat * s_hat.transpose() * (0.5 * (am - b))
+            + dev * b;
+        ii * (lambda * heaviside(tr)) + eig * (2.0 * mu)
+    } else {
+        Matrix3::zeros()
+    };
     Part {
         psi,
         stress,
@@ -125,8 +130,14 @@ fn positive_part(lambda: f64, mu: f64, eps: &Vector3<f64>) -> Part {
 /// Miehe spectral split of the (modified) strain in plane strain (Eqs. 27, 29): principal in-plane
 /// strains ε1, ε2, with ε3 = ε_zz = 0.
 pub fn spectral_split(lambda: f64, mu: f64, eps: &Vector3<f64>) -> SplitResponse {
-    let pos = positive_part(lambda, mu, eps);
-    let neg = positive_part(lambda, mu, &(-eps));
+    spectral_split_with(lambda, mu, eps, true)
+}
+
+/// [`spectral_split`], with zero tangents unless `tangent`.
+fn spectral_split_with(lambda: f64, mu: f64, eps: &Vector3<f64>, tangent: bool) -> SplitResponse {
+    let r = (0.5 * (eps[0] - eps[1])).hypot(0.5 * eps[2]);
+    let pos = positive_part(lambda, mu, eps, r, tangent);
+    let neg = positive_part(lambda, mu, &(-eps), r, tangent);
     SplitResponse {
         psi_pos: pos.psi,
         psi_neg: neg.psi,
@@ -151,7 +162,12 @@ pub fn degradation_derivative(d: f64, k: f64) -> f64 {
 
 /// Degraded effective stress and tangent, Eq. 28: σ' = g σ⁺ + σ⁻ (also for σ_zz and dσ'/dε).
 pub fn degraded_stress(lambda: f64, mu: f64, eps: &Vector3<f64>, g: f64) -> DegradedStress {
-    let sp = spectral_split(lambda, mu, eps);
+    degraded_stress_with(lambda, mu, eps, g, true)
+}
+
+/// [`degraded_stress`], with a zero tangent unless `tangent`.
+fn degraded_stress_with(lambda: f64, mu: f64, eps: &Vector3<f64>, g: f64, tangent: bool) -> DegradedStress {
+    let sp = spectral_split_with(lambda, mu, eps, tangent);
     DegradedStress {
         stress: sp.stress_pos * g + sp.stress_neg,
         stress_zz: g * sp.stress_zz_pos + sp.stress_zz_neg,
@@ -171,10 +187,18 @@ pub enum EnergySplit {
 }
 
 /// Degraded stress, tangent and driving energy for the chosen split (Eq. 28 for
-/// `Spectral`; g C ε and ψ = ½ ε:C:ε for `Isotropic`).
-pub fn split_stress(split: EnergySplit, lambda: f64, mu: f64, eps: &Vector3<f64>, g: f64) -> DegradedStress {
+/// `Spectral`; g C ε and ψ = ½ ε:C:ε for `Isotropic`). Without `tangent` the spectral
+/// split leaves the tangent zero (residuals and driving forces need none).
+pub fn split_stress(
+    split: EnergySplit,
+    lambda: f64,
+    mu: f64,
+    eps: &Vector3<f64>,
+    g: f64,
+    tangent: bool,
+) -> DegradedStress {
     match split {
-        EnergySplit::Spectral => degraded_stress(lambda, mu, eps, g),
+        EnergySplit::Spectral => degraded_stress_with(lambda, mu, eps, g, tangent),
         EnergySplit::Isotropic => {
             let c = lambda + 2.0 * mu;
             let d = Matrix3::new(c, lambda, 0.0, lambda, c, 0.0, 0.0, 0.0, mu);
@@ -500,12 +524,36 @@ mod tests {
     fn isotropic_split_degrades_everything() {
         let (l, m) = lame(2.0, 0.3);
         let eps = Vector3::new(1e-3, -2e-3, 5e-4);
-        let iso = split_stress(EnergySplit::Isotropic, l, m, &eps, 0.25);
+        let iso = split_stress(EnergySplit::Isotropic, l, m, &eps, 0.25, true);
         let full = stiffness(l, m) * eps;
         assert!((iso.stress - full * 0.25).norm() < 1e-15);
         assert!((iso.psi_pos - 0.5 * eps.dot(&full)).abs() < 1e-18);
-        let sp = split_stress(EnergySplit::Spectral, l, m, &eps, 1.0);
+        let sp = split_stress(EnergySplit::Spectral, l, m, &eps, 1.0, true);
         assert!((sp.stress - full).norm() < 1e-14);
+    }
+
+    /// Without a tangent the spectral split gives the same stress, σ_zz and ψ⁺ to the bit
+    /// (residual-only assemblies and driving forces rely on it), at mixed, tensile,
+    /// compressive and repeated principal strains.
+    #[test]
+    fn the_split_without_tangent_is_the_same_stress() {
+        let (l, m) = lame(307e6, 0.4);
+        for eps in [
+            Vector3::new(1e-3, -2e-3, 5e-4),
+            Vector3::new(2e-3, 1e-3, -3e-4),
+            Vector3::new(-2e-3, -1e-3, 3e-4),
+            Vector3::new(1e-3, 1e-3, 0.0),
+        ] {
+            let full = split_stress(EnergySplit::Spectral, l, m, &eps, 0.3, true);
+            let bare = split_stress(EnergySplit::Spectral, l, m, &eps, 0.3, false);
+            assert_eq!(
+                (bare.stress, bare.stress_zz, bare.psi_pos),
+                (full.stress, full.stress_zz, full.psi_pos),
+                "{eps:?}"
+            );
+            assert_eq!(bare.tangent, Matrix3::zeros());
+            assert!(full.tangent.norm() > 0.0);
+        }
     }
 
     #[test]

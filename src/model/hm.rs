@@ -536,7 +536,7 @@ impl HmProblem {
             let g = &self.geometry.elems[e];
             let nodes = self.setup.mesh.elems()[e];
             let dq: f64 = (0..4).map(|a| g.n[q][a] * d[nodes[a]]).sum();
-            let s = split_stress(split, m.elastic.lambda, m.elastic.mu, eps, degradation(dq, k)).stress;
+            let s = split_stress(split, m.elastic.lambda, m.elastic.mu, eps, degradation(dq, k), false).stress;
             let w = g.wdet[q] / g.area();
             out[e].xx += w * s[0];
             out[e].yy += w * s[1];
@@ -1344,7 +1344,11 @@ pub(super) fn hydraulic_point(
             dk[i][j] = (1.0 - z) * dkp * iso[i];
         }
     }
+    // Z is exactly 0 below d ≈ 0.5 (tanh rounds to −1 there), so the fracture term would
+    // add zeros: skipping it leaves k and dk as they are, and spares the crack normal and
+    // the cubic law at nearly every Gauss point.
     match h.fracture {
+        _ if z == 0.0 => {}
         FracturePermeability::None => {}
         FracturePermeability::Multiplier(f) => {
             for i in 0..3 {
@@ -1437,7 +1441,7 @@ pub fn hm_element(
             stress: sig,
             tangent: dmat,
             ..
-        } = split_stress(inp.split, lam, mu, &eps, degradation(dq, inp.degradation_k));
+        } = split_stress(inp.split, lam, mu, &eps, degradation(dq, inp.degradation_k), tangent);
         let (mut div_inc, mut p, mut dp, mut gpx, mut gpy) = (0.0, 0.0, 0.0, 0.0, 0.0);
         let alpha = if flow && m.biot_intact != 1.0 {
             let h = &inp.hydraulics;
@@ -1540,6 +1544,48 @@ mod tests {
 
     fn clay() -> PoroMaterial {
         PoroMaterial::with_water(Elastic::from_young_poisson(307e6, 0.4), 0.044, 3.4e-21)
+    }
+
+    /// Below d ≈ 0.5 the transition Z(d) rounds to exactly 0, and a cracked material's
+    /// permeability and its strain derivative are the matrix's to the bit; near d = 1 the
+    /// cubic law adds to them.
+    #[test]
+    fn the_fracture_term_adds_nothing_where_the_transition_is_zero() {
+        let mat = clay();
+        let input = |fracture| ElementInput {
+            mat: &mat,
+            eps0: Sym2::new(-1e-2, 2e-3, 3e-3),
+            source: 0.0,
+            gas_source: 0.0,
+            dt: 10.0,
+            stabilisation: Stabilisation::Ppp,
+            degradation_k: 1e-6,
+            split: EnergySplit::Spectral,
+            crack_pressure: 0.0,
+            hydraulics: Hydraulics {
+                fracture,
+                ..Hydraulics::DEFAULT
+            },
+            h_e: 1e-3,
+        };
+        let cubic = input(FracturePermeability::CubicLaw {
+            residual_aperture: 1e-6,
+        });
+        let matrix = input(FracturePermeability::None);
+        let eps = Vector3::new(-8e-3, 4e-3, 5e-3);
+        for (d, grad) in [(0.0, [0.0, 0.0]), (0.3, [0.0, 400.0]), (0.5, [200.0, 0.0])] {
+            assert_eq!(transition(d, 50.0, 0.9), 0.0);
+            let (c, m) = (
+                hydraulic_point(&cubic, &eps, d, grad),
+                hydraulic_point(&matrix, &eps, d, grad),
+            );
+            assert_eq!((c.k, c.dk), (m.k, m.dk), "d = {d}");
+        }
+        let (c, m) = (
+            hydraulic_point(&cubic, &eps, 0.95, [0.0, 400.0]),
+            hydraulic_point(&matrix, &eps, 0.95, [0.0, 400.0]),
+        );
+        assert!(c.k[0] > 1e3 * m.k[0], "{:?} vs {:?}", c.k, m.k);
     }
 
     /// The tangent is the exact derivative of the residual (central differences of the

@@ -143,7 +143,7 @@ impl PhaseFieldProblem {
             let (lam, mu) = (m.elastic.lambda, m.elastic.mu);
             out[e][q] = match self.setup.criterion {
                 Criterion::Griffith { gc } => {
-                    griffith_driving_force(split_stress(split, lam, mu, eps, 1.0).psi_pos, gc, l)
+                    griffith_driving_force(split_stress(split, lam, mu, eps, 1.0, false).psi_pos, gc, l)
                 }
                 Criterion::Rankine {
                     sigma_cr,
@@ -160,7 +160,7 @@ impl PhaseFieldProblem {
                 } => {
                     let n = &hm.geometry.elems[e].n[q];
                     let dq: f64 = (0..4).map(|a| n[a] * d[elems[e][a]]).sum();
-                    let s = split_stress(split, lam, mu, eps, degradation(dq, k));
+                    let s = split_stress(split, lam, mu, eps, degradation(dq, k), false);
                     rankine_driving_force(&s.stress, s.stress_zz, sigma_cr, zeta)
                 }
             };

@@ -242,7 +242,7 @@ pub fn two_phase_element(
             stress: sig,
             tangent: dmat,
             ..
-        } = split_stress(inp.split, lam, mu, &eps, degradation(dq, inp.degradation_k));
+        } = split_stress(inp.split, lam, mu, &eps, degradation(dq, inp.degradation_k), tangent);
         let (mut div_inc, mut pw, mut pg, mut pw_n) = (0.0, 0.0, 0.0, 0.0);
         let (mut gw, mut gg) = ([0.0; 2], [0.0; 2]);
         for a in 0..4 {
