@@ -1,11 +1,13 @@
 version: 0.1.0
-commit: 4103d786d50722ae399f45d23d778c137383309f
+commit: 108b33e1de7091ec7bf8c8dbcebc38b56116310a
 study: studies/verify_terzaghi.yaml
 study_hash: fnv1a64:2633fae48c971887
 profile: null
 command:
-- ./target/release/bentofrac
+- /tmp/h/bf37
 - run
 - studies/verify_terzaghi.yaml
+- --jobs
+- '1'
 - --out
-- /tmp/ci-runs/terz-main
+- /tmp/paper/vterz
