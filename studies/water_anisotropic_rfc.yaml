@@ -87,7 +87,7 @@ checks:
     profiles: { ci: { max: 0.5 } }
   # (7,5): the paper's curve peaks "as high as 8.5 MPa" = pw0 + σ_v + σ_cr. Here the
   # injection zone's σ'_xx reaches σ_cr (p ≈ 7.8 MPa) before its σ'_yy would (≈ 8.4), so
-  # the zone fails vertically first; the peak is 8.30 MPa on the ci mesh and 8.09 at
+  # the zone fails vertically first; the peak is 8.30 MPa on the ci mesh and 8.15 at
   # paper resolution (README, "Known limitations"), with the paper's stated rate and
   # permeability (MODEL.md). As decided in issue #19, the checks state the physics: the
   # peak lies between the vertical-opening level pw0 + σ_h + σ_cr and the horizontal one
