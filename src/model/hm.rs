@@ -1344,9 +1344,10 @@ pub(super) fn hydraulic_point(
             dk[i][j] = (1.0 - z) * dkp * iso[i];
         }
     }
-    // Z is exactly 0 below d ≈ 0.5 (tanh rounds to −1 there), so the fracture term would
-    // add zeros: skipping it leaves k and dk as they are, and spares the crack normal and
-    // the cubic law at nearly every Gauss point.
+    // Where Z is exactly 0 (with the default θ_t = 50 and d_cr = 0.9, below d ≈ 0.52,
+    // where tanh rounds to −1) the fracture term would add zeros: skipping it leaves k and
+    // dk as they are, and spares the crack normal and the cubic law at nearly every Gauss
+    // point.
     match h.fracture {
         _ if z == 0.0 => {}
         FracturePermeability::None => {}
