@@ -1,13 +1,13 @@
 version: 0.1.0
-commit: c3746d4b3a3797fc9bbf6352ea4dec1919424c75
+commit: 76687685b624435dc1f508a83b1122b61c0be28b
 study: studies/gas_control.yaml
 study_hash: fnv1a64:fce4f15e5cb4a950
 profile: null
 command:
-- /tmp/bf_c374
+- /tmp/h/bf38
 - run
 - studies/gas_control.yaml
 - --jobs
-- '2'
+- '1'
 - --out
-- /tmp/paper/gc_fix
+- /tmp/paper/gc38
