@@ -4,7 +4,8 @@
 //! Run: `cargo test --release --test two_phase`.
 
 use bentofrac::case::build::build;
-use bentofrac::model::hm::Balances;
+use bentofrac::case::inventory::{Counted, Inventory};
+use bentofrac::model::hm::{Balances, FluidBalance};
 use bentofrac::solver::staggered::Simulation;
 use bentofrac::study::schema::CaseConfig;
 use bentofrac::study::validate::validate;
@@ -81,19 +82,16 @@ fn drained_water_case() -> String {
 
 /// With the gas pressure 0.1 MPa below the water pressure (held at one side) the pores
 /// stay full of water (p_c < 0: S_w = 1, dS_w/dp_c = 0) unless the water pressure drops
-/// by that much, so π = p_w and the water balance of Eq. 65 is the single-phase one: the
-/// same water pressures, displacements and phase field as `flow: water`, to the solver's
-/// tolerance, while the gas pressure does not move.
+/// by that much, so π = p_w and the water balance of Eq. 65 is the single-phase one: with
+/// incompressible water, the same water pressures, displacements and phase field as
+/// `flow: water`, to the solver's tolerance, while the gas pressure does not move. With
+/// compressible water the two-phase storage is the exact change of φ S_w (1 + p_w/K_w),
+/// which the single-phase rate form Δε_v + φ Δp_w/K_w approximates: they then differ by
+/// the density change p_w/K_w of the water that the solid's volume change moves, so by
+/// less than (largest pressure change / K_w) × the largest pressure.
 #[test]
 fn two_phase_at_full_saturation_reproduces_single_phase() {
     let drained = "{ mechanical: confining, flow: drained }";
-    let water = drained_water_case();
-    let two = water_case(
-        "two_phase",
-        r#"{ pw: "1 MPa", pg: "0.9 MPa", sigma_v: "5 MPa", sigma_h: "5 MPa" }"#,
-        drained,
-        "{ mechanical: confining, flow: drained, gas: drained }",
-    );
     // Without the phase field: at a crack tip the dilatant suction lowers p_w by more
     // than 0.1 MPa and the clay desaturates (the two models then differ, as they should).
     let no_crack = |y: String| {
@@ -102,42 +100,61 @@ fn two_phase_at_full_saturation_reproduces_single_phase() {
             "",
         )
     };
-    let (mut a, mut b) = (simulation(&no_crack(water)), simulation(&no_crack(two)));
-    run(&mut a, 120.0);
-    run(&mut b, 120.0);
-    assert_eq!(a.state.t, b.state.t);
-    let (ua, pa) = a.hm.split_state(&a.state.x);
-    let (ub, pb) = b.hm.split_state(&b.state.x);
-    let p_max = pa.iter().copied().fold(0.0, f64::max);
-    assert!(p_max > 1.5e6, "the injection raised the pressure: {p_max}");
-    assert!(a.state.d.iter().all(|&d| d == 0.0));
-    let dp = pa.iter().zip(&pb).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
-    let u_max = ua.iter().map(|u| u[0].hypot(u[1])).fold(0.0, f64::max);
-    let du = ua
-        .iter()
-        .zip(&ub)
-        .map(|(x, y)| (x[0] - y[0]).hypot(x[1] - y[1]))
-        .fold(0.0, f64::max);
-    let dd = a
-        .state
-        .d
-        .iter()
-        .zip(&b.state.d)
-        .map(|(x, y)| (x - y).abs())
-        .fold(0.0, f64::max);
-    let pg = b.hm.gas_pressure(&b.state.x).unwrap();
-    let dpg = pg.iter().map(|p| (p - 0.9e6).abs()).fold(0.0, f64::max);
-    println!("max |Δpw| {dp:.3e} Pa of {p_max:.4e}, max |Δu| {du:.3e} of {u_max:.3e}, max |Δd| {dd:.3e}, max |pg − pg0| {dpg:.3e} Pa");
-    assert!(dp <= 1e-6 * p_max, "water pressures differ by {dp} Pa");
-    assert!(du <= 1e-6 * u_max, "displacements differ by {du} m");
-    assert!(dd <= 1e-6, "phase fields differ by {dd}");
-    assert!(dpg <= 1e-6 * 0.9e6, "the gas pressure moved by {dpg} Pa");
-    assert!(b
-        .hm
-        .saturation(&b.state.x, &b.state.d)
-        .unwrap()
-        .iter()
-        .all(|&s| s == 1.0));
+    for (bulk, k_w) in [("1e20 Pa", 1e20), ("2.2 GPa", 2.2e9)] {
+        let with_fluid = |y: String| format!("{}fluid: {{ bulk_modulus: \"{bulk}\" }}\n", no_crack(y));
+        let water = drained_water_case();
+        let two = water_case(
+            "two_phase",
+            r#"{ pw: "1 MPa", pg: "0.9 MPa", sigma_v: "5 MPa", sigma_h: "5 MPa" }"#,
+            drained,
+            "{ mechanical: confining, flow: drained, gas: drained }",
+        );
+        let (mut a, mut b) = (simulation(&with_fluid(water)), simulation(&with_fluid(two)));
+        run(&mut a, 120.0);
+        run(&mut b, 120.0);
+        assert_eq!(a.state.t, b.state.t);
+        let (ua, pa) = a.hm.split_state(&a.state.x);
+        let (ub, pb) = b.hm.split_state(&b.state.x);
+        let p_max = pa.iter().copied().fold(0.0, f64::max);
+        assert!(p_max > 1.5e6, "the injection raised the pressure: {p_max}");
+        assert!(a.state.d.iter().all(|&d| d == 0.0));
+        let dp = pa.iter().zip(&pb).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+        let u_max = ua.iter().map(|u| u[0].hypot(u[1])).fold(0.0, f64::max);
+        let du = ua
+            .iter()
+            .zip(&ub)
+            .map(|(x, y)| (x[0] - y[0]).hypot(x[1] - y[1]))
+            .fold(0.0, f64::max);
+        let dd = a
+            .state
+            .d
+            .iter()
+            .zip(&b.state.d)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        let pg = b.hm.gas_pressure(&b.state.x).unwrap();
+        let dpg = pg.iter().map(|p| (p - 0.9e6).abs()).fold(0.0, f64::max);
+        println!(
+            "K_w {bulk}: max |Δpw| {dp:.3e} Pa of {p_max:.4e}, max |Δu| {du:.3e} of {u_max:.3e}, \
+             max |Δd| {dd:.3e}, max |pg − pg0| {dpg:.3e} Pa"
+        );
+        if k_w > 1e19 {
+            assert!(dp <= 1e-6 * p_max, "water pressures differ by {dp} Pa");
+            assert!(du <= 1e-6 * u_max, "displacements differ by {du} m");
+        } else {
+            let density_change = (p_max - 1e6) / k_w;
+            assert!(dp <= density_change * p_max, "water pressures differ by {dp} Pa");
+            assert!(du <= density_change * u_max, "displacements differ by {du} m");
+        }
+        assert!(dd <= 1e-6, "phase fields differ by {dd}");
+        assert!(dpg <= 1e-6 * 0.9e6, "the gas pressure moved by {dpg} Pa");
+        assert!(b
+            .hm
+            .saturation(&b.state.x, &b.state.d)
+            .unwrap()
+            .iter()
+            .all(|&s| s == 1.0));
+    }
 }
 
 /// Helium injected at 0.001 kg/(m³ s) into a slot of 10 Pa entry value on the paper's
@@ -171,11 +188,43 @@ solver: { monotone_history: true }
 time: { end: "2000 s", dt0: "5 s", dt_max: "100 s" }
 "#;
 
+/// Each fluid's inventory of `sim` (kept in step with it by [`Inventories::check`]).
+struct Inventories {
+    water: Inventory,
+    gas: Inventory,
+    totals: [FluidBalance; 2],
+}
+
+const WATER: Counted = Counted::Water { density: 1000.0 };
+
+impl Inventories {
+    fn new(sim: &Simulation) -> Self {
+        let c = sim.hm.fluid_content(&sim.state.x, &sim.state.d).unwrap();
+        Self {
+            water: Inventory::new(&c, WATER),
+            gas: Inventory::new(&c, Counted::Gas),
+            totals: Default::default(),
+        }
+    }
+
+    /// Adds a step's balances and checks the state after it.
+    fn check(&mut self, sim: &Simulation, b: &Balances) {
+        for (t, f) in self.totals.iter_mut().zip([b.water.unwrap(), b.gas.unwrap()]) {
+            t.injected += f.injected;
+            t.outflow += f.outflow;
+        }
+        let c = sim.hm.fluid_content(&sim.state.x, &sim.state.d).unwrap();
+        self.water.check(&c, WATER, &self.totals[0]);
+        self.gas.check(&c, Counted::Gas, &self.totals[1]);
+    }
+}
+
 /// Sect. 6.2 on a coarse mesh: gas injected into a zone of 10 Pa entry value in a matrix
 /// of 18 MPa, both fluids leaving through the Eq. 69 right side, to 2000 s, through the
 /// zone's failure (about 900 s). Each step's balance of each fluid (injected = stored
-/// change + outflow) closes to 1e-6, the zone fills with gas, the gas pressure there rises
-/// and the clay fractures. With the history monotone within a step (`monotone_history`):
+/// change + outflow) closes to 1e-6, and so does each fluid's inventory (the mass held,
+/// from the state alone, against what entered and left since t = 0) after every step; the
+/// zone fills with gas, the gas pressure there rises and the clay fractures. With the history monotone within a step (`monotone_history`):
 /// otherwise the staggered iteration cycles once the zone fails (d lowers the entry value,
 /// the clay desaturates, π and with it the driving force change, and d falls back).
 /// The gas pressure stays physical at every step: no node falls more than 0.15 MPa below
@@ -197,8 +246,10 @@ fn gas_injection_conserves_both_fluids() {
     assert_eq!(zone.len(), 4 * 3, "the zone's nodes");
     let (mut pg_low, mut pg_high) = (f64::INFINITY, 0.0f64);
     let mut steps = Vec::new();
+    let mut inventories = Inventories::new(&sim);
     while sim.state.t < 2000.0 * (1.0 - 1e-12) {
         steps.push(step(&mut sim, 2000.0));
+        inventories.check(&sim, steps.last().unwrap());
         let pg = sim.hm.gas_pressure(&sim.state.x).unwrap();
         let (low, high) = sim.hm.gas_pressure_range(&sim.state.x).unwrap();
         let zone_high = zone.iter().map(|&n| pg[n]).fold(0.0f64, f64::max);
@@ -220,6 +271,16 @@ fn gas_injection_conserves_both_fluids() {
             assert!(f.relative_error() <= 1e-6, "step {i}: fluid {k}: {f:?}");
         }
     }
+    let (iw, ig) = (&inventories.water, &inventories.gas);
+    println!(
+        "inventory: water gap {:.3e} kg/m (largest relative {:.2e}), gas gap {:.3e} kg/m (largest relative {:.2e})",
+        iw.gap,
+        iw.max_relative_error.unwrap(),
+        ig.gap,
+        ig.max_relative_error.unwrap()
+    );
+    assert!(iw.max_relative_error.unwrap() <= 1e-6, "water inventory: {iw:?}");
+    assert!(ig.max_relative_error.unwrap() <= 1e-6, "gas inventory: {ig:?}");
     let pg1 = sim.hm.max_gas_pressure(&sim.state.x).unwrap();
     let s = sim.hm.saturation(&sim.state.x, &sim.state.d).unwrap();
     let smin = s.iter().copied().fold(1.0, f64::min);
@@ -238,6 +299,47 @@ fn gas_injection_conserves_both_fluids() {
     assert!(smin < 0.1, "the injection zone holds gas: min S_w = {smin}");
     let dmax = sim.state.d.iter().copied().fold(0.0, f64::max);
     assert!(dmax > 0.95, "the gas pressure fractured the clay: max d = {dmax}");
+}
+
+/// The same case with the paper's chain-rule storage (`saturation_storage: chain_rule`):
+/// the step balances still close (they hold the residual's own storage), but the
+/// inventory shows what that form does not store: water vanishes (a negative gap) and
+/// gas appears (a positive one) as the zone and the clay beside it desaturate with d,
+/// by far more than the 1e-6 the conservative storage closes to.
+#[test]
+fn the_chain_rule_storage_loses_water_that_the_inventory_finds() {
+    let yaml = GAS_INJECTION.replace(
+        "flow: two_phase\n",
+        "flow: two_phase\ntwo_phase: { saturation_storage: chain_rule }\n",
+    );
+    assert_ne!(yaml, GAS_INJECTION);
+    let mut sim = simulation(&yaml);
+    let mut inventories = Inventories::new(&sim);
+    let mut worst_step = 0.0f64;
+    while sim.state.t < 2000.0 * (1.0 - 1e-12) {
+        let b = step(&mut sim, 2000.0);
+        worst_step = worst_step
+            .max(b.water.unwrap().relative_error())
+            .max(b.gas.unwrap().relative_error());
+        inventories.check(&sim, &b);
+    }
+    let (iw, ig) = (&inventories.water, &inventories.gas);
+    println!(
+        "chain rule: worst step balance {worst_step:.2e}; inventory water gap {:.3e} kg/m ({:.2e}), gas gap {:.3e} kg/m ({:.2e})",
+        iw.gap,
+        iw.max_relative_error.unwrap(),
+        ig.gap,
+        ig.max_relative_error.unwrap()
+    );
+    assert!(worst_step <= 1e-6, "the step balances close: {worst_step}");
+    assert!(
+        iw.gap < 0.0 && iw.max_relative_error.unwrap() > 1e-3,
+        "water vanished: {iw:?}"
+    );
+    assert!(
+        ig.gap > 0.0 && ig.max_relative_error.unwrap() > 1e-3,
+        "gas appeared: {ig:?}"
+    );
 }
 
 /// The 1-D drainage problem of `verify::two_phase_1d` (helium pushed into a water-filled

@@ -72,6 +72,18 @@ impl CaseLog {
         ));
     }
 
+    /// Each fluid's inventory after a step: the gap between the mass held and the mass
+    /// that the balances say entered and left, since t = 0.
+    pub fn inventory(&mut self, water: &super::Inventory, gas: &super::Inventory) {
+        self.line(format_args!(
+            "  inventory, kg/m: water gap {:.3e}, gas gap {:.3e}; largest relative errors water {:.2e}, gas {:.2e}",
+            water.gap,
+            gas.gap,
+            water.max_relative_error.unwrap_or(0.0),
+            gas.max_relative_error.unwrap_or(0.0)
+        ));
+    }
+
     /// The resolved parameters of a case, with units, for the top of its log.
     pub fn describe(&mut self, sim: &Simulation, spec: &CaseSpec) {
         let hm = &sim.hm.setup;

@@ -8,6 +8,7 @@
 
 pub mod build;
 pub mod cut;
+pub mod inventory;
 pub mod log;
 pub mod metrics;
 pub mod series;
@@ -22,6 +23,7 @@ use crate::output::fields::FieldWriter;
 use crate::solver::staggered::Timings;
 use crate::spec::CaseSpec;
 use cut::CutMetrics;
+use inventory::{Counted, Inventory};
 use log::CaseLog;
 use metrics::{fracture_shape, sample, touches_outer_side};
 use series::write_timeseries;
@@ -72,6 +74,10 @@ pub struct CaseOutcome {
     pub mass_error_max_water: Option<f64>,
     /// The same for the gas (None unless two-phase).
     pub mass_error_max_gas: Option<f64>,
+    /// Each fluid's inventory against its cumulated balance at every accepted step
+    /// (two-phase runs; None otherwise): the largest relative error and the last gap.
+    pub inventory_water: Option<InventoryOutcome>,
+    pub inventory_gas: Option<InventoryOutcome>,
     /// Smallest nodal gas pressure of any accepted step, Pa (None unless two-phase): an
     /// absolute pressure, so a negative value marks a non-physical state.
     pub pg_min: Option<f64>,
@@ -101,12 +107,34 @@ impl CaseOutcome {
             wall_s,
             mass_error_max_water: None,
             mass_error_max_gas: None,
+            inventory_water: None,
+            inventory_gas: None,
             pg_min: None,
             pg_max: None,
             two_phase: false,
             cuts: Vec::new(),
             timings: Timings::default(),
         }
+    }
+}
+
+/// What a fluid's [`Inventory`] found over a run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InventoryOutcome {
+    /// The largest |mass(t) − mass(0) − (injected − outflow)| over its scale, at any
+    /// accepted step.
+    pub max_relative_error: f64,
+    /// mass − mass(0) − (injected − outflow) at the last state, kg/m: negative where fluid
+    /// vanished, positive where it was created.
+    pub gap: f64,
+}
+
+impl InventoryOutcome {
+    fn of(i: &Inventory) -> Option<Self> {
+        i.max_relative_error.map(|max_relative_error| Self {
+            max_relative_error,
+            gap: i.gap,
+        })
     }
 }
 
@@ -152,6 +180,14 @@ pub fn run(
     let mut status = Status::Ok;
     let (mut steps, mut rejected) = (0, 0);
     let (mut water_tally, mut gas_tally) = (MassTally::default(), MassTally::default());
+    // Two-phase runs: each fluid's inventory, from the state alone.
+    let water = Counted::Water {
+        density: spec.fluid.density,
+    };
+    let mut inventories = sim
+        .hm
+        .fluid_content(&sim.state.x, &sim.state.d)
+        .map(|c| (Inventory::new(&c, water), Inventory::new(&c, Counted::Gas)));
     let (mut pg_min, mut pg_max): (Option<f64>, Option<f64>) = (None, None);
     let mut x_start = sim.state.x.clone();
     let mut d_start = sim.state.d.clone();
@@ -196,6 +232,13 @@ pub fn run(
                 if let Some(b) = b.gas {
                     gas_tally.add(&b);
                     log.balance("gas", &b, &gas_tally);
+                }
+                if let (Some((iw, ig)), Some(c)) =
+                    (inventories.as_mut(), sim.hm.fluid_content(&sim.state.x, &sim.state.d))
+                {
+                    iw.check(&c, water, &water_tally.total);
+                    ig.check(&c, Counted::Gas, &gas_tally.total);
+                    log.inventory(iw, ig);
                 }
                 if let Some((low, high)) = sim.hm.gas_pressure_range(&sim.state.x) {
                     pg_min = Some(pg_min.map_or(low, |m| m.min(low)));
@@ -302,6 +345,8 @@ pub fn run(
         wall_s,
         mass_error_max_water: water_tally.max_relative_error,
         mass_error_max_gas: gas_tally.max_relative_error,
+        inventory_water: inventories.as_ref().and_then(|(w, _)| InventoryOutcome::of(w)),
+        inventory_gas: inventories.as_ref().and_then(|(_, g)| InventoryOutcome::of(g)),
         pg_min,
         pg_max,
         two_phase: sim.hm.is_two_phase(),

@@ -28,7 +28,7 @@ use crate::model::boundary::{
     normal_component, spring_edge, Boundaries, FlowBc, Fluid, MechanicalBc, Outflow, Stiffness,
 };
 use crate::model::two_phase::{
-    self, node_saturation, two_phase_element, NodeSaturation, Stored, TwoPhaseParams, OFF_PG,
+    self, two_phase_element, ElementContent, SaturationStorage, Stored, TwoPhaseParams, OFF_PG,
 };
 use nalgebra::{Matrix3, Vector3};
 use std::cell::OnceCell;
@@ -472,6 +472,67 @@ impl HmProblem {
         s.materials[s.elem_material[self.node_elem[n]]].entry_value
     }
 
+    /// S_w and its slope at every node of state `x` with phase field `d`, for the entry
+    /// value of the node's first element (empty unless two-phase): the lumped storage's,
+    /// once per node.
+    fn nodal_saturations(&self, x: &[f64], d: &[f64]) -> Vec<Saturation> {
+        if !self.is_two_phase() {
+            return Vec::new();
+        }
+        (0..self.dofs.n_nodes())
+            .map(|n| self.node_saturation(n, self.node_pc(n, x), d[n]))
+            .collect()
+    }
+
+    /// The nodal saturations of element `e` for its own entry value: `per_node`'s
+    /// ([`Self::nodal_saturations`] of the same `x` and `d`) where the node's first element
+    /// has that entry value, evaluated afresh at a material interface.
+    fn element_saturations(&self, e: usize, x: &[f64], d: &[f64], per_node: &[Saturation]) -> [Saturation; 4] {
+        let s = &self.setup;
+        let pe = s.materials[s.elem_material[e]].entry_value;
+        s.mesh.elems()[e].map(|n| {
+            if self.node_entry_value(n) == pe {
+                per_node[n]
+            } else {
+                let z = transition(d[n], s.hydraulics.theta_t, s.hydraulics.d_cr);
+                two_phase::pore_saturation(&s.two_phase, pe, self.node_pc(n, x), z)
+            }
+        })
+    }
+
+    /// The water and gas element `e` holds at state `x` with phase field `d`
+    /// (`per_node` as for [`Self::element_saturations`]).
+    fn element_content(&self, e: usize, x: &[f64], d: &[f64], per_node: &[Saturation]) -> ElementContent {
+        let s = &self.setup;
+        let mut xe = [0.0; 16];
+        for (v, &dof) in xe.iter_mut().zip(self.element_dofs(e)) {
+            *v = x[dof];
+        }
+        let nodes = s.mesh.elems()[e];
+        let sat = self.element_saturations(e, x, d, per_node).map(|p| p.s_w);
+        two_phase::element_content(
+            &self.geometry.elems[e],
+            &self.element_input(e, 0.0),
+            &s.two_phase,
+            &xe,
+            &nodes.map(|n| d[n]),
+            &sat,
+        )
+    }
+
+    /// Each element's water (volume at the reference density, m²/m) and gas (kg/m) at
+    /// state `x` with phase field `d`, from the state alone: the inventory that the
+    /// two-phase storage changes by ([`two_phase::element_content`]); `None` unless
+    /// two-phase.
+    pub fn fluid_content(&self, x: &[f64], d: &[f64]) -> Option<Vec<Stored>> {
+        self.is_two_phase().then(|| {
+            let per_node = self.nodal_saturations(x, d);
+            (0..self.setup.mesh.n_elems())
+                .map(|e| self.element_content(e, x, d, &per_node).total())
+                .collect()
+        })
+    }
+
     /// Nodal gas pressures of a state; `None` unless two-phase.
     pub fn gas_pressure(&self, x: &[f64]) -> Option<Vec<f64>> {
         self.is_two_phase()
@@ -688,7 +749,7 @@ impl HmProblem {
             d_n: d,
             t,
             dt,
-            start_saturation: OnceCell::new(),
+            start_content: OnceCell::new(),
         }
     }
 }
@@ -784,8 +845,9 @@ pub struct HmStep<'a> {
     d_n: &'a [f64],
     t: f64,
     dt: f64,
-    /// Nodal S_w at the step's start (two-phase), evaluated at the first assembly.
-    start_saturation: OnceCell<Vec<f64>>,
+    /// Each element's content at the step's start (two-phase), evaluated at the first
+    /// assembly.
+    start_content: OnceCell<Vec<ElementContent>>,
 }
 
 impl<'a> HmStep<'a> {
@@ -793,28 +855,23 @@ impl<'a> HmStep<'a> {
     /// the two-phase storage uses it.
     pub fn with_start_damage(mut self, d_n: &'a [f64]) -> Self {
         self.d_n = d_n;
-        self.start_saturation = OnceCell::new();
+        self.start_content = OnceCell::new();
         self
     }
 
-    /// S_w and its slope at every node of state `x`, for the entry value of the node's
-    /// first element (empty unless two-phase): the lumped storage's, once per node.
-    fn nodal_saturations(&self, x: &[f64]) -> Vec<Saturation> {
-        let pb = self.problem;
-        if !pb.is_two_phase() {
-            return Vec::new();
-        }
-        (0..pb.dofs.n_nodes())
-            .map(|n| pb.node_saturation(n, pb.node_pc(n, x), self.d[n]))
-            .collect()
-    }
-
-    /// Nodal S_w at the step's start, as [`Self::nodal_saturations`].
-    fn start_saturations(&self) -> &[f64] {
-        self.start_saturation.get_or_init(|| {
+    /// Each element's content at the step's start: at the start's phase field, or with
+    /// [`SaturationStorage::ChainRule`] at the current one (the saturation's change through
+    /// d then goes unstored).
+    fn start_contents(&self) -> &[ElementContent] {
+        self.start_content.get_or_init(|| {
             let pb = self.problem;
-            (0..pb.dofs.n_nodes())
-                .map(|n| pb.node_saturation(n, pb.node_pc(n, self.x_n), self.d_n[n]).s_w)
+            let d = match pb.setup.two_phase.storage {
+                SaturationStorage::Conservative => self.d_n,
+                SaturationStorage::ChainRule => self.d,
+            };
+            let per_node = pb.nodal_saturations(self.x_n, d);
+            (0..pb.setup.mesh.n_elems())
+                .map(|e| pb.element_content(e, self.x_n, d, &per_node))
                 .collect()
         })
     }
@@ -847,7 +904,7 @@ impl Default for ElementWork {
 impl HmStep<'_> {
     /// Element `e`'s residual, reference magnitudes, stored volume and, with `tangent`,
     /// tangent at state `x`; `now` holds the nodal saturations of `x`
-    /// ([`Self::nodal_saturations`]).
+    /// ([`HmProblem::nodal_saturations`]).
     fn element(&self, e: usize, x: &[f64], now: &[Saturation], tangent: bool, w: &mut ElementWork) {
         let pb = self.problem;
         let s = &pb.setup;
@@ -862,22 +919,7 @@ impl HmStep<'_> {
         let de = nodes.map(|n| self.d[n]);
         let g = &pb.geometry.elems[e];
         if pb.is_two_phase() {
-            let start = self.start_saturations();
-            let pe = input.mat.entry_value;
-            // A node whose first element has another entry value (at a material
-            // interface) takes this element's.
-            let nodal = nodes.map(|n| {
-                if pb.node_entry_value(n) == pe {
-                    NodeSaturation {
-                        now: now[n],
-                        start: start[n],
-                    }
-                } else {
-                    let z = |d: f64| transition(d, s.hydraulics.theta_t, s.hydraulics.d_cr);
-                    let (pc, pc_n) = (pb.node_pc(n, x), pb.node_pc(n, self.x_n));
-                    node_saturation(&s.two_phase, pe, pc, z(self.d[n]), pc_n, z(self.d_n[n]))
-                }
-            });
+            let nodal = pb.element_saturations(e, x, self.d, now);
             w.stored = two_phase_element(
                 g,
                 &input,
@@ -886,6 +928,7 @@ impl HmStep<'_> {
                 &w.xn,
                 &de,
                 &nodal,
+                &self.start_contents()[e],
                 tangent,
                 &mut w.k,
                 &mut w.r,
@@ -988,7 +1031,7 @@ impl HmStep<'_> {
         let s = &pb.setup;
         let nf = pb.nf;
         let mut w = ElementWork::default();
-        let now = self.nodal_saturations(x);
+        let now = pb.nodal_saturations(x, self.d);
         // Mass-balance rows of the whole mesh, before any is replaced by a constraint;
         // every material holds the same water, so one density turns volumes into mass.
         let mut rows = vec![0.0; pb.dofs.n_dofs()];
@@ -1054,7 +1097,7 @@ impl HmStep<'_> {
             }
         }
         let mut w = ElementWork::default();
-        let now = self.nodal_saturations(x);
+        let now = pb.nodal_saturations(x, self.d);
         for e in 0..s.mesh.n_elems() {
             self.element(e, x, &now, tangent, &mut w);
             let d = pb.element_dofs(e);
@@ -1305,6 +1348,25 @@ pub(super) struct HydraulicPoint {
     pub dk: [[f64; 3]; 3],
 }
 
+/// The real strain ε = ε̃ − ε0 (Voigt ε̃ with engineering shear): porosity and aperture
+/// follow deformation, not the fictitious ε0.
+pub(super) fn real_strain(inp: &ElementInput, eps_tilde: &Vector3<f64>) -> Sym2 {
+    Sym2::new(
+        eps_tilde[0] - inp.eps0.xx,
+        eps_tilde[1] - inp.eps0.yy,
+        0.5 * eps_tilde[2] - inp.eps0.xy,
+    )
+}
+
+/// Porosity at real strain `eps` and its derivative in ε_v (φ0 without the update).
+pub(super) fn point_porosity(inp: &ElementInput, eps: &Sym2) -> (f64, f64) {
+    if inp.hydraulics.porosity_update {
+        porosity(inp.mat.porosity, eps.trace())
+    } else {
+        (inp.mat.porosity, 0.0)
+    }
+}
+
 pub(super) fn hydraulic_point(
     inp: &ElementInput,
     eps_tilde: &Vector3<f64>,
@@ -1313,17 +1375,8 @@ pub(super) fn hydraulic_point(
 ) -> HydraulicPoint {
     let m = inp.mat;
     let h = &inp.hydraulics;
-    // The real strain: porosity and aperture follow deformation, not the fictitious ε0.
-    let eps = Sym2::new(
-        eps_tilde[0] - inp.eps0.xx,
-        eps_tilde[1] - inp.eps0.yy,
-        0.5 * eps_tilde[2] - inp.eps0.xy,
-    );
-    let (phi, dphi) = if h.porosity_update {
-        porosity(m.porosity, eps.trace())
-    } else {
-        (m.porosity, 0.0)
-    };
+    let eps = real_strain(inp, eps_tilde);
+    let (phi, dphi) = point_porosity(inp, &eps);
     let (kp, dkp) = if h.kozeny_carman {
         let (k, dk) = kozeny_carman(m.permeability, m.porosity, phi);
         (k, dk * dphi)

@@ -4,20 +4,28 @@
 //! Momentum (Eq. 64): ∫ ∇ˢη : σ' − ∫ π ∇·η = ∫ η·t̄, with the average pore pressure
 //! π = S_w p_w + (1 − S_w) p_g = p_g − S_w p_c (MODEL.md "Mechanics").
 //!
-//! Water (Eq. 65, volume form, times Δt):
-//! ∫ θ [S_w Δε_v + φ S_w Δp_w/K_w + φ (S_w − S_wₙ) − Δt s_w/ρ_w] + Δt ∫ ∇θ·(k k_rw/μ_w)∇p_w
-//! + Eq. 68 on p_w.
+//! Water (Eq. 65, volume form, times Δt) and gas (Eq. 66 in mass form with the ideal gas
+//! ρ_g = p_g M/(R T), MODEL.md "Flow"), per node a of an element:
+//! ΔW_a − Δt ∫ θ s_w/ρ_w + Δt ∫ ∇θ·(k k_rw/μ_w)∇p_w + Eq. 68 on p_w,
+//! ΔG_a − Δt ∫ θ s_g + Δt ∫ ∇θ·ρ_g (k k_rg/μ_g)∇p_g + ρ̄_g × Eq. 68 on p_g
+//! (ρ̄_g of the element-mean gas pressure), where ΔW_a and ΔG_a are the exact changes over
+//! the step of the water and gas the element holds at node a ([`element_content`]):
+//! W_a = (∫ N_a φ) S_w,a + ∫ N_a φ S_w p_w/K_w, G_a = (∫ N_a φ) ρ_g,a S_g,a.
+//! The first part of W_a is the pore water, the second the extra water that compression
+//! packs into it (the linearised density ρ_w (1 + p_w/K_w)); expanding ΔW gives Eq. 65's
+//! S_w Δε_v + φ Δ S_w + φ S_w Δp_w/K_w, expanding ΔG Eq. 66's terms, but as differences of
+//! one state function the stored masses are exact whatever the step, and the domain's
+//! inventory Σ W, Σ G closes against what entered and left (mass-conservative, Celia et
+//! al. 1990). The saturations of the pore terms are lumped at the nodes (each node's own
+//! saturation and gas density, weighted by ∫ N_a φ); the compression term, the fluxes and
+//! π are taken at the Gauss points.
 //!
-//! Gas (Eq. 66 in mass form with the ideal gas ρ_g = p_g M/(R T), MODEL.md "Flow"):
-//! ∫ θ [ρ_g S_g Δε_v + φ (ρ_g S_g − ρ_gₙ S_gₙ) − Δt s_g] + Δt ∫ ∇θ·ρ_g (k k_rg/μ_g)∇p_g
-//! + ρ̄_g × Eq. 68 on p_g (ρ̄_g of the element-mean gas pressure).
+//! The start-of-step content is evaluated with the phase field at the step's start, so a
+//! saturation change caused by d (the entry value blended by Z(d), Eqs. 54, 58) is stored
+//! like any other ([`SaturationStorage::Conservative`]). The paper's chain rule
+//! φ ∂S/∂p_c ṗ_c (Eqs. 50–51, 65–66) drops that part; [`SaturationStorage::ChainRule`]
+//! reproduces it by evaluating the start content at the current d.
 //!
-//! The saturation changes enter as differences S − Sₙ, not as (∂S/∂p_c) Δp_c (the
-//! mass-conservative form of Celia et al. 1990), so the stored masses are exact whatever
-//! the step; the old saturation is evaluated with the phase field at the step's start.
-//! The terms φ (S_w − S_wₙ) and φ (ρ_g S_g − ρ_gₙ S_gₙ) are lumped at the nodes (each
-//! node's own saturation and density, weighted by ∫ N_a φ); the other storage terms, the
-//! fluxes and π are taken at the Gauss points.
 //! S_g = 1 − S_w; the derivative of the storage with respect to p_c appears only in the
 //! tangent. Near full saturation dS_w/dp_c → 0 (`retention::van_genuchten`), so the gas
 //! equation of a water-filled matrix keeps only its small gas capacity φ S_g ρ_g/p_g, its
@@ -25,7 +33,10 @@
 //! a well-posed diffusion problem for p_g, and the tangent stays continuous across
 //! p_c = 0 (S_w = 1, zero slope on both sides).
 
-use super::hm::{add_momentum, hydraulic_point, modified_strain, ppp_matrix, ElementInput, Stabilisation};
+use super::hm::{
+    add_momentum, hydraulic_point, modified_strain, point_porosity, ppp_matrix, real_strain, ElementInput,
+    Stabilisation,
+};
 use crate::fem::ElementGeometry;
 use crate::material::hydraulics::{blend, transition};
 use crate::material::relperm::{
@@ -76,6 +87,21 @@ pub struct TwoPhaseParams {
     pub fracture_entry_value: f64,
     pub blend: RetentionBlend,
     pub matrix_gas: MatrixGasRelPerm,
+    pub storage: SaturationStorage,
+}
+
+/// How the storage counts the saturation change of a step (MODEL.md, "Decisions taken
+/// after the gas studies ran").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SaturationStorage {
+    /// The exact change of each fluid's content, the change of S through d included:
+    /// mass-conservative, so an element that fractures at fixed p_c and loses its water
+    /// (S_w from about 1 to about 0) expels that water into its neighbours.
+    #[default]
+    Conservative,
+    /// The paper's φ ∂S/∂p_c ṗ_c (Eqs. 50–51, 65–66): the change through d is not stored,
+    /// so that water vanishes (and the gas that fills the fracture appears) unaccounted.
+    ChainRule,
 }
 
 impl Default for TwoPhaseParams {
@@ -88,6 +114,7 @@ impl Default for TwoPhaseParams {
             fracture_entry_value: PE_FRACTURE,
             blend: RetentionBlend::EntryValue,
             matrix_gas: MatrixGasRelPerm::default(),
+            storage: SaturationStorage::Conservative,
         }
     }
 }
@@ -131,31 +158,6 @@ pub fn pore_saturation(params: &TwoPhaseParams, pe_matrix: f64, pc: f64, z: f64)
     }
 }
 
-/// The saturations of the lumped storage at one node of an element: S_w and its slope at
-/// the trial state, and S_w at the step's start. Nodes shared by elements of one entry
-/// value share them, so a caller evaluates them once per node rather than per element.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct NodeSaturation {
-    pub now: Saturation,
-    pub start: f64,
-}
-
-/// [`NodeSaturation`] of a node with capillary pressure `pc` and transition value `z`
-/// (`pc_n`, `z_n` at the step's start), for matrix entry value `pe_matrix`.
-pub fn node_saturation(
-    params: &TwoPhaseParams,
-    pe_matrix: f64,
-    pc: f64,
-    z: f64,
-    pc_n: f64,
-    z_n: f64,
-) -> NodeSaturation {
-    NodeSaturation {
-        now: pore_saturation(params, pe_matrix, pc, z),
-        start: pore_saturation(params, pe_matrix, pc_n, z_n).s_w,
-    }
-}
-
 /// Retention (Eq. 58) and relative permeabilities (Eqs. 59–63) at capillary pressure
 /// `pc` where the transition function is `z` = Z(d) (Eq. 55) and the matrix entry value
 /// is `pe_matrix` (`water_viscosity` enters the viscosity ratio of Eq. 63). Each property is blended between its matrix and fracture value by
@@ -188,15 +190,78 @@ pub struct Stored {
     pub gas: f64,
 }
 
+/// The fluids an element holds, per node a (the storage of row a, see the module doc):
+/// water as volume at the reference density, m² per metre of thickness (W_a), and gas
+/// mass, kg/m (G_a).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ElementContent {
+    pub water: [f64; 4],
+    pub gas: [f64; 4],
+}
+
+impl ElementContent {
+    /// The element's water volume and gas mass.
+    pub fn total(&self) -> Stored {
+        Stored {
+            water: self.water.iter().sum(),
+            gas: self.gas.iter().sum(),
+        }
+    }
+}
+
+/// W_a and G_a of one element at local state `x` (per node u_x, u_y, p_w, p_g) with nodal
+/// phase field `d` and nodal water saturations `s_nodal` (this element's entry value):
+/// the content whose change the storage of [`two_phase_element`] is, evaluated the same
+/// way.
+pub fn element_content(
+    g: &ElementGeometry,
+    inp: &ElementInput,
+    tp: &TwoPhaseParams,
+    x: &[f64],
+    d: &[f64; 4],
+    s_nodal: &[f64; 4],
+) -> ElementContent {
+    const NF: usize = 4;
+    let m = inp.mat;
+    let hy = &inp.hydraulics;
+    let mut c = ElementContent::default();
+    let mut pore = [0.0; 4];
+    for q in 0..4 {
+        let (w, n, dn) = (g.wdet[q], &g.n[q], &g.grad[q]);
+        let eps = modified_strain(dn, NF, |i| x[i], &inp.eps0);
+        let (phi, _) = point_porosity(inp, &real_strain(inp, &eps));
+        let at = |off: usize| (0..4).map(|a| n[a] * x[NF * a + off]).sum::<f64>();
+        let (pw, pg) = (at(OFF_PW), at(OFF_PG));
+        let dq = (0..4).map(|a| n[a] * d[a]).sum::<f64>();
+        let z = transition(dq, hy.theta_t, hy.d_cr);
+        let s = pore_saturation(tp, m.entry_value, pg - pw, z).s_w;
+        // Grouped as in the element's residual, so that both give the same bits.
+        let ww = phi * s * pw / m.fluid_bulk;
+        for a in 0..4 {
+            let wn = w * n[a];
+            pore[a] += wn * phi;
+            c.water[a] += wn * ww;
+        }
+    }
+    let cg = tp.gas.density_slope();
+    for a in 0..4 {
+        let rho = cg * x[NF * a + OFF_PG];
+        c.water[a] += pore[a] * s_nodal[a];
+        c.gas[a] = pore[a] * rho * (1.0 - s_nodal[a]);
+    }
+    c
+}
+
 /// Residual `r` and row-major tangent `k` (16 × 16) of one two-phase element; local dofs
-/// per node (u_x, u_y, p_w, p_g). `d` is the frozen nodal phase field and `nodal` the
-/// saturations of the lumped storage at the element's nodes, for this element's entry
-/// value (see [`node_saturation`]). `rref` receives per row the sum of the
-/// magnitudes of the residual's terms, with the fluid present (φ S_w p_w/K_w for water)
-/// among them, as for the single-phase element; for gas the mass the pores would hold if
-/// full of gas, φ ρ_g, since a water-filled matrix holds almost none and every term of its
-/// gas rows may vanish (a residual is then judged against the gas it could hold).
-/// Without `tangent`, `k` is left untouched (the residual of a chord step).
+/// per node (u_x, u_y, p_w, p_g). `d` is the frozen nodal phase field, `nodal` the nodal
+/// saturations of `x` for this element's entry value and `start` the element's content at
+/// the step's start ([`element_content`]); returns the content's change. `rref` receives
+/// per row the sum of the magnitudes of the residual's terms, with the fluid present
+/// (φ S_w p_w/K_w for water) among them, as for the single-phase element; for gas the mass
+/// the pores would hold if full of gas, φ ρ_g, since a water-filled matrix holds almost
+/// none and every term of its gas rows may vanish (a residual is then judged against the
+/// gas it could hold). Without `tangent`, `k` is left untouched (the residual of a chord
+/// step).
 #[allow(clippy::too_many_arguments)]
 pub fn two_phase_element(
     g: &ElementGeometry,
@@ -205,7 +270,8 @@ pub fn two_phase_element(
     x: &[f64],
     xn: &[f64],
     d: &[f64; 4],
-    nodal: &[NodeSaturation; 4],
+    nodal: &[Saturation; 4],
+    start: &ElementContent,
     tangent: bool,
     k: &mut [f64],
     r: &mut [f64],
@@ -218,7 +284,6 @@ pub fn two_phase_element(
     }
     r[..NE].fill(0.0);
     rref[..NE].fill(0.0);
-    let mut stored = Stored::default();
     let m = inp.mat;
     let (lam, mu) = (m.elastic.lambda, m.elastic.mu);
     let (dt, kw, muw, mug) = (inp.dt, m.fluid_bulk, m.viscosity, tp.gas.viscosity);
@@ -227,6 +292,7 @@ pub fn two_phase_element(
     let mut mass = [[0.0; 4]; 4];
     let mut mvec = [0.0; 4];
     let mut phi_w = [0.0; 4];
+    let mut compression = [0.0; 4];
     let mut dphi_w = [[0.0; 8]; 4];
     for q in 0..4 {
         let w = g.wdet[q];
@@ -243,11 +309,10 @@ pub fn two_phase_element(
             tangent: dmat,
             ..
         } = split_stress(inp.split, lam, mu, &eps, degradation(dq, inp.degradation_k), tangent);
-        let (mut div_inc, mut pw, mut pg, mut pw_n) = (0.0, 0.0, 0.0, 0.0);
+        let (mut pw, mut pg, mut pw_n) = (0.0, 0.0, 0.0);
         let (mut gw, mut gg) = ([0.0; 2], [0.0; 2]);
         for a in 0..4 {
             let (pwa, pga) = (x[NF * a + OFF_PW], x[NF * a + OFF_PG]);
-            div_inc += dn[a][0] * (x[NF * a] - xn[NF * a]) + dn[a][1] * (x[NF * a + 1] - xn[NF * a + 1]);
             pw += n[a] * pwa;
             pg += n[a] * pga;
             pw_n += n[a] * xn[NF * a + OFF_PW];
@@ -256,8 +321,8 @@ pub fn two_phase_element(
                 gg[i] += dn[a][i] * pga;
             }
         }
-        // Retention at the point for π and the relative permeabilities; the storage
-        // takes the nodal saturations (below).
+        // Retention at the point for π, the relative permeabilities and the compression
+        // term; the pore storage takes the nodal saturations (below).
         let pc = pg - pw;
         let pp = pore_point(tp, m.entry_value, muw, pc, transition(dq, hy.theta_t, hy.d_cr));
         let (s, sp) = (pp.s_w, pp.ds_dpc);
@@ -294,20 +359,15 @@ pub fn two_phase_element(
         };
         let (kgw, kgg) = (kdot(gw), kdot(gg));
         let dpw = pw - pw_n;
-        // The storage of the solid's volume change and of the water's compression, at the
-        // point (the saturation changes are lumped, below): Ww and Wg with their
-        // derivatives (per unit N_b) in p_c, p_w or p_g (direct) and ε_v.
-        let ww = s * div_inc + phi * s * dpw / kw;
-        let dww_dpc = sp * div_inc + phi * sp * dpw / kw;
+        // The water that compression packs into the pores, at the point (the pore water
+        // and the gas are lumped, below): φ S_w p_w/K_w and its derivatives (per unit N_b)
+        // in p_c, p_w (direct) and ε_v. Only its change enters the residual (the start's
+        // content is subtracted below).
+        let ww = phi * s * pw / kw;
+        let dww_dpc = phi * sp * pw / kw;
         let dww_dpw = phi * s / kw;
-        let dww_dev = s + dphi * s * dpw / kw;
-        let (rho, sg) = (c * pg, 1.0 - s);
-        let wg = rho * sg * div_inc;
-        let dwg_dpc = -rho * sp * div_inc;
-        let dwg_dpg = c * sg * div_inc;
-        let dwg_dev = rho * sg;
-        stored.water += w * ww;
-        stored.gas += w * wg;
+        let dww_dev = dphi * s * pw / kw;
+        let rho = c * pg;
         let (src_w, src_g) = (dt * inp.source, dt * inp.gas_source);
         let (mw, mg) = (pp.krw / muw, rho * pp.krg / mug);
         for a in 0..4 {
@@ -324,11 +384,11 @@ pub fn two_phase_element(
             }
             let fw = dt * mw * (ax * kgw[0] + ay * kgw[1]);
             let fg = dt * mg * (ax * kgg[0] + ay * kgg[1]);
-            r[wa] += w * (n[a] * (ww - src_w) + fw);
-            r[ga] += w * (n[a] * (wg - src_g) + fg);
-            rref[wa] +=
-                w * (n[a] * ((s * div_inc).abs() + phi * s * (dpw.abs() + pw.abs()) / kw + src_w.abs()) + fw.abs());
-            rref[ga] += w * (n[a] * (wg.abs() + src_g.abs()) + fg.abs());
+            compression[a] += wn * ww;
+            r[wa] += w * (-n[a] * src_w + fw);
+            r[ga] += w * (-n[a] * src_g + fg);
+            rref[wa] += w * (n[a] * (phi * s * (dpw.abs() + pw.abs()) / kw + src_w.abs()) + fw.abs());
+            rref[ga] += w * (n[a] * src_g.abs() + fg.abs());
             mvec[a] += wn;
             // ∇N_a · (K ∇p) derivative parts that do not depend on b.
             let gw_dot = ax * kgw[0] + ay * kgw[1];
@@ -355,8 +415,8 @@ pub fn two_phase_element(
                 // Gas row.
                 let dfg_dpc = dt * rho * pp.dkrg_dpc / mug * gg_dot;
                 let dfg_dpg = dt * c * pp.krg / mug * gg_dot;
-                k[ga * NE + gb] += w * (nab * (dwg_dpg + dwg_dpc) + dt * mg * lap + (dfg_dpg + dfg_dpc) * n[b]);
-                k[ga * NE + wb] += w * (-nab * dwg_dpc - dfg_dpc * n[b]);
+                k[ga * NE + gb] += w * (dt * mg * lap + (dfg_dpg + dfg_dpc) * n[b]);
+                k[ga * NE + wb] -= w * dfg_dpc * n[b];
                 // Strain dependence: ε = (bx u_x, by u_y, by u_x + bx u_y) per node b.
                 for (col, de) in [(ib, [bx, 0.0, by]), (jb, [0.0, by, bx])] {
                     let dev = de[0] + de[1];
@@ -369,35 +429,36 @@ pub fn two_phase_element(
                         }
                     }
                     k[wa * NE + col] += w * (n[a] * dww_dev * dev + dt * mw * dfw);
-                    k[ga * NE + col] += w * (n[a] * dwg_dev * dev + dt * mg * dfg);
+                    k[ga * NE + col] += w * dt * mg * dfg;
                 }
             }
         }
     }
-    // The saturation changes and the gas held in the pores, lumped at the nodes: row a
-    // takes node a's saturations and gas densities, weighted by ∫ N_a φ. Evaluated at the
-    // Gauss points these storages are not monotone at a sharp saturation front: on a
-    // 0.5 mm mesh of the 1-D drainage test they drove the gas pressure of a water-filled
-    // node ahead of the front to −1.4 MPa. The lumped terms vanish at full saturation, so
-    // a saturated run keeps the consistent storage of `flow: water` exactly.
+    // The pore water and the gas, lumped at the nodes: row a takes node a's saturation
+    // and gas density, weighted by ∫ N_a φ. Evaluated at the Gauss points these storages
+    // are not monotone at a sharp saturation front: on a 0.5 mm mesh of the 1-D drainage
+    // test they drove the gas pressure of a water-filled node ahead of the front to
+    // −1.4 MPa. At full saturation the pore water's change is ∫ N_a Δφ = ∫ N_a Δε_v, the
+    // consistent term of `flow: water`.
+    let mut stored = Stored::default();
     for a in 0..4 {
         let (wa, ga) = (NF * a + OFF_PW, NF * a + OFF_PG);
-        let NodeSaturation { now: pp, start: s_n } = nodal[a];
-        let (s, sp, fphi) = (pp.s_w, pp.ds_dpc, phi_w[a]);
-        let (rho, rho_n) = (c * x[ga], c * xn[ga]);
-        // Water: ∫N_a φ (S_a − S_wₙ,a); gas: ∫N_a φ (ρ_a S_g,a − ρₙ S_gₙ,a).
-        let bw = s - s_n;
-        let bg = rho * (1.0 - s) - rho_n * (1.0 - s_n);
-        let (dww_dpc, dwg_dpc, dwg_dpg) = (fphi * sp, -fphi * rho * sp, fphi * c * (1.0 - s));
-        stored.water += fphi * bw;
-        stored.gas += fphi * bg;
-        r[wa] += fphi * bw;
-        r[ga] += fphi * bg;
-        rref[wa] += fphi * bw.abs();
-        rref[ga] += fphi * (rho + bg.abs());
+        let Saturation { s_w: s, ds_dpc: sp } = nodal[a];
+        let fphi = phi_w[a];
+        let rho = c * x[ga];
+        // ΔW_a = ∫N_a φ S_a + compression − W_a,ₙ; ΔG_a = ∫N_a φ ρ_a S_g,a − G_a,ₙ.
+        let dw = fphi * s + compression[a] - start.water[a];
+        let dg = fphi * rho * (1.0 - s) - start.gas[a];
+        r[wa] += dw;
+        r[ga] += dg;
+        stored.water += dw;
+        stored.gas += dg;
+        rref[wa] += dw.abs();
+        rref[ga] += fphi * rho + dg.abs();
         if !tangent {
             continue;
         }
+        let (dww_dpc, dwg_dpc, dwg_dpg) = (fphi * sp, -fphi * rho * sp, fphi * c * (1.0 - s));
         k[wa * NE + wa] -= dww_dpc;
         k[wa * NE + ga] += dww_dpc;
         k[ga * NE + ga] += dwg_dpg + dwg_dpc;
@@ -405,8 +466,8 @@ pub fn two_phase_element(
         for b in 0..4 {
             for off in 0..2 {
                 let j = 2 * b + off;
-                k[wa * NE + NF * b + off] += dphi_w[a][j] * bw;
-                k[ga * NE + NF * b + off] += dphi_w[a][j] * bg;
+                k[wa * NE + NF * b + off] += dphi_w[a][j] * s;
+                k[ga * NE + NF * b + off] += dphi_w[a][j] * rho * (1.0 - s);
             }
         }
     }
@@ -467,6 +528,155 @@ mod tests {
             hydraulics,
             h_e: 1e-3,
         }
+    }
+
+    /// The nodal saturations of a local state, as a caller evaluates them.
+    fn node_saturations(tp: &TwoPhaseParams, inp: &ElementInput, x: &[f64], d: &[f64; 4]) -> [Saturation; 4] {
+        std::array::from_fn(|a| {
+            let h = &inp.hydraulics;
+            let pc = x[4 * a + OFF_PG] - x[4 * a + OFF_PW];
+            pore_saturation(tp, inp.mat.entry_value, pc, transition(d[a], h.theta_t, h.d_cr))
+        })
+    }
+
+    /// The storage is the exact change of the content: with no flow, no source and no
+    /// stabilisation, the element's residual rows sum to content(x, d) − content(xₙ, dₙ)
+    /// for each fluid, and `stored` is that change, at a state that deforms (porosity
+    /// change), desaturates and fractures (the entry value falls with d) at once; a step
+    /// that changes nothing stores nothing.
+    #[test]
+    fn the_storage_is_the_change_of_the_content() {
+        let g = ElementGeometry::new(&[[0.0, 0.0], [1.1e-3, 0.1e-3], [1.2e-3, 0.9e-3], [-0.1e-3, 1.0e-3]]);
+        let mat = PoroMaterial {
+            entry_value: 0.3e6,
+            permeability: 0.0,
+            ..PoroMaterial::with_water(Elastic::from_young_poisson(307e6, 0.4), 0.044, 3.4e-21)
+        };
+        let inp = ElementInput {
+            gas_source: 0.0,
+            stabilisation: Stabilisation::None,
+            ..inputs(
+                &mat,
+                Hydraulics {
+                    fracture: FracturePermeability::None,
+                    ..Hydraulics::DEFAULT
+                },
+            )
+        };
+        let tp = TwoPhaseParams::default();
+        let (d, d_n) = ([0.1, 0.97, 0.99, 0.3], [0.0, 0.5, 0.6, 0.1]);
+        let (mut x, mut xn) = (vec![0.0; 16], vec![0.0; 16]);
+        for i in 0..16 {
+            let s = (i as f64 * 0.37).sin();
+            (x[i], xn[i]) = match i % 4 {
+                2 => (1e6 * (1.0 + 0.2 * s), 1e6),
+                3 => (1.3e6 + 0.4e6 * s, 1.05e6),
+                _ => (3e-5 * s, 0.5e-5 * s),
+            };
+        }
+        let content = |x: &[f64], d: &[f64; 4]| {
+            element_content(&g, &inp, &tp, x, d, &node_saturations(&tp, &inp, x, d).map(|p| p.s_w))
+        };
+        let (now, start) = (content(&x, &d), content(&xn, &d_n));
+        let (mut k, mut r, mut rref) = ([0.0; 256], [0.0; 16], [0.0; 16]);
+        let nodal = node_saturations(&tp, &inp, &x, &d);
+        let stored = two_phase_element(
+            &g, &inp, &tp, &x, &xn, &d, &nodal, &start, false, &mut k, &mut r, &mut rref,
+        );
+        let (dw, dg) = (
+            now.total().water - start.total().water,
+            now.total().gas - start.total().gas,
+        );
+        assert!(dw.abs() > 1e-3 * start.total().water && dg.abs() > 1e-3 * start.total().gas);
+        let rw: f64 = (0..4).map(|a| r[4 * a + OFF_PW]).sum();
+        let rg: f64 = (0..4).map(|a| r[4 * a + OFF_PG]).sum();
+        for (what, got, want) in [
+            ("rows w", rw, dw),
+            ("rows g", rg, dg),
+            ("stored w", stored.water, dw),
+            ("stored g", stored.gas, dg),
+        ] {
+            assert!((got - want).abs() <= 1e-12 * want.abs(), "{what}: {got} vs {want}");
+        }
+        let still = two_phase_element(
+            &g,
+            &inp,
+            &tp,
+            &xn,
+            &xn,
+            &d_n,
+            &node_saturations(&tp, &inp, &xn, &d_n),
+            &start,
+            false,
+            &mut k,
+            &mut r,
+            &mut rref,
+        );
+        assert_eq!((still.water, still.gas), (0.0, 0.0));
+    }
+
+    /// An element that opens (ε_v from 0 to 0.2) and fractures (d from 0 to 1, so its
+    /// entry value falls from 0.3 MPa to 5 Pa and it drains at the same p_c) in one step,
+    /// uniform in space: it stores exactly Δ(φ S_w) (1 + p_w/K_w) = (φ S_w − φₙ S_wₙ) V
+    /// (1 + p_w/K_w) of water, which is to say it gives up the water it held, no more. The
+    /// storage before the inventory, S_w Δε_v + φₙ₊₁ (S_w − S_wₙ) (+ φ S_w Δp_w/K_w, zero
+    /// here), differs from that by Δφ ΔS_w V: it released about 5.5 times the water the
+    /// element held.
+    #[test]
+    fn an_element_that_opens_and_drains_gives_up_the_water_it_held() {
+        let (h, ev) = (1e-3, 0.2);
+        let g = ElementGeometry::new(&[[0.0, 0.0], [h, 0.0], [h, h], [0.0, h]]);
+        let mat = PoroMaterial {
+            entry_value: 0.3e6,
+            permeability: 0.0,
+            ..PoroMaterial::with_water(Elastic::from_young_poisson(307e6, 0.4), 0.044, 3.4e-21)
+        };
+        let inp = ElementInput {
+            gas_source: 0.0,
+            stabilisation: Stabilisation::None,
+            ..inputs(
+                &mat,
+                Hydraulics {
+                    fracture: FracturePermeability::None,
+                    ..Hydraulics::DEFAULT
+                },
+            )
+        };
+        let tp = TwoPhaseParams::default();
+        let corners = [[0.0, 0.0], [h, 0.0], [h, h], [0.0, h]];
+        let (mut x, mut xn) = (vec![0.0; 16], vec![0.0; 16]);
+        for a in 0..4 {
+            // u = (ε_v/2) x: ε_xx = ε_yy = ε_v/2.
+            x[4 * a] = 0.5 * ev * corners[a][0];
+            x[4 * a + 1] = 0.5 * ev * corners[a][1];
+            for v in [&mut x, &mut xn] {
+                v[4 * a + OFF_PW] = 1e6;
+                v[4 * a + OFF_PG] = 1.05e6;
+            }
+        }
+        let (d, d_n) = ([1.0; 4], [0.0; 4]);
+        let nodal = node_saturations(&tp, &inp, &x, &d);
+        let nodal_n = node_saturations(&tp, &inp, &xn, &d_n);
+        let (s, s_n) = (nodal[0].s_w, nodal_n[0].s_w);
+        assert!(s_n > 0.98 && s < 0.01, "the element drains: S_w {s_n} → {s}");
+        let start = element_content(&g, &inp, &tp, &xn, &d_n, &nodal_n.map(|p| p.s_w));
+        let (mut k, mut r, mut rref) = ([0.0; 256], [0.0; 16], [0.0; 16]);
+        let stored = two_phase_element(
+            &g, &inp, &tp, &x, &xn, &d, &nodal, &start, false, &mut k, &mut r, &mut rref,
+        );
+        let (vol, phi0, phi) = (h * h, 0.044, 0.044 + ev);
+        let exact = (phi * s - phi0 * s_n) * vol * (1.0 + 1e6 / mat.fluid_bulk);
+        assert!(
+            (stored.water - exact).abs() <= 1e-12 * exact.abs(),
+            "{} vs {exact}",
+            stored.water
+        );
+        let before = (s * ev + phi * (s - s_n)) * vol;
+        assert!((before - exact - ev * (s - s_n) * vol).abs() < 1e-3 * exact.abs());
+        assert!(
+            before / exact > 5.0,
+            "the old form released {before}, the element held {exact}"
+        );
     }
 
     /// The two-phase tangent is the exact derivative of the residual (central
@@ -531,16 +741,22 @@ mod tests {
                 }
             }
             let (mut k, mut r, mut rref) = (vec![0.0; 256], vec![0.0; 16], vec![0.0; 16]);
-            // The nodal saturations at a state, as a caller evaluates them.
-            let nodal = |x: &[f64]| {
-                std::array::from_fn(|a| {
-                    let (w, g) = (4 * a + OFF_PW, 4 * a + OFF_PG);
-                    let h = &inp.hydraulics;
-                    let z = |d: f64| transition(d, h.theta_t, h.d_cr);
-                    node_saturation(&tp, mat.entry_value, x[g] - x[w], z(d[a]), xn[g] - xn[w], z(d_n[a]))
-                })
-            };
-            two_phase_element(&g, &inp, &tp, &x, &xn, &d, &nodal(&x), true, &mut k, &mut r, &mut rref);
+            let nodal = |x: &[f64], d: &[f64; 4]| node_saturations(&tp, &inp, x, d);
+            let start = element_content(&g, &inp, &tp, &xn, &d_n, &nodal(&xn, &d_n).map(|p| p.s_w));
+            two_phase_element(
+                &g,
+                &inp,
+                &tp,
+                &x,
+                &xn,
+                &d,
+                &nodal(&x, &d),
+                &start,
+                true,
+                &mut k,
+                &mut r,
+                &mut rref,
+            );
             let (mut kp, mut rp, mut rm) = (vec![0.0; 256], vec![0.0; 16], vec![0.0; 16]);
             for j in 0..16 {
                 let h = if j % 4 >= 2 { 1.0 } else { 1e-11 };
@@ -554,7 +770,8 @@ mod tests {
                     &xp,
                     &xn,
                     &d,
-                    &nodal(&xp),
+                    &nodal(&xp, &d),
+                    &start,
                     false,
                     &mut kp,
                     &mut rp,
@@ -567,7 +784,8 @@ mod tests {
                     &xm,
                     &xn,
                     &d,
-                    &nodal(&xm),
+                    &nodal(&xm, &d),
+                    &start,
                     false,
                     &mut kp,
                     &mut rm,

@@ -4,7 +4,7 @@
 
 use super::summary;
 use super::StudyError;
-use crate::case::{cut::CutMetrics, series::series_columns, CaseOutcome, Status};
+use crate::case::{cut::CutMetrics, series::series_columns, CaseOutcome, InventoryOutcome, Status};
 use crate::report::checks::{self as checks, Check, CheckError};
 use crate::spec::CaseSpec;
 use crate::study::schema::CaseConfig;
@@ -237,6 +237,12 @@ pub fn load(path: &Path, profile: Option<&str>) -> Result<LoadedStudy, StudyErro
 /// will have but no values yet, and on empty time series with the columns each case will
 /// write: an unknown column, case or label, a bad expression or contradictory bounds is
 /// then an error before the first case starts instead of after the last.
+/// An inventory column's placeholder in the dry run's rows (a number, as the real one).
+const NAN_INVENTORY: InventoryOutcome = InventoryOutcome {
+    max_relative_error: f64::NAN,
+    gap: f64::NAN,
+};
+
 fn dry_run_checks(study: &LoadedStudy) -> Result<(), StudyError> {
     let at_file = |source: CheckError| StudyError::Checks {
         file: study.file.clone(),
@@ -258,6 +264,8 @@ fn dry_run_checks(study: &LoadedStudy) -> Result<(), StudyError> {
             monitor_names,
             two_phase,
             mass_error_max_gas: two_phase.then_some(f64::NAN),
+            inventory_water: two_phase.then_some(NAN_INVENTORY),
+            inventory_gas: two_phase.then_some(NAN_INVENTORY),
             pg_min: two_phase.then_some(f64::NAN),
             pg_max: two_phase.then_some(f64::NAN),
             cuts: c

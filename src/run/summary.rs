@@ -4,7 +4,7 @@
 
 use super::{param_cell, MetricsConfig};
 use crate::case::cut::CutMetrics;
-use crate::case::{orientation, CaseOutcome, FractureShape, Sample, Status, CRACKED};
+use crate::case::{orientation, CaseOutcome, FractureShape, InventoryOutcome, Sample, Status, CRACKED};
 use crate::report::peaks::{first_two, peaks, Peak};
 use crate::study::sweep::ExpandedCase;
 use crate::units::Dimension;
@@ -199,6 +199,13 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
     m.push(("mass_error_max_water".into(), opt(o.mass_error_max_water)));
     if o.two_phase {
         m.push(("mass_error_max_gas".into(), opt(o.mass_error_max_gas)));
+        for (fluid, inv) in [("water", o.inventory_water), ("gas", o.inventory_gas)] {
+            m.push((
+                format!("mass_inventory_error_max_{fluid}"),
+                opt(inv.map(|i| i.max_relative_error)),
+            ));
+            m.push((format!("mass_inventory_gap_{fluid}_kg_per_m"), opt(inv.map(|i| i.gap))));
+        }
         m.push(("pg_min_mpa".into(), opt(o.pg_min.map(|p| p / 1e6))));
         m.push(("pg_max_mpa".into(), opt(o.pg_max.map(|p| p / 1e6))));
         let pg_inj_max = pg.iter().copied().reduce(f64::max);
@@ -270,6 +277,12 @@ pub fn refresh(
                 _ => None,
             })
     };
+    let inventory = |fluid: &str| {
+        Some(InventoryOutcome {
+            max_relative_error: num(&format!("mass_inventory_error_max_{fluid}"))?,
+            gap: num(&format!("mass_inventory_gap_{fluid}_kg_per_m"))?,
+        })
+    };
     let fracture = num("fracture_angle_deg").map(|angle_deg| FractureShape {
         length: f64::NAN,
         angle_deg,
@@ -293,6 +306,8 @@ pub fn refresh(
         wall_s: num("wall_s").unwrap_or(f64::NAN),
         mass_error_max_water: num("mass_error_max_water"),
         mass_error_max_gas: num("mass_error_max_gas"),
+        inventory_water: inventory("water"),
+        inventory_gas: inventory("gas"),
         pg_min: num("pg_min_mpa").map(|p| p * 1e6),
         pg_max: num("pg_max_mpa").map(|p| p * 1e6),
         two_phase: stored.metrics.iter().any(|(k, _)| k == "mass_error_max_gas"),

@@ -111,6 +111,9 @@ pub struct TwoPhaseConfig {
     /// Floor added to the power law (default 1e-4).
     #[serde(default = "gas_floor")]
     pub gas_relperm_floor: f64,
+    /// How the storage counts a saturation change (default conservative).
+    #[serde(default)]
+    pub saturation_storage: SaturationStorageWord,
 }
 
 fn molar_mass() -> RawQuantity {
@@ -147,6 +150,7 @@ impl Default for TwoPhaseConfig {
             gas_relperm: GasRelPermWord::default(),
             gas_relperm_exponent: gas_exponent(),
             gas_relperm_floor: gas_floor(),
+            saturation_storage: SaturationStorageWord::default(),
         }
     }
 }
@@ -160,6 +164,17 @@ pub enum RetentionBlendWord {
     EntryValue,
     /// The matrix and fracture saturations blended.
     Saturation,
+}
+
+/// How the two-phase storage counts a saturation change.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SaturationStorageWord {
+    /// The exact change of each fluid's content (mass-conservative).
+    #[default]
+    Conservative,
+    /// The paper's φ ∂S/∂p_c ṗ_c: the change of S through d is not stored.
+    ChainRule,
 }
 
 /// The matrix gas relative permeability.

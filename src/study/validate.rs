@@ -14,7 +14,7 @@ use crate::model::boundary::{
 };
 use crate::model::hm::{Flow, FracturePermeability, Hydraulics, Stabilisation};
 use crate::model::phase_field::{Criterion, RankineStress, ReactionMass};
-use crate::model::two_phase::{Gas, TwoPhaseParams};
+use crate::model::two_phase::{Gas, SaturationStorage, TwoPhaseParams};
 use crate::solver::newton::{Chord, LinearSolver, NewtonSettings};
 use crate::solver::staggered::{StaggeredSettings, TimeStepping};
 use crate::spec::{self, CaseSpec, Fluid, Fracture, Initial, Outputs, Zone};
@@ -481,6 +481,10 @@ fn two_phase(ck: &mut Checker, c: Option<&TwoPhaseConfig>, flow: Flow) -> TwoPha
             RetentionBlendWord::Saturation => RetentionBlend::Saturation,
         },
         matrix_gas,
+        storage: match c.saturation_storage {
+            SaturationStorageWord::Conservative => SaturationStorage::Conservative,
+            SaturationStorageWord::ChainRule => SaturationStorage::ChainRule,
+        },
     }
 }
 
