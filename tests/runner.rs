@@ -413,7 +413,7 @@ fn checks_pass_on_the_run_and_fail_on_a_violating_summary() {
     let rows = run::run(&study, &opts(&dir.join("out"), 2)).unwrap();
     let df = summary::frame(&rows).unwrap();
     let results = checks::evaluate(&study.checks, &df, &HashMap::new()).unwrap();
-    assert!(results.iter().all(|r| r.pass), "{}", checks::print_table(&results));
+    assert!(results.iter().all(|r| r.passed()), "{}", checks::print_table(&results));
 
     // The same summary with the doubled load's pressure halved violates the slope.
     let mut bad = rows.clone();
@@ -428,7 +428,7 @@ fn checks_pass_on_the_run_and_fail_on_a_violating_summary() {
     }
     let bad = summary::frame(&bad).unwrap();
     let results = checks::evaluate(&study.checks, &bad, &HashMap::new()).unwrap();
-    assert!(results.iter().any(|r| !r.pass), "{}", checks::print_table(&results));
+    assert!(results.iter().any(|r| !r.passed()), "{}", checks::print_table(&results));
     let _: Vec<Check> = study.checks.clone();
 
     // A check naming a case of the matrix without a result (here: left out of the run)
@@ -443,8 +443,8 @@ fn checks_pass_on_the_run_and_fail_on_a_violating_summary() {
         .collect();
     let results = run::evaluate_checks(&study, &summary::frame(&partial).unwrap(), &HashMap::new()).unwrap();
     assert_eq!(results.len(), 2, "{}", checks::print_table(&results));
-    assert!(results[0].pass, "{}", checks::print_table(&results));
-    assert!(!results[1].pass && results[1].value.contains("no result for case 'stiff_pressure=100kPa'"));
+    assert!(results[0].passed(), "{}", checks::print_table(&results));
+    assert!(!results[1].passed() && results[1].value.contains("no result for case 'stiff_pressure=100kPa'"));
     // A case the matrix lacks is rejected when the study loads, before anything runs.
     let typo = text + &extra.replace("lower: stiff_", "lower: stif_");
     let err = load_err(&typo);
@@ -901,6 +901,139 @@ fn collect_leaves_out_a_case_whose_case_file_differs_from_the_study_copy() {
         !cases.iter().any(|c| c == "soft_pressure=200kPa") && cases.len() == 3,
         "{cases:?}"
     );
+}
+
+/// `STUDY`'s soft cases with its passing `load steps` check and a `paper slope` check of
+/// the same pressure step against `expected` (0.001 MPa per kPa passes, 0.002 fails), with
+/// `keys` appended to the latter.
+fn with_paper_slope(expected: &str, keys: &str) -> String {
+    converging().replace(
+        "    - { label: stiff, set: { materials.soil.young: \"20 MPa\" } }\n",
+        "",
+    ) + &format!(
+        "  - {{ name: paper slope, kind: slope, x: pressure_kpa, y: bottom_pw_mpa_at_0p1s, \
+             expected: {expected}, tolerance: 0.0001, where: {{ label: soft }}{keys} }}\n"
+    )
+}
+
+/// The mark of `with_paper_slope`'s check, as a study author would write it.
+const MARK: &str = ", known_deviation: \"steps by 0.001 MPa per kPa against 0.002 (this test)\"";
+
+/// `run`'s exit code and console for `study`, and its checks.csv as (check, status, value).
+fn run_and_read_checks(dir: &Path, study: &str) -> (Option<i32>, String, Vec<(String, String, String)>) {
+    let out = dir.join("out");
+    let path = write_study(dir, study);
+    let (code, text) = cli(&["run", path.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    (code, text, checks_csv(&out))
+}
+
+/// checks.csv in `out` as (check, status, value) rows.
+fn checks_csv(out: &Path) -> Vec<(String, String, String)> {
+    let df = bentofrac::report::read_csv(&out.join("checks.csv")).unwrap();
+    let col = |name: &str| -> Vec<String> {
+        let c = df.column(name).unwrap().str().unwrap().clone();
+        c.into_iter().map(|v| v.unwrap_or_default().to_string()).collect()
+    };
+    let (check, status, value) = (col("check"), col("status"), col("value"));
+    (0..df.height())
+        .map(|i| (check[i].clone(), status[i].clone(), value[i].clone()))
+        .collect()
+}
+
+/// A failing check marked `known_deviation` is a `deviation` in checks.csv, listed apart on
+/// the console with its reason, and leaves the exit code 0, under `run` and under `collect`.
+#[test]
+fn a_failing_check_marked_as_a_known_deviation_leaves_the_exit_code_0() {
+    let dir = tmp("deviation");
+    let (code, text, rows) = run_and_read_checks(&dir, &with_paper_slope("0.002", MARK));
+    assert_eq!(code, Some(0), "{text}");
+    let status: Vec<(&str, &str)> = rows.iter().map(|(c, s, _)| (c.as_str(), s.as_str())).collect();
+    assert_eq!(status, [("load steps", "pass"), ("paper slope", "deviation")], "{text}");
+    assert!(rows[1].2.contains("violated: slope"), "{rows:?}");
+    assert!(
+        text.contains("checks: 1 passed, 1 known deviation, 0 failed")
+            && text.contains(
+                "  paper slope (soft_pressure=100kPa, soft_pressure=200kPa): \
+                 steps by 0.001 MPa per kPa against 0.002 (this test)"
+            ),
+        "{text}"
+    );
+    let (code, text) = cli(&["collect", dir.join("out").to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{text}");
+    assert!(text.contains("checks: 1 passed, 1 known deviation, 0 failed"), "{text}");
+}
+
+/// A marked check that passes fails, saying the deviation is gone (exit code 1); with the
+/// mark removed from the folder's study copy, `collect` passes it.
+#[test]
+fn a_marked_check_that_passes_fails_until_its_mark_is_removed() {
+    let dir = tmp("deviation-gone");
+    let (code, text, rows) = run_and_read_checks(&dir, &with_paper_slope("0.001", MARK));
+    assert_eq!(code, Some(1), "{text}");
+    assert_eq!(
+        (rows[1].0.as_str(), rows[1].1.as_str()),
+        ("paper slope", "fail"),
+        "{rows:?}"
+    );
+    assert!(
+        rows[1]
+            .2
+            .ends_with("; passes: the known deviation is gone, remove the check's known_deviation mark"),
+        "{rows:?}"
+    );
+    assert!(
+        text.contains("checks: 1 passed, 0 known deviations, 1 failed"),
+        "{text}"
+    );
+    let out = dir.join("out");
+    std::fs::write(out.join("study.yaml"), with_paper_slope("0.001", "")).unwrap();
+    let (code, text) = cli(&["collect", out.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{text}");
+    let status: Vec<String> = checks_csv(&out).into_iter().map(|(_, s, _)| s).collect();
+    assert_eq!(status, ["pass", "pass"], "{text}");
+}
+
+/// Without a mark, a failing check fails the run as before.
+#[test]
+fn an_unmarked_failing_check_still_gives_exit_code_1() {
+    let dir = tmp("deviation-unmarked");
+    let (code, text, rows) = run_and_read_checks(&dir, &with_paper_slope("0.002", ""));
+    assert_eq!(code, Some(1), "{text}");
+    let status: Vec<&str> = rows.iter().map(|(_, s, _)| s.as_str()).collect();
+    assert_eq!(status, ["pass", "fail"], "{text}");
+    assert!(
+        text.contains("checks: 1 passed, 0 known deviations, 1 failed") && !text.contains("known deviations ("),
+        "{text}"
+    );
+}
+
+/// An empty or misspelt mark is rejected at load, naming the key; a profile may set the
+/// mark for itself or clear it (`~`), and the base mark applies to every other profile.
+#[test]
+fn a_known_deviation_needs_its_reason_and_a_profile_may_set_or_clear_it() {
+    for empty in ["\"\"", "\" \"", "~"] {
+        let e = load_err(&with_paper_slope("0.002", &format!(", known_deviation: {empty}")));
+        assert!(
+            e.contains("checks[1]") && e.contains("known_deviation must give the reason"),
+            "{empty}: {e}"
+        );
+    }
+    let e = load_err(&with_paper_slope("0.002", ", known_deviaton: \"x\""));
+    assert!(e.contains("checks[1]") && e.contains("known_deviaton"), "{e}");
+    let dir = tmp("deviation-profiles");
+    let ci = "profiles:\n  ci: { time.end: \"1 s\" }\n";
+    let mark = |keys: &str, profile: Option<&str>| {
+        let study = run::load(&write_study(&dir, &(with_paper_slope("0.002", keys) + ci)), profile).unwrap();
+        study.checks[1].known_deviation().map(str::to_string)
+    };
+    let on_ci = ", profiles: { ci: { known_deviation: \"ci only\" } }";
+    assert_eq!(mark(on_ci, None), None);
+    assert_eq!(mark(on_ci, Some("ci")).as_deref(), Some("ci only"));
+    let base = "steps by 0.001 MPa per kPa against 0.002 (this test)";
+    assert_eq!(mark(MARK, Some("ci")).as_deref(), Some(base));
+    let cleared = format!("{MARK}, profiles: {{ ci: {{ known_deviation: ~ }} }}");
+    assert_eq!(mark(&cleared, None).as_deref(), Some(base));
+    assert_eq!(mark(&cleared, Some("ci")), None);
 }
 
 /// A quick case, then two that take about 2.5 s each (50 000 steps), run one at a

@@ -36,7 +36,8 @@ struct StudyShape {
     #[serde(default)]
     metrics: MetricsConfig,
     /// Checks, each optionally with `profiles: { NAME: { key: value, ... } }`, fields that
-    /// replace the check's own under that profile (e.g. a looser bound on a coarse mesh).
+    /// replace the check's own under that profile (e.g. a looser bound on a coarse mesh;
+    /// `known_deviation: ~` removes the check's mark there).
     #[serde(default)]
     checks: Vec<serde_yaml::Value>,
 }
@@ -79,6 +80,10 @@ fn resolve_check(
                             Some(why) if !why.trim().is_empty() => skip = Some(why.to_string()),
                             _ => return Err(err(format!("profiles.{name}.skip must give the reason as text"))),
                         }
+                    } else if k.as_str() == Some("known_deviation") && v.is_null() {
+                        // The check's mark does not hold under this profile (a deviation of one
+                        // resolution only).
+                        map.remove(k);
                     } else {
                         map.insert(k.clone(), v.clone());
                     }

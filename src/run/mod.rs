@@ -372,7 +372,8 @@ pub fn param_cell(v: &serde_yaml::Value) -> (Cell, Option<String>) {
 /// Evaluates the study's checks one at a time, so that a check naming a case of the
 /// matrix that has no result (not run yet, or failed) fails on its own and the others
 /// are still evaluated; a case the matrix does not have is a configuration error (which
-/// `load` has already ruled out for the study file as loaded).
+/// `load` has already ruled out for the study file as loaded). A missing result fails even
+/// a check marked `known_deviation`: the check was not evaluated, so its mark says nothing.
 pub fn evaluate_checks(
     study: &LoadedStudy,
     summary: &polars::prelude::DataFrame,
@@ -388,13 +389,13 @@ pub fn evaluate_checks(
                     .iter()
                     .any(|c| c.expanded.id == case || c.expanded.label.as_deref() == Some(case.as_str())) =>
             {
-                results.push(CheckResult {
+                results.push(CheckResult::new(
                     check,
-                    cases: case.clone(),
-                    value: format!("no result for case '{case}'"),
-                    expected: "a result for every case the check names".into(),
-                    pass: false,
-                })
+                    case.clone(),
+                    format!("no result for case '{case}'"),
+                    "a result for every case the check names".into(),
+                    false,
+                ))
             }
             Err(source) => {
                 return Err(StudyError::Checks {

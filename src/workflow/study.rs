@@ -106,15 +106,15 @@ fn write_summary(study: &LoadedStudy, out: &Path) -> Result<(Vec<summary::CaseRo
 }
 
 /// Writes summary.csv from every current case result in `out`, prints it, evaluates the
-/// checks and draws the figures; true when every case has a good result and every check
-/// passes.
+/// checks and draws the figures; true when every case has a good result and no check
+/// fails.
 pub fn summarise_and_check(study: &LoadedStudy, out: &Path) -> Result<bool> {
     let (rows, df) = write_summary(study, out)?;
     report(study, out, &rows, &df)
 }
 
 /// Prints the summary `rows`, evaluates the checks on `df` and draws the figures; true
-/// when every case has a good result and every check passes.
+/// when every case has a good result and no check fails.
 fn report(study: &LoadedStudy, out: &Path, rows: &[summary::CaseRow], df: &DataFrame) -> Result<bool> {
     let missing: Vec<&str> = study
         .cases
@@ -136,7 +136,8 @@ fn report(study: &LoadedStudy, out: &Path, rows: &[summary::CaseRow], df: &DataF
 }
 
 /// Evaluates the study's checks on the summary `df` and the cases' time series in `out`,
-/// prints them and writes checks.csv; true when all pass (or none are declared).
+/// prints them and writes checks.csv; true when none fails (known deviations do not), or
+/// none are declared.
 pub fn run_checks(study: &LoadedStudy, out: &Path, df: &DataFrame) -> Result<bool> {
     for why in &study.skipped_checks {
         say!("skipped in this profile: {why}");
@@ -156,7 +157,7 @@ pub fn run_checks(study: &LoadedStudy, out: &Path, df: &DataFrame) -> Result<boo
     say!("{}", checks::print_table(&results));
     let mut table = checks::results_frame(&results);
     write_table(&mut table, &out.join("checks.csv"))?;
-    Ok(results.iter().all(|r| r.pass))
+    Ok(results.iter().all(|r| r.status != checks::CheckStatus::Fail))
 }
 
 /// Draws the study's figures into `out/plots/` and names them.

@@ -4,7 +4,8 @@
 use std::collections::BTreeMap;
 use std::fmt;
 
-use serde::Deserialize;
+use serde::de::Error as _;
+use serde::{Deserialize, Deserializer};
 
 use crate::report::table::fmt_num;
 
@@ -43,7 +44,10 @@ pub enum Direction {
 }
 
 /// One declarative check, tagged by `kind` in the YAML. Every kind also takes the optional selection
-/// keys `cases` and `where` (see the module docs).
+/// keys `cases` and `where` (see the module docs) and `known_deviation`, the reason (with the
+/// measured value) why a check stating a figure or claim of the paper is known to fail: its
+/// failing results are then [`CheckStatus::Deviation`], and if it passes it fails, so that no
+/// mark outlives its cause.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Check {
@@ -59,6 +63,8 @@ pub enum Check {
         cases: Option<Vec<String>>,
         #[serde(default, rename = "where")]
         filter: BTreeMap<String, Scalar>,
+        #[serde(default, deserialize_with = "known_deviation")]
+        known_deviation: Option<String>,
     },
     /// Sorted by `x`, `y` is strictly increasing/decreasing between consecutive cases (equal `x` fails).
     Monotonic {
@@ -70,6 +76,8 @@ pub enum Check {
         cases: Option<Vec<String>>,
         #[serde(default, rename = "where")]
         filter: BTreeMap<String, Scalar>,
+        #[serde(default, deserialize_with = "known_deviation")]
+        known_deviation: Option<String>,
     },
     /// Per case, the arithmetic expression `expr` (column names, numbers, `+ - * /`, unary minus,
     /// parentheses; names that are not identifiers go in backticks) lies in `[min, max]`; at least one
@@ -85,6 +93,8 @@ pub enum Check {
         cases: Option<Vec<String>>,
         #[serde(default, rename = "where")]
         filter: BTreeMap<String, Scalar>,
+        #[serde(default, deserialize_with = "known_deviation")]
+        known_deviation: Option<String>,
     },
     /// Per case, `column` equals `value`. One result per case.
     Equals {
@@ -95,6 +105,8 @@ pub enum Check {
         cases: Option<Vec<String>>,
         #[serde(default, rename = "where")]
         filter: BTreeMap<String, Scalar>,
+        #[serde(default, deserialize_with = "known_deviation")]
+        known_deviation: Option<String>,
     },
     /// Time series `series` of case `higher` is `>=` that of case `lower` (minus `tolerance`, default 0)
     /// at every time of `higher` in `[from, to]` (default: all) that lies within the time range of `lower`;
@@ -125,6 +137,8 @@ pub enum Check {
         cases: Option<Vec<String>>,
         #[serde(default, rename = "where")]
         filter: BTreeMap<String, Scalar>,
+        #[serde(default, deserialize_with = "known_deviation")]
+        known_deviation: Option<String>,
     },
 }
 
@@ -149,6 +163,50 @@ impl Check {
             | Check::Ordering { cases, filter, .. } => (cases.as_deref(), filter),
         }
     }
+
+    /// The reason the check is known to fail, if it is marked.
+    pub fn known_deviation(&self) -> Option<&str> {
+        match self {
+            Check::Slope { known_deviation, .. }
+            | Check::Monotonic { known_deviation, .. }
+            | Check::Bounds { known_deviation, .. }
+            | Check::Equals { known_deviation, .. }
+            | Check::Ordering { known_deviation, .. } => known_deviation.as_deref(),
+        }
+    }
+}
+
+/// `known_deviation` as given: non-empty text, since a mark must name its evidence. Anything
+/// else is rejected with the key named (serde loses the key path inside a tagged enum).
+fn known_deviation<'de, D: Deserializer<'de>>(d: D) -> Result<Option<String>, D::Error> {
+    match serde_yaml::Value::deserialize(d)? {
+        serde_yaml::Value::String(why) if !why.trim().is_empty() => Ok(Some(why)),
+        other => Err(D::Error::custom(format!(
+            "known_deviation must give the reason the check fails, with the measured value, as \
+             non-empty text; got {}",
+            serde_yaml::to_string(&other).map_or_else(|_| "?".into(), |t| format!("`{}`", t.trim_end()))
+        ))),
+    }
+}
+
+/// How a result counts: a known deviation is reported apart and does not fail the run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CheckStatus {
+    Pass,
+    Fail,
+    /// A failure the check's `known_deviation` mark explains.
+    Deviation,
+}
+
+impl CheckStatus {
+    /// The word in `checks.csv`'s `status` column.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            CheckStatus::Pass => "pass",
+            CheckStatus::Fail => "fail",
+            CheckStatus::Deviation => "deviation",
+        }
+    }
 }
 
 /// Outcome of one check (or, for per-case kinds, of one case of a check).
@@ -162,7 +220,28 @@ pub struct CheckResult {
     pub value: String,
     /// What was required.
     pub expected: String,
-    pub pass: bool,
+    pub status: CheckStatus,
+    /// The check's `known_deviation` mark, on every result of a marked check.
+    pub known_deviation: Option<String>,
+}
+
+impl CheckResult {
+    /// An unmarked result.
+    pub fn new(check: String, cases: String, value: String, expected: String, pass: bool) -> Self {
+        CheckResult {
+            check,
+            cases,
+            value,
+            expected,
+            status: if pass { CheckStatus::Pass } else { CheckStatus::Fail },
+            known_deviation: None,
+        }
+    }
+
+    /// True for a pass (a known deviation is not one).
+    pub fn passed(&self) -> bool {
+        self.status == CheckStatus::Pass
+    }
 }
 
 /// A malformed check configuration (never a violated trend).
@@ -263,6 +342,7 @@ mod tests {
                 tolerance: 0.15,
                 cases: None,
                 filter: BTreeMap::new(),
+                known_deviation: None,
             }
         );
         assert!(matches!(
@@ -305,5 +385,24 @@ mod tests {
         assert!(serde_yaml::from_str::<Check>("{ name: a, kind: slope_fit, x: a, y: b }").is_err());
         assert!(serde_yaml::from_str::<Check>("{ name: a, kind: monotonic, x: a, y: b, direction: up }").is_err());
         assert!(serde_yaml::from_str::<ChecksConfig>("checks: []\nextra: 1\n").is_err());
+    }
+
+    #[test]
+    fn a_known_deviation_must_give_its_reason() {
+        let check = |mark: &str| format!("{{ name: a, kind: equals, column: c, value: 1, known_deviation: {mark} }}");
+        let marked = one(&check("\"c is 2 in run 7\""));
+        assert_eq!(marked.known_deviation(), Some("c is 2 in run 7"));
+        assert_eq!(
+            one("{ name: a, kind: equals, column: c, value: 1 }").known_deviation(),
+            None
+        );
+        for empty in ["''", "\"  \"", "~", "true", "[]"] {
+            let e = serde_yaml::from_str::<Check>(&check(empty)).unwrap_err().to_string();
+            assert!(e.contains("known_deviation must give the reason"), "{empty}: {e}");
+        }
+        let e = serde_yaml::from_str::<Check>(&check("").replace("known_deviation", "known_deviaton"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("known_deviaton"), "{e}");
     }
 }

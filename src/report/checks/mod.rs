@@ -12,6 +12,12 @@
 //! never passes vacuously: fewer than 2 usable cases (1 for `bounds`/`equals`) is a failing result.
 //! Rows whose needed values are null/NaN are skipped and named, they do not count as usable.
 //!
+//! A check stating a figure or claim of the paper that is known not to be reproduced carries
+//! `known_deviation: "<why, with the measured value>"`: its failing results are
+//! [`CheckStatus::Deviation`], reported apart and not failing the run, and once none fails every
+//! result is a failure asking for the mark to be removed (a strict mark, so none outlives its
+//! cause). Balances, physical bounds and verification checks are never marked.
+//!
 //! Errors ([`CheckError`]) are reserved for malformed configurations: unknown columns or cases,
 //! non-numeric columns used as numbers, bad expressions, contradictory bounds. A violated trend is a
 //! failing [`CheckResult`].
@@ -27,12 +33,12 @@ use polars::prelude::*;
 
 use crate::report::table::text_table;
 
-pub use definition::{Check, CheckError, CheckResult, ChecksConfig, Direction, Scalar};
+pub use definition::{Check, CheckError, CheckResult, CheckStatus, ChecksConfig, Direction, Scalar};
 use evaluate::evaluate_one;
 use selection::Summary;
 
-/// Evaluates all checks, in order. Bounds/equals give one result per usable case (or one failing result
-/// if there is none); the other kinds give one result each.
+/// Evaluates all checks, in order, each with its `known_deviation` mark applied. Bounds/equals give one
+/// result per usable case (or one failing result if there is none); the other kinds give one result each.
 pub fn evaluate(
     checks: &[Check],
     summary: &DataFrame,
@@ -46,7 +52,9 @@ pub fn evaluate(
     Ok(out)
 }
 
-/// The results as a DataFrame with columns `check`, `cases`, `value`, `expected` (strings) and `pass` (bool).
+/// The results as a DataFrame with columns `check`, `cases`, `value`, `expected` (strings), `pass`
+/// (bool: true for a pass only, so readers of the older files count a deviation as not passing),
+/// `status` (`pass`, `fail` or `deviation`) and `known_deviation` (the check's mark, empty if none).
 pub fn results_frame(r: &[CheckResult]) -> DataFrame {
     let col = |f: fn(&CheckResult) -> &str| r.iter().map(|x| f(x).to_string()).collect::<Vec<_>>();
     df!(
@@ -54,13 +62,16 @@ pub fn results_frame(r: &[CheckResult]) -> DataFrame {
         "cases" => col(|x| &x.cases),
         "value" => col(|x| &x.value),
         "expected" => col(|x| &x.expected),
-        "pass" => r.iter().map(|x| x.pass).collect::<Vec<_>>(),
+        "pass" => r.iter().map(|x| x.passed()).collect::<Vec<_>>(),
+        "status" => col(|x| x.status.as_str()),
+        "known_deviation" => col(|x| x.known_deviation.as_deref().unwrap_or_default()),
     )
     .expect("columns have equal length")
 }
 
-/// Aligned plain-text table of the results followed by a `passed/total` line (counting result rows). Long case lists are
-/// shortened (the full list is in [`results_frame`]).
+/// Aligned plain-text table of the results, a line counting passed, known-deviation and failed
+/// result rows, then each known deviation with its reason. Long case lists are shortened (the full
+/// list is in [`results_frame`]).
 pub fn print_table(r: &[CheckResult]) -> String {
     const MAX_CASES: usize = 40;
     let rows: Vec<Vec<String>> = r
@@ -71,19 +82,42 @@ pub fn print_table(r: &[CheckResult]) -> String {
             } else {
                 x.cases.clone()
             };
-            let pass = if x.pass { "PASS" } else { "FAIL" };
             vec![
                 x.check.clone(),
                 cases,
                 x.value.clone(),
                 x.expected.clone(),
-                pass.to_string(),
+                x.status.as_str().to_uppercase(),
             ]
         })
         .collect();
-    let mut s = text_table(&["check", "cases", "value", "expected", "pass"], &rows);
-    let passed = r.iter().filter(|x| x.pass).count();
-    s += &format!("{passed}/{} passed\n", r.len());
+    let mut s = text_table(&["check", "cases", "value", "expected", "status"], &rows);
+    let count = |status| r.iter().filter(|x| x.status == status).count();
+    let deviations = count(CheckStatus::Deviation);
+    s += &format!(
+        "checks: {} passed, {deviations} known deviation{}, {} failed\n",
+        count(CheckStatus::Pass),
+        if deviations == 1 { "" } else { "s" },
+        count(CheckStatus::Fail)
+    );
+    // One line per marked check, with the cases of its deviating rows.
+    let mut listed: Vec<(&str, Vec<&str>, &str)> = Vec::new();
+    for x in r.iter().filter(|x| x.status == CheckStatus::Deviation) {
+        match listed.iter_mut().find(|(check, ..)| *check == x.check) {
+            Some((_, cases, _)) => cases.push(&x.cases),
+            None => listed.push((
+                &x.check,
+                vec![&x.cases],
+                x.known_deviation.as_deref().unwrap_or_default(),
+            )),
+        }
+    }
+    if !listed.is_empty() {
+        s += "known deviations (not counted as failures):\n";
+        for (check, cases, why) in listed {
+            s += &format!("  {check} ({}): {why}\n", cases.join(", "));
+        }
+    }
     s
 }
 
@@ -146,7 +180,7 @@ checks:
 
 #[cfg(test)]
 mod tests {
-    use super::fixtures::{config, good_summary, run, series};
+    use super::fixtures::{config, good_summary, one, run, series};
     use super::*;
 
     #[test]
@@ -155,7 +189,15 @@ mod tests {
         let f = results_frame(&r);
         assert_eq!(
             f.get_column_names_str(),
-            ["check", "cases", "value", "expected", "pass"]
+            [
+                "check",
+                "cases",
+                "value",
+                "expected",
+                "pass",
+                "status",
+                "known_deviation"
+            ]
         );
         assert_eq!(f.height(), r.len());
         assert_eq!(f.column("pass").unwrap().dtype(), &DataType::Boolean);
@@ -168,8 +210,40 @@ mod tests {
             assert_eq!(l.chars().nth(col - 1), Some(' '), "{l}");
             assert_ne!(l.chars().nth(col), Some(' '), "{l}");
         }
+        let counts = format!("checks: {} passed, 0 known deviations, 1 failed\n", r.len() - 1);
+        assert!(t.contains("FAIL") && t.ends_with(&counts), "{t}");
+    }
+
+    #[test]
+    fn deviations_are_counted_and_listed_apart_with_their_reason() {
+        let mut checks = config();
+        // The example's ordering, failing on a lifted lower curve, marked.
+        checks[4] = one(
+            "{ name: pA higher, kind: ordering, series: pw_A_mpa, higher: kn=480, lower: kn=0, \
+             known_deviation: 'pA(kn=0) lies 0.1 MPa above from 5000 s (run 7)' }",
+        );
+        let r = run(&checks, &good_summary(), &series(0.6));
+        let status: Vec<CheckStatus> = r.iter().map(|x| x.status).collect();
+        assert_eq!(status[..9], [CheckStatus::Pass; 9]);
+        assert_eq!(status[9], CheckStatus::Deviation);
+        let f = results_frame(&r);
+        let text = |c: &str| f.column(c).unwrap().str().unwrap().get(9).unwrap().to_string();
+        assert_eq!(text("status"), "deviation");
+        assert_eq!(
+            text("known_deviation"),
+            "pA(kn=0) lies 0.1 MPa above from 5000 s (run 7)"
+        );
+        assert_eq!(f.column("pass").unwrap().bool().unwrap().get(9), Some(false));
+        assert_eq!(f.column("status").unwrap().str().unwrap().get(0), Some("pass"));
+        assert_eq!(f.column("known_deviation").unwrap().str().unwrap().get(0), Some(""));
+        let t = print_table(&r);
+        assert!(t.contains("DEVIATION"), "{t}");
         assert!(
-            t.contains("FAIL") && t.ends_with(&format!("{}/{} passed\n", r.len() - 1, r.len())),
+            t.ends_with(
+                "checks: 9 passed, 1 known deviation, 0 failed\n\
+                 known deviations (not counted as failures):\n  \
+                 pA higher (k480, k0): pA(kn=0) lies 0.1 MPa above from 5000 s (run 7)\n"
+            ),
             "{t}"
         );
     }

@@ -189,9 +189,9 @@ mod tests {
         .unwrap();
         let m = one("{ name: m, kind: monotonic, x: x, y: y, direction: decreasing }");
         let r = run(&[m], &df, &HashMap::new());
-        assert!(r[0].pass && r[0].value.contains("skipped, no x: c"), "{r:?}");
+        assert!(r[0].passed() && r[0].value.contains("skipped, no x: c"), "{r:?}");
         let z = one("{ name: z, kind: bounds, expr: z, min: 0 }");
         let r = run(&[z], &df, &HashMap::new());
-        assert!(r.iter().all(|x| !x.pass && x.value == "missing z"), "{r:?}");
+        assert!(r.iter().all(|x| !x.passed() && x.value == "missing z"), "{r:?}");
     }
 }
