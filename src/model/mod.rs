@@ -3,5 +3,6 @@
 
 pub mod boundary;
 pub mod hm;
+pub mod kernel;
 pub mod phase_field;
 pub mod two_phase;

@@ -33,7 +33,7 @@
 //! a well-posed diffusion problem for p_g, and the tangent stays continuous across
 //! p_c = 0 (S_w = 1, zero slope on both sides).
 
-use super::hm::{
+use super::kernel::{
     add_momentum, hydraulic_point, modified_strain, point_porosity, ppp_matrix, real_strain, ElementInput,
     Stabilisation,
 };
@@ -49,7 +49,7 @@ use crate::material::split::{degradation, split_stress, DegradedStress};
 pub const GAS_CONSTANT: f64 = 8.314_462_618;
 
 /// Local offsets of the water and gas pressures among a node's four unknowns.
-pub const OFF_PW: usize = 2;
+pub const OFF_PW: usize = super::kernel::OFF_P;
 pub const OFF_PG: usize = 3;
 
 /// An ideal gas (MODEL.md "Flow" **[choice]**).
@@ -512,7 +512,7 @@ mod tests {
     use super::*;
     use crate::material::elasticity::{Elastic, Sym2};
     use crate::material::split::EnergySplit;
-    use crate::model::hm::{FracturePermeability, Hydraulics, PoroMaterial};
+    use crate::model::kernel::{FracturePermeability, Hydraulics, PoroMaterial};
 
     fn inputs(mat: &PoroMaterial, hydraulics: Hydraulics) -> ElementInput<'_> {
         ElementInput {
