@@ -2,7 +2,7 @@
 # matrix entry value (18 MPa) in the injection zone the gas can hardly enter the pores
 # there, so it adds little to the pore pressure π = p_g − S_w p_c the solid carries
 # (Eq. 58), against the fracturing case's 10 Pa, where π ≈ p_g. σ0 = 5.8 MPa, constant
-# confining pressure, otherwise as studies/drafts/gas_initial_stress.yaml. The zone's π
+# confining pressure, otherwise as studies/gas_initial_stress.yaml. The zone's π
 # is the series pi_inj_mpa (summary pi_inj_max_mpa).
 # Paper resolution by default; `--profile ci` is a 1 mm mesh with l = 2 mm.
 name: gas_control
@@ -65,6 +65,14 @@ checks:
   - name: gas balance closes to 1e-6 in every step
     kind: bounds
     expr: mass_error_max_gas
+    max: 0.000001
+  - name: "water inventory (held, from the state alone) closes against inflow - outflow to 1e-6 at every step"
+    kind: bounds
+    expr: mass_inventory_error_max_water
+    max: 0.000001
+  - name: "gas inventory closes against injected - outflow to 1e-6 at every step"
+    kind: bounds
+    expr: mass_inventory_error_max_gas
     max: 0.000001
   - name: "no node's gas pressure falls more than 0.15 MPa below the initial 1.05 MPa"
     kind: bounds

@@ -126,6 +126,14 @@ checks:
     kind: bounds
     expr: mass_error_max_gas
     max: 0.000001
+  - name: "water inventory (held, from the state alone) closes against inflow - outflow to 1e-6 at every step"
+    kind: bounds
+    expr: mass_inventory_error_max_water
+    max: 0.000001
+  - name: "gas inventory closes against injected - outflow to 1e-6 at every step"
+    kind: bounds
+    expr: mass_inventory_error_max_gas
+    max: 0.000001
   - name: "injection: the gas pressure in the zone rises above 2 MPa by 400 s"
     kind: bounds
     expr: pg_inj_mpa_at_400s
