@@ -539,6 +539,31 @@ mod tests {
         })
     }
 
+    /// Clay of 0.3 MPa entry value that no fluid flows through.
+    fn sealed_clay() -> PoroMaterial {
+        PoroMaterial {
+            entry_value: 0.3e6,
+            permeability: 0.0,
+            ..PoroMaterial::with_water(Elastic::from_young_poisson(307e6, 0.4), 0.044, 3.4e-21)
+        }
+    }
+
+    /// Inputs whose element residual is the storage alone: no source, no flux, no
+    /// stabilisation.
+    fn storage_only(mat: &PoroMaterial) -> ElementInput<'_> {
+        ElementInput {
+            gas_source: 0.0,
+            stabilisation: Stabilisation::None,
+            ..inputs(
+                mat,
+                Hydraulics {
+                    fracture: FracturePermeability::None,
+                    ..Hydraulics::DEFAULT
+                },
+            )
+        }
+    }
+
     /// The storage is the exact change of the content: with no flow, no source and no
     /// stabilisation, the element's residual rows sum to content(x, d) − content(xₙ, dₙ)
     /// for each fluid, and `stored` is that change, at a state that deforms (porosity
@@ -547,22 +572,8 @@ mod tests {
     #[test]
     fn the_storage_is_the_change_of_the_content() {
         let g = ElementGeometry::new(&[[0.0, 0.0], [1.1e-3, 0.1e-3], [1.2e-3, 0.9e-3], [-0.1e-3, 1.0e-3]]);
-        let mat = PoroMaterial {
-            entry_value: 0.3e6,
-            permeability: 0.0,
-            ..PoroMaterial::with_water(Elastic::from_young_poisson(307e6, 0.4), 0.044, 3.4e-21)
-        };
-        let inp = ElementInput {
-            gas_source: 0.0,
-            stabilisation: Stabilisation::None,
-            ..inputs(
-                &mat,
-                Hydraulics {
-                    fracture: FracturePermeability::None,
-                    ..Hydraulics::DEFAULT
-                },
-            )
-        };
+        let mat = sealed_clay();
+        let inp = storage_only(&mat);
         let tp = TwoPhaseParams::default();
         let (d, d_n) = ([0.1, 0.97, 0.99, 0.3], [0.0, 0.5, 0.6, 0.1]);
         let (mut x, mut xn) = (vec![0.0; 16], vec![0.0; 16]);
@@ -626,22 +637,8 @@ mod tests {
     fn an_element_that_opens_and_drains_gives_up_the_water_it_held() {
         let (h, ev) = (1e-3, 0.2);
         let g = ElementGeometry::new(&[[0.0, 0.0], [h, 0.0], [h, h], [0.0, h]]);
-        let mat = PoroMaterial {
-            entry_value: 0.3e6,
-            permeability: 0.0,
-            ..PoroMaterial::with_water(Elastic::from_young_poisson(307e6, 0.4), 0.044, 3.4e-21)
-        };
-        let inp = ElementInput {
-            gas_source: 0.0,
-            stabilisation: Stabilisation::None,
-            ..inputs(
-                &mat,
-                Hydraulics {
-                    fracture: FracturePermeability::None,
-                    ..Hydraulics::DEFAULT
-                },
-            )
-        };
+        let mat = sealed_clay();
+        let inp = storage_only(&mat);
         let tp = TwoPhaseParams::default();
         let corners = [[0.0, 0.0], [h, 0.0], [h, h], [0.0, h]];
         let (mut x, mut xn) = (vec![0.0; 16], vec![0.0; 16]);
