@@ -223,6 +223,9 @@ pub struct CheckResult {
     pub status: CheckStatus,
     /// The check's `known_deviation` mark, on every result of a marked check.
     pub known_deviation: Option<String>,
+    /// The check could not be evaluated (too few usable cases): such a failure measured
+    /// nothing, so a mark neither turns it into a deviation nor is gone because of it.
+    pub unmeasured: bool,
 }
 
 impl CheckResult {
@@ -235,6 +238,7 @@ impl CheckResult {
             expected,
             status: if pass { CheckStatus::Pass } else { CheckStatus::Fail },
             known_deviation: None,
+            unmeasured: false,
         }
     }
 

@@ -55,7 +55,10 @@ fn too_few(cx: &Context, used: &[usize], need: usize, expected: String, note: St
     let n = used.len();
     let what = if n == 1 { "case" } else { "cases" };
     let value = format!("only {n} usable {what}, needs at least {need}{note}");
-    cx.result(cx.s.ids(used), value, expected, false)
+    CheckResult {
+        unmeasured: true,
+        ..cx.result(cx.s.ids(used), value, expected, false)
+    }
 }
 
 fn list(v: impl IntoIterator<Item = f64>) -> String {
@@ -114,21 +117,29 @@ pub(super) fn evaluate_one(
     Ok(apply_mark(check.known_deviation(), results))
 }
 
-/// A marked check's results: if any fails, the failing ones are known deviations (the others
-/// stay passes); if none fails, the deviation is gone and every result fails, asking for the
-/// mark to be removed. Unmarked results are returned as they are.
+/// A marked check's results: if any measured result fails, the failing ones are known
+/// deviations (the others stay passes); if none fails, the deviation is gone and every result
+/// fails, asking for the mark to be removed. A result that measured nothing (too few usable
+/// cases) stays a failure, and while there is one the mark is not called gone. Unmarked
+/// results are returned as they are.
 fn apply_mark(mark: Option<&str>, mut results: Vec<CheckResult>) -> Vec<CheckResult> {
     let Some(mark) = mark else {
         return results;
     };
-    let deviates = results.iter().any(|r| r.status == CheckStatus::Fail);
+    let deviates = results.iter().any(|r| r.status == CheckStatus::Fail && !r.unmeasured);
+    let unmeasured = results.iter().any(|r| r.unmeasured);
     for r in &mut results {
         r.known_deviation = Some(mark.to_string());
-        if !deviates {
+        if r.unmeasured {
+            continue;
+        }
+        if deviates {
+            if r.status == CheckStatus::Fail {
+                r.status = CheckStatus::Deviation;
+            }
+        } else if !unmeasured {
             r.status = CheckStatus::Fail;
             r.value += "; passes: the known deviation is gone, remove the check's known_deviation mark";
-        } else if r.status == CheckStatus::Fail {
-            r.status = CheckStatus::Deviation;
         }
     }
     results
@@ -612,6 +623,18 @@ mod tests {
         let r = run(&config()[2..3], &off, &HashMap::new());
         assert_eq!(status(&r), [Fail, Pass, Fail, Pass, Pass, Pass]);
         assert!(r.iter().all(|x| x.known_deviation.is_none()));
+    }
+
+    /// A marked check that measured nothing (its selection has no usable case) fails as an
+    /// unmarked one would: neither a deviation nor a mark called gone.
+    #[test]
+    fn a_marked_check_without_usable_cases_still_fails() {
+        let marked =
+            one("{ name: b, kind: bounds, expr: peak1_mpa, min: 0, where: { sigma0_mpa: 99 }, known_deviation: why }");
+        let r = run(&[marked], &good_summary(), &HashMap::new());
+        assert_eq!(r.len(), 1);
+        assert_eq!(r[0].status, CheckStatus::Fail, "{r:?}");
+        assert!(r[0].value.starts_with("only 0 usable cases"), "{}", r[0].value);
     }
 
     #[test]
