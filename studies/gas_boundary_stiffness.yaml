@@ -196,6 +196,7 @@ checks:
     expr: AB_ev_min_before_mm
     max: 5.0
     cases: [stiffness=infGPa-m]
+    known_deviation: "Fig. 16b is not reproduced with the mass-conservative storage: at paper resolution (CVC, 2f7dc44, exact storage) the strain is tensile out to about 15 mm each side and its minima (-7.3e-5) lie at A and B, 25.1 mm above the fracture; under the paper's chain-rule storage, which loses the water of fracturing elements, 2.25 mm (gas_cvc_chain_rule)"
     profiles: { ci: { skip: "with l = 2 mm the damaged band spreads the dilation over ±5 mm: ε_v ≥ 0 along A-B" } }
   - name: "a compressive minimum of the volumetric strain below the fracture (constant volume)"
     kind: bounds
@@ -208,6 +209,7 @@ checks:
     expr: AB_ev_min_after_mm
     max: 5.0
     cases: [stiffness=infGPa-m]
+    known_deviation: "Fig. 16b is not reproduced with the mass-conservative storage: at paper resolution (CVC, 2f7dc44, exact storage) the strain is tensile out to about 15 mm each side and its minima (-7.3e-5) lie at A and B, 23.0 mm below the fracture; under the paper's chain-rule storage 2.375 mm (gas_cvc_chain_rule)"
     profiles: { ci: { skip: "with l = 2 mm the damaged band spreads the dilation over ±5 mm: ε_v ≥ 0 along A-B" } }
   - name: "the water pressure along A-B peaks beside the fracture, 0.5-5 mm from it (constant volume)"
     kind: bounds
@@ -215,4 +217,5 @@ checks:
     min: 0.5
     max: 5.0
     cases: [stiffness=infGPa-m]
+    known_deviation: "Fig. 16b is not reproduced with the mass-conservative storage: at paper resolution (CVC, 2f7dc44, exact storage) p_w is highest on the fracture (0.25 mm, the first sample: 4.16 MPa against 3.34 at A); under the paper's chain-rule storage, which loses the water of fracturing elements, it peaks 0.75 mm beside it (gas_cvc_chain_rule)"
     profiles: { ci: { skip: "with l = 2 mm the water pressure peaks on the damaged band itself" } }

@@ -1,16 +1,15 @@
 version: 0.1.0
-commit: c6d54b9777416ca6cd5ddc296b2923f32ab7f8fe
+commit: 2f7dc44e969d6977a03532a0461a742103537988
 study: studies/drafts/gas_boundary_stiffness.yaml
-study_hash: fnv1a64:8f044802b9d4868e
+study_hash: fnv1a64:ecaf7a46eff1b055
 profile: null
 command:
-- /tmp/bf_p
+- /work/paper/bf-2f7dc44
 - run
 - studies/drafts/gas_boundary_stiffness.yaml
-- --resume
-- --only
-- infinite
 - --jobs
 - '1'
+- --only
+- stiffness=infGPa-m
 - --out
-- /tmp/paper/gbs_inf
+- /work/paper/gbs-inf
