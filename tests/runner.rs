@@ -1152,6 +1152,30 @@ fn sigkill_loses_only_the_running_case_and_resume_runs_the_unfinished_cases() {
     resume_runs_exactly_the_unfinished(&study, &out);
 }
 
+/// A profile that sets an unknown key fails the study's load, also when another profile
+/// (or none) is run.
+#[test]
+fn every_profile_is_validated_when_the_study_loads() {
+    let dir = tmp("profiles");
+    let text = format!(
+        "{}profiles:\n  ci: {{ time.end: \"1 s\" }}\n  paper: {{ solver.rtoll: 1e-9 }}\n",
+        converging()
+    );
+    let path = write_study(&dir, &text);
+    for profile in [None, Some("ci")] {
+        let e = match run::load(&path, profile) {
+            Ok(_) => panic!("{profile:?}: the study loaded"),
+            Err(e) => Chain(&e).to_string(),
+        };
+        assert!(
+            e.contains("profiles.paper.solver.rtoll") && e.contains("did you mean"),
+            "{e}"
+        );
+    }
+    let fixed = write_study(&dir, &text.replace("rtoll", "rtol"));
+    assert!(run::load(&fixed, Some("ci")).is_ok());
+}
+
 /// Every results folder says what made it: version, commit, study hash, profile and
 /// command line; `compare` prints both sides' and warns when the studies differ.
 #[test]

@@ -462,10 +462,36 @@ fn apply(config: &mut Value, file: &str, key: &str, entry: &str, path: &str, val
     set_path(config, path, value.clone()).map_err(|_| unknown_path(config, file, key, entry, path, value))
 }
 
+/// Applies the overrides of profile `name` (which the study defines) to `base`: each must
+/// address an existing path, and no two may overlap.
+fn apply_profile(
+    base: &mut Value,
+    file: &str,
+    name: &str,
+    overrides: &BTreeMap<String, Value>,
+) -> Result<(), SweepError> {
+    let entry = format!("profile `{name}`");
+    let mut entries = Vec::new();
+    for path in overrides.keys() {
+        let key = format!("profiles.{name}.{path}");
+        entries.push((Part::Grid, key.clone(), segs_of(file, &key, path)?));
+    }
+    check_overlaps(file, &entries)?;
+    for (path, value) in overrides {
+        apply(base, file, &format!("profiles.{name}.{path}"), &entry, path, value)?;
+    }
+    Ok(())
+}
+
 /// Expands a study into concrete cases: the base, with `profile` applied (if any), then every
 /// combination cases × grid × zip rows (cases outermost, last grid key fastest, zip rows
 /// innermost). All overrides must address existing paths; ids are checked to be unique.
+/// Every profile's overrides are checked, not only those of `profile`, so that a typo in
+/// one is found when the study loads, whichever profile is run.
 pub fn expand(study: &Study, file: &str, profile: Option<&str>) -> Result<Vec<ExpandedCase>, SweepError> {
+    for (name, overrides) in &study.profiles {
+        apply_profile(&mut study.base.clone(), file, name, overrides)?;
+    }
     let mut base = study.base.clone();
     if let Some(name) = profile {
         let Some(overrides) = study.profiles.get(name) else {
@@ -478,16 +504,7 @@ pub fn expand(study: &Study, file: &str, profile: Option<&str>) -> Result<Vec<Ex
                 },
             ));
         };
-        let entry = format!("profile `{name}`");
-        let mut entries = Vec::new();
-        for path in overrides.keys() {
-            let key = format!("profiles.{name}.{path}");
-            entries.push((Part::Grid, key.clone(), segs_of(file, &key, path)?));
-        }
-        check_overlaps(file, &entries)?;
-        for (path, value) in overrides {
-            apply(&mut base, file, &format!("profiles.{name}.{path}"), &entry, path, value)?;
-        }
+        apply_profile(&mut base, file, name, overrides)?;
     }
 
     let sweep = &study.sweep;
@@ -784,6 +801,22 @@ sweep:
         );
         let e = expand(&study("").unwrap(), FILE, Some("ci")).unwrap_err().to_string();
         assert!(e.contains("defines no profiles"), "{e}");
+    }
+
+    /// A typo in a profile is found whichever profile is run, and without one.
+    #[test]
+    fn every_profile_is_checked_at_load() {
+        let text = format!("{BASE}profiles:\n  ci: {{ time.end: \"1 s\" }}\n  full: {{ mesh.fine_sise: \"1 mm\" }}\n");
+        let study = parse_study(FILE, &text).unwrap();
+        for profile in [None, Some("ci"), Some("full")] {
+            let e = expand(&study, FILE, profile).unwrap_err().to_string();
+            assert!(
+                e.contains("profiles.full.mesh.fine_sise") && e.contains("did you mean `mesh.fine_size`?"),
+                "{profile:?}: {e}"
+            );
+        }
+        let fixed = text.replace("fine_sise", "fine_size");
+        assert!(expand(&parse_study(FILE, &fixed).unwrap(), FILE, Some("ci")).is_ok());
     }
 
     #[test]
