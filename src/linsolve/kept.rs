@@ -107,6 +107,14 @@ impl KeptSolver {
         }
     }
 
+    /// Forgets the kept factorisation and the LDLᵀ skip count, as a new solver has them.
+    pub(super) fn forget(&mut self) {
+        self.kept = Kept::None;
+        self.stale = false;
+        self.ldlt_skip = 0;
+        self.lu.forget_factorisation();
+    }
+
     fn bind(&mut self, p: &SparsePattern) -> Result<(), SolveError> {
         let n = p.n();
         assert_eq!(self.signs.len(), n, "row signs for a different system size");

@@ -170,6 +170,17 @@ impl DirectSolver {
         }
     }
 
+    /// Drops every numeric factorisation kept for later solves (the LU that chord steps
+    /// reuse, `QuasiDefinite`'s kept preconditioner and its heuristics), keeping the
+    /// symbolic factorisation, which depends on the pattern alone. The next solve then
+    /// depends only on its own matrix, as the first solve of a run does.
+    pub fn forget_factorisation(&mut self) {
+        self.has_factor = false;
+        if let Some(k) = self.kept.as_mut() {
+            k.forget();
+        }
+    }
+
     /// Whether `solve_reusing` can run for pattern `p`.
     pub fn has_factor(&self, p: &SparsePattern) -> bool {
         self.has_factor

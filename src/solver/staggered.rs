@@ -265,6 +265,26 @@ pub struct Simulation {
     force: Vec<[f64; 4]>,
     h_trial: Vec<[f64; 4]>,
     times: Timings,
+    /// Each step starts without a factorisation kept from the previous one
+    /// ([`Simulation::set_clean_step_boundaries`]).
+    clean_step_boundaries: bool,
+}
+
+/// Everything an accepted step hands to the next: with it restored, a simulation built
+/// from the same case continues bit for bit as if it had not stopped (given clean step
+/// boundaries, see [`Simulation::set_clean_step_boundaries`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Carried {
+    pub state: State,
+    /// The step size of the next attempt, as the step controller left it.
+    pub next_dt: f64,
+    /// The predictor's rate of x over the last accepted step, and whether there is one.
+    pub x_rate: Vec<f64>,
+    pub have_rate: bool,
+    /// Highest water pressure and its rate (`TimeStepping::max_pressure_turn`).
+    pub pressure_trend: Option<(f64, f64)>,
+    /// The counters and times so far (the solvers' `SolveStats` included).
+    pub timings: Timings,
 }
 
 /// Why an attempted step was not converged; `stalled` holds the last max|Δd| when the
@@ -351,6 +371,7 @@ impl Simulation {
             anderson: Anderson::new(settings.anderson_depth),
             force: vec![[0.0; 4]; n_elems],
             h_trial: vec![[0.0; 4]; n_elems],
+            clean_step_boundaries: false,
             dt: settings.time.dt0,
             hm,
             pf,
@@ -378,9 +399,59 @@ impl Simulation {
         }
     }
 
+    /// With `clean`, every step starts as the first one does, without a factorisation
+    /// kept from the previous step: then nothing outside [`Carried`] reaches across a step
+    /// boundary, and a run continued from a checkpoint takes the same path. Only
+    /// `Chord::AcrossSolves` and `LinearSolver::LdltGmres` keep a factorisation across
+    /// steps (the LU chord steps reuse, the GMRES preconditioner), so only their paths
+    /// change; with the default LU and chord steps within a solve this changes nothing.
+    pub fn set_clean_step_boundaries(&mut self, clean: bool) {
+        self.clean_step_boundaries = clean;
+    }
+
+    /// What the next step depends on.
+    pub fn carried(&self) -> Carried {
+        Carried {
+            state: self.state.clone(),
+            next_dt: self.dt,
+            x_rate: self.x_rate.clone(),
+            have_rate: self.have_rate,
+            pressure_trend: self.pressure_trend,
+            timings: self.timings(),
+        }
+    }
+
+    /// Continues from `c`, which an earlier run of the same case left; an error names
+    /// what does not fit this simulation's mesh.
+    pub fn restore(&mut self, c: Carried) -> Result<(), String> {
+        let fits = |what: &str, got: usize, want: usize| {
+            if got == want {
+                Ok(())
+            } else {
+                Err(format!("{what} has {got} values, the case's mesh {want}"))
+            }
+        };
+        fits("x", c.state.x.len(), self.state.x.len())?;
+        fits("the predictor's rate", c.x_rate.len(), self.state.x.len())?;
+        fits("d", c.state.d.len(), self.state.d.len())?;
+        fits("the history", c.state.history.len(), self.state.history.len())?;
+        self.state = c.state;
+        self.dt = c.next_dt;
+        self.x_rate = c.x_rate;
+        self.have_rate = c.have_rate;
+        self.pressure_trend = c.pressure_trend;
+        self.hm_solver.stats = c.timings.hm_solver;
+        self.pf_solver.stats = c.timings.pf_solver;
+        self.times = c.timings;
+        Ok(())
+    }
+
     /// Takes one accepted step, ending at or before `t_stop`.
     pub fn advance(&mut self, t_stop: f64) -> Result<StepLog, Failure> {
         let ts = self.settings.time;
+        if self.clean_step_boundaries {
+            self.hm_solver.forget_factorisation();
+        }
         let mut rejections = Vec::new();
         let mut rejected_dd: Option<f64> = None;
         let mut rejected_turn: Option<f64> = None;
