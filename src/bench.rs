@@ -531,6 +531,7 @@ fn whole_case(sel: &CaseSelector, variant: CaseVariant) -> Result<Vec<BenchRow>,
         &spec,
         &dir,
         &study.metric_times,
+        None,
         |p| {
             if last.elapsed().as_secs_f64() > 30.0 {
                 last = std::time::Instant::now();

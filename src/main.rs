@@ -49,6 +49,9 @@ enum Command {
         case: PathBuf,
         #[arg(long, default_value = "results/case")]
         out: PathBuf,
+        /// Continue from the folder's checkpoint (of this case file), if it has one.
+        #[arg(long)]
+        resume: bool,
     },
     /// Print a study's expanded case matrix without running it.
     List {
@@ -149,6 +152,15 @@ fn parse_time(s: &str) -> Result<f64, String> {
     }
 }
 
+/// A flag that the first Ctrl-C or SIGTERM sets (the run stops gracefully, with
+/// checkpoints); a second one ends the process at once.
+fn stop_on_signals() -> StopFlag {
+    interrupt::on_signals().unwrap_or_else(|e| {
+        eprintln!("bentofrac: warning: Ctrl-C will end the run at once: {e}");
+        StopFlag::default()
+    })
+}
+
 /// Exit codes: 0 all good, 1 a check or a case failed, 2 bad input or I/O, 130 a run
 /// stopped by Ctrl-C (or SIGTERM).
 fn main() -> ExitCode {
@@ -170,11 +182,7 @@ fn main() -> ExitCode {
             resume,
             shard,
         } => {
-            // The first Ctrl-C stops the run gracefully, a second one ends it at once.
-            let stop = interrupt::on_signals().unwrap_or_else(|e| {
-                eprintln!("bentofrac: warning: Ctrl-C will end the run at once: {e}");
-                StopFlag::default()
-            });
+            let stop = stop_on_signals();
             code(workflow::run_study(
                 &study,
                 profile.as_deref(),
@@ -189,7 +197,7 @@ fn main() -> ExitCode {
                 },
             ))
         }
-        Command::RunCase { case, out } => code(workflow::run_case(&case, &out)),
+        Command::RunCase { case, out, resume } => code(workflow::run_case(&case, &out, resume, &stop_on_signals())),
         Command::List { study, profile } => code(workflow::list(&study, profile.as_deref())),
         Command::Check { dir } => code(workflow::check_dir(&dir)),
         Command::Compare { a, b, rtol, ignore } => code(workflow::compare_summaries(&a, &b, rtol, &ignore)),

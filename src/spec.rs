@@ -133,7 +133,13 @@ pub struct Outputs {
     pub profiles: Vec<(String, Vec<[f64; 2]>)>,
     /// Field maps mirrored about x = 0.
     pub mirror: bool,
+    /// Wall time between checkpoints, s (0: after every step; None: no checkpoints).
+    pub checkpoint_every: Option<f64>,
 }
+
+/// The wall time between checkpoints when a case file does not set
+/// `outputs.checkpoint_every`, s: a killed case loses at most this much work.
+pub const DEFAULT_CHECKPOINT_EVERY_S: f64 = 300.0;
 
 impl CaseSpec {
     pub fn pw0(&self) -> f64 {

@@ -1087,8 +1087,9 @@ fn signal(child: &std::process::Child, sig: &str) {
     assert!(ok.success());
 }
 
-/// `--resume` after a stop runs exactly `slow1` and `slow2`, keeping `fast`.
-fn resume_runs_exactly_the_unfinished(study: &Path, out: &Path) {
+/// `--resume` after a stop runs exactly `slow1` and `slow2`, keeping `fast`; returns
+/// what it printed.
+fn resume_runs_exactly_the_unfinished(study: &Path, out: &Path) -> String {
     let fast = out.join("fast").join(run::RESULT_FILE);
     let stamp = modified(&fast);
     let (code, text) = cli(&[
@@ -1108,6 +1109,7 @@ fn resume_runs_exactly_the_unfinished(study: &Path, out: &Path) {
         status,
         [("fast", "ok"), ("slow1", "ok"), ("slow2", "ok")].map(|(c, s)| (c.to_string(), s.to_string()))
     );
+    text
 }
 
 /// Ctrl-C: no further case starts, the running one keeps its last good state and is
@@ -1133,7 +1135,16 @@ fn sigint_stops_gracefully_and_resume_runs_the_unfinished_cases() {
     assert!(out.join("slow1").join("timeseries.csv").exists());
     assert!(out.join("slow1").join("final_state.csv").exists());
     assert!(!out.join("slow2").exists(), "a case started after Ctrl-C");
-    resume_runs_exactly_the_unfinished(&study, &out);
+    assert!(
+        out.join("slow1").join("checkpoint.bin").exists(),
+        "no checkpoint at the stop"
+    );
+    let text = resume_runs_exactly_the_unfinished(&study, &out);
+    assert!(
+        text.contains("case slow1: resuming from its checkpoint at t = "),
+        "{text}"
+    );
+    assert!(!text.contains("case slow2: resuming"), "{text}");
 }
 
 /// `kill -9`: nothing is written after it, yet `--resume` runs exactly the unfinished
@@ -1150,6 +1161,117 @@ fn sigkill_loses_only_the_running_case_and_resume_runs_the_unfinished_cases() {
     assert_eq!(code, Some(1), "{text}");
     assert!(text.contains("no result yet for: slow1, slow2"), "{text}");
     resume_runs_exactly_the_unfinished(&study, &out);
+}
+
+/// `summary.csv` in `out` without its `wall_s` column.
+fn summary_without_wall_time(out: &Path) -> Vec<Vec<String>> {
+    let text = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    let rows: Vec<Vec<String>> = text.lines().map(|l| l.split(',').map(String::from).collect()).collect();
+    let wall = rows[0].iter().position(|c| c == "wall_s").expect("a wall_s column");
+    rows.into_iter()
+        .map(|mut r| {
+            r.remove(wall);
+            r
+        })
+        .collect()
+}
+
+/// `kill -9` in the middle of a case that checkpoints every 0.2 s of wall time: `--resume`
+/// continues it from its last checkpoint (older than the step it was killed in), and the
+/// summary (apart from `wall_s`) and the time series and final states are byte for byte
+/// those of a run that was never stopped.
+#[test]
+fn a_case_killed_mid_run_resumes_from_its_checkpoint_to_the_uninterrupted_result() {
+    let dir = tmp("kill-resume");
+    let monitors = "    monitors: { bottom: [\"0 m\", \"0 m\"] }";
+    let text = slow_study().replace(monitors, &format!("{monitors}\n    checkpoint_every: \"0.2 s\""));
+    assert_ne!(text, slow_study());
+    let study = dir.join("ckpt.yaml");
+    std::fs::write(&study, text).unwrap();
+    let whole = dir.join("whole");
+    let (code, log) = cli(&[
+        "run",
+        study.to_str().unwrap(),
+        "--jobs",
+        "1",
+        "--out",
+        whole.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(0), "{log}");
+
+    let out = dir.join("out");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_bentofrac"))
+        .args([
+            "run",
+            study.to_str().unwrap(),
+            "--jobs",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let checkpoint = out.join("slow1").join("checkpoint.bin");
+    let start = std::time::Instant::now();
+    while !checkpoint.exists() {
+        assert!(start.elapsed().as_secs() < 60, "slow1 wrote no checkpoint");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    signal(&child, "-KILL");
+    assert_eq!(child.wait().unwrap().code(), None);
+    assert!(
+        !out.join("slow1").join(run::RESULT_FILE).exists(),
+        "slow1 finished before the kill"
+    );
+
+    let (code, text) = cli(&[
+        "run",
+        study.to_str().unwrap(),
+        "--jobs",
+        "1",
+        "--resume",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(0), "{text}");
+    assert!(
+        text.contains("case slow1: resuming from its checkpoint at t = "),
+        "{text}"
+    );
+    let log = std::fs::read_to_string(out.join("slow1").join("log.txt")).unwrap();
+    assert_eq!(log.matches("resumed from the checkpoint at t = ").count(), 1, "{log}");
+    assert_eq!(summary_without_wall_time(&out), summary_without_wall_time(&whole));
+    for case in ["slow1", "slow2"] {
+        for f in ["timeseries.csv", "final_state.csv"] {
+            let (a, b) = (out.join(case).join(f), whole.join(case).join(f));
+            assert!(
+                std::fs::read(&a).unwrap() == std::fs::read(&b).unwrap(),
+                "{case}/{f} differs"
+            );
+        }
+    }
+}
+
+/// `outputs.checkpoint_every` takes a wall time of 0 or more, or `none`; anything else
+/// is rejected naming the key.
+#[test]
+fn a_bad_checkpoint_interval_is_rejected_naming_the_key() {
+    for good in ["\"0 s\"", "\"10 min\"", "none"] {
+        let dir = tmp("ckpt-ok");
+        let text = converging_with_outputs(&format!("    checkpoint_every: {good}"));
+        run::load(&write_study(&dir, &text), None).unwrap_or_else(|e| panic!("{good}: {}", Chain(&e)));
+    }
+    for (bad, why) in [
+        ("\"-1 s\"", "must be 0 or positive"),
+        ("\"5 MPa\"", "none"),
+        ("never", "none"),
+    ] {
+        let e = load_err(&converging_with_outputs(&format!("    checkpoint_every: {bad}")));
+        assert!(e.contains("outputs.checkpoint_every") && e.contains(why), "{bad}: {e}");
+    }
 }
 
 /// A profile that sets an unknown key fails the study's load, also when another profile

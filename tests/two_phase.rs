@@ -515,7 +515,8 @@ fn two_phase_outputs_hold_gas_pressure_and_saturation() {
     )
     .unwrap();
     let out = dir.join("out");
-    assert!(bentofrac::workflow::case::run_case(&case, &out).expect("runs"));
+    let stop = bentofrac::run::StopFlag::default();
+    assert!(bentofrac::workflow::case::run_case(&case, &out, false, &stop).expect("runs"));
     let text = std::fs::read_to_string(out.join("final_state.csv")).unwrap();
     let mut lines = text.lines();
     assert_eq!(lines.next().unwrap(), "t_s,x_m,y_m,d,pw_pa,pg_pa,sw");

@@ -10,8 +10,8 @@ use crate::model::two_phase::Stored;
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Inventory {
     /// Each element's content at t = 0.
-    initial: Vec<f64>,
-    initial_mass: f64,
+    pub(super) initial: Vec<f64>,
+    pub(super) initial_mass: f64,
     /// mass(t) − mass(0) − (injected − outflow) at the last check; negative where fluid
     /// vanished.
     pub gap: f64,

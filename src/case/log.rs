@@ -7,13 +7,15 @@ use crate::solver::staggered::{Simulation, StepLog};
 use crate::spec::CaseSpec;
 use std::fmt;
 use std::fs::File;
-use std::io::{self, BufWriter, Write};
+use std::io::{self, BufWriter, Seek, Write};
 use std::path::Path;
 
 /// `log.txt`, flushed after every line so that a long case can be followed with `tail -f`.
 pub struct CaseLog {
     out: BufWriter<File>,
     error: Option<io::Error>,
+    /// Bytes in the file (a checkpoint records it).
+    len: u64,
 }
 
 impl CaseLog {
@@ -21,14 +23,38 @@ impl CaseLog {
         Ok(Self {
             out: BufWriter::new(File::create(path)?),
             error: None,
+            len: 0,
         })
+    }
+
+    /// Continues the log of a run that a checkpoint holds: what was written after it
+    /// (`len` bytes) is cut off, so the log reads as one run's (a log shorter than that
+    /// is kept whole).
+    pub fn resume(path: &Path, len: u64) -> io::Result<Self> {
+        let file = std::fs::OpenOptions::new()
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(path)?;
+        let len = len.min(file.metadata()?.len());
+        file.set_len(len)?;
+        let mut out = BufWriter::new(file);
+        out.seek(io::SeekFrom::Start(len))?;
+        Ok(Self { out, error: None, len })
+    }
+
+    /// Bytes in the file so far.
+    pub fn written(&self) -> u64 {
+        self.len
     }
 
     /// Writes one line; the first failure is kept for [`CaseLog::take_error`].
     pub fn line(&mut self, text: fmt::Arguments) {
         if self.error.is_none() {
-            if let Err(e) = writeln!(self.out, "{text}").and_then(|()| self.out.flush()) {
-                self.error = Some(e);
+            let line = format!("{text}\n");
+            match self.out.write_all(line.as_bytes()).and_then(|()| self.out.flush()) {
+                Ok(()) => self.len += line.len() as u64,
+                Err(e) => self.error = Some(e),
             }
         }
     }

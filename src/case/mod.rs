@@ -1,26 +1,30 @@
 //! Runs one case: builds its simulation from a validated [`CaseSpec`], steps it to the
 //! end time, and writes its time series, fields, profiles and log. This is where the
-//! study layer meets the solver: `run(spec, dir, stops, progress) → CaseOutcome`.
+//! study layer meets the solver: `run(spec, dir, stops, checkpoints, progress, should_stop)
+//! → CaseOutcome`.
 //!
 //! Every write is checked: a result that could not be written makes the case fail with
 //! a message naming the file, so the summary never shows a case as complete when part of
 //! it is missing.
 
 pub mod build;
+pub mod checkpoint;
 pub mod cut;
 pub mod inventory;
 pub mod log;
 pub mod metrics;
+pub mod record;
 pub mod series;
 pub mod snapshot;
 
 pub use build::{build, Built, Probes};
+pub use checkpoint::Checkpoint;
 pub use metrics::{orientation, FractureShape, CRACKED};
+pub use record::{MassTally, Record};
 pub use series::{read_timeseries, time_label, MonitorValue, Sample, SERIES_COLUMNS};
 
-use crate::model::hm::FluidBalance;
 use crate::output::fields::FieldWriter;
-use crate::solver::staggered::Timings;
+use crate::solver::staggered::{Simulation, Timings};
 use crate::spec::CaseSpec;
 use cut::CutMetrics;
 use inventory::{Counted, Inventory};
@@ -145,14 +149,69 @@ fn fail(status: &mut Status, message: String) {
     }
 }
 
+/// How a run keeps its checkpoint (`checkpoint.bin` in its folder, see [`checkpoint`])
+/// and where it starts.
+pub struct Checkpointing {
+    /// Of the case file run ([`checkpoint::fingerprint`]): a checkpoint of another is refused.
+    pub fingerprint: u64,
+    pub start: Start,
+}
+
+/// Where a run starts.
+pub enum Start {
+    /// From t = 0 (any checkpoint in the folder is removed); `refused` says why the
+    /// folder's checkpoint was not used, for the log.
+    Fresh { refused: Option<String> },
+    /// From a checkpoint of this very case.
+    Resume(Box<Checkpoint>),
+}
+
+impl Checkpointing {
+    /// Continues from `dir`'s checkpoint with `resume` when it is one of the case file
+    /// with `fingerprint`; otherwise starts from t = 0.
+    pub fn new(dir: &Path, fingerprint: u64, resume: bool) -> Self {
+        let start = if !resume {
+            Start::Fresh { refused: None }
+        } else {
+            match checkpoint::read(dir, fingerprint) {
+                Ok(Some(c)) => Start::Resume(Box::new(c)),
+                Ok(None) => Start::Fresh { refused: None },
+                Err(e) => Start::Fresh {
+                    refused: Some(e.to_string()),
+                },
+            }
+        };
+        Self { fingerprint, start }
+    }
+
+    /// Where the run starts, for the console: from which time, or why the checkpoint in
+    /// the folder was not used (None for a plain fresh start).
+    pub fn describe(&self) -> Option<String> {
+        match &self.start {
+            Start::Resume(c) => Some(format!(
+                "resuming from its checkpoint at t = {:.6e} s ({} steps done)",
+                c.carried.state.t, c.record.steps
+            )),
+            Start::Fresh { refused: Some(why) } => Some(format!("checkpoint not used: {why}; starting from t = 0")),
+            Start::Fresh { refused: None } => None,
+        }
+    }
+}
+
 /// Runs a case into `dir` (which must exist), reporting progress after every step. The
 /// steps land on every `outputs.fields_at` time and on every time in `stops` (the times
 /// the study's metrics are read at), so that a value "at t" is the state at t.
 /// `should_stop` is asked before every step: true ends the case as [`Status::Interrupted`].
+///
+/// With `checkpoints` (and `outputs.checkpoint_every` not `none`) the run writes a
+/// checkpoint every `checkpoint_every` of wall time, when it is stopped and when it
+/// finishes, and removes it when it fails (a failure would repeat); it starts where
+/// `checkpoints.start` says.
 pub fn run(
     spec: &CaseSpec,
     dir: &Path,
     stops: &[f64],
+    checkpoints: Option<Checkpointing>,
     mut progress: impl FnMut(Progress),
     should_stop: &dyn Fn() -> bool,
 ) -> CaseOutcome {
@@ -161,39 +220,101 @@ pub fn run(
         Ok(b) => b,
         Err(e) => return CaseOutcome::failed_setup(format!("invalid case: {e}"), start.elapsed().as_secs_f64()),
     };
-    let mut log = match CaseLog::create(&dir.join("log.txt")) {
+    let every = spec.outputs.checkpoint_every;
+    let (fingerprint, mut resumed) = match checkpoints {
+        Some(c) if every.is_some() => (Some(c.fingerprint), c.start),
+        _ => (None, Start::Fresh { refused: None }),
+    };
+    sim.set_clean_step_boundaries(fingerprint.is_some());
+    if let Start::Resume(c) = &resumed {
+        if let Err(e) = sim.restore(c.carried.clone()) {
+            let refused = format!("{}: does not fit the case: {e}", dir.join(checkpoint::FILE).display());
+            resumed = Start::Fresh { refused: Some(refused) };
+            sim = match build(spec) {
+                Ok(b) => b.sim,
+                Err(e) => return CaseOutcome::failed_setup(format!("invalid case: {e}"), 0.0),
+            };
+            sim.set_clean_step_boundaries(true);
+        }
+    }
+    let log_path = dir.join("log.txt");
+    let opened = match &resumed {
+        Start::Resume(c) => CaseLog::resume(&log_path, c.log_len),
+        Start::Fresh { .. } => CaseLog::create(&log_path),
+    };
+    let mut log = match opened {
         Ok(l) => l,
         Err(e) => return CaseOutcome::failed_setup(format!("cannot write log.txt: {e}"), 0.0),
     };
-    log.describe(&sim, spec);
-    let mut fields = match FieldWriter::new(dir) {
-        Ok(f) => f,
-        Err(e) => return CaseOutcome::failed_setup(format!("cannot create fields/: {e}"), 0.0),
-    };
-    let series_path = dir.join("timeseries.csv");
-    let mut samples = vec![sample(&sim, &probes)];
     let monitor_names: Vec<String> = probes.monitors.iter().map(|m| m.0.clone()).collect();
-    let mut last_series_write = Instant::now();
-    let mut profile_rows = Vec::new();
-    let mut boundary_reached = None;
-    let mut next_field = 0;
+    let series_path = dir.join("timeseries.csv");
     let mut status = Status::Ok;
-    let (mut steps, mut rejected) = (0, 0);
-    let (mut water_tally, mut gas_tally) = (MassTally::default(), MassTally::default());
-    // Two-phase runs: each fluid's inventory, from the state alone.
     let water = Counted::Water {
         density: spec.fluid.density,
     };
-    let mut inventories = sim
-        .hm
-        .fluid_content(&sim.state.x, &sim.state.d)
-        .map(|c| (Inventory::new(&c, water), Inventory::new(&c, Counted::Gas)));
-    let (mut pg_min, mut pg_max): (Option<f64>, Option<f64>) = (None, None);
+    let (mut rec, mut fields, wall_before) = match resumed {
+        Start::Resume(c) => {
+            log.line(format_args!(
+                "resumed from the checkpoint at t = {:.6e} s after {} steps (written by {})",
+                sim.state.t, c.record.steps, c.written_by
+            ));
+            let fields = match FieldWriter::resume(dir, &c.field_times) {
+                Ok(f) => f,
+                Err(e) => return CaseOutcome::failed_setup(format!("cannot create fields/: {e}"), 0.0),
+            };
+            (c.record, fields, c.wall_s)
+        }
+        Start::Fresh { refused } => {
+            if let Err(e) = checkpoint::remove(dir) {
+                return CaseOutcome::failed_setup(format!("cannot remove {}: {e}", checkpoint::FILE), 0.0);
+            }
+            log.describe(&sim, spec);
+            if let Some(why) = refused {
+                log.line(format_args!("checkpoint not used: {why}; starting from t = 0"));
+            }
+            let mut fields = match FieldWriter::new(dir) {
+                Ok(f) => f,
+                Err(e) => return CaseOutcome::failed_setup(format!("cannot create fields/: {e}"), 0.0),
+            };
+            if let Err(e) = fields.write(&sim.hm, &sim.state.x, &sim.state.d, 0.0) {
+                fail(&mut status, format!("cannot write fields: {e}"));
+            }
+            // Two-phase runs: each fluid's inventory, from the state alone.
+            let inventories = sim
+                .hm
+                .fluid_content(&sim.state.x, &sim.state.d)
+                .map(|c| (Inventory::new(&c, water), Inventory::new(&c, Counted::Gas)));
+            let rec = Record {
+                samples: vec![sample(&sim, &probes)],
+                inventories,
+                ..Record::default()
+            };
+            (rec, fields, 0.0)
+        }
+    };
+    let mut last_series_write = Instant::now();
+    let mut last_checkpoint = Instant::now();
+    // The step count of the last checkpoint written (none is written twice).
+    let mut checkpointed = None;
+    let mut save = |sim: &Simulation, rec: &Record, fields: &FieldWriter, log: &CaseLog, status: &mut Status| {
+        let Some(fingerprint) = fingerprint else { return };
+        if checkpointed == Some(rec.steps) {
+            return;
+        }
+        let parts = checkpoint::Parts {
+            carried: &sim.carried(),
+            record: rec,
+            field_times: &fields.times(),
+            log_len: log.written(),
+            wall_s: wall_before + start.elapsed().as_secs_f64(),
+        };
+        match checkpoint::write(dir, fingerprint, &parts) {
+            Ok(()) => checkpointed = Some(rec.steps),
+            Err(e) => fail(status, format!("cannot write {}: {e}", checkpoint::FILE)),
+        }
+    };
     let mut x_start = sim.state.x.clone();
     let mut d_start = sim.state.d.clone();
-    if let Err(e) = fields.write(&sim.hm, &sim.state.x, &sim.state.d, 0.0) {
-        fail(&mut status, format!("cannot write fields: {e}"));
-    }
     let mut landings: Vec<f64> = spec
         .outputs
         .fields_at
@@ -205,7 +326,10 @@ pub fn run(
     landings.sort_by(f64::total_cmp);
     while status == Status::Ok && sim.state.t < spec.end * (1.0 - 1e-12) {
         if should_stop() {
-            status = Status::Interrupted;
+            save(&sim, &rec, &fields, &log, &mut status);
+            if status == Status::Ok {
+                status = Status::Interrupted;
+            }
             continue;
         }
         let stop = landings
@@ -217,8 +341,8 @@ pub fn run(
         d_start.clone_from(&sim.state.d);
         match sim.advance(stop) {
             Ok(step) => {
-                steps += 1;
-                rejected += step.rejections.len();
+                rec.steps += 1;
+                rec.rejected += step.rejections.len();
                 log.step(&step);
                 let hm_step = sim
                     .hm
@@ -226,47 +350,48 @@ pub fn run(
                     .with_start_damage(&d_start);
                 let b = hm_step.balances(&sim.state.x);
                 if let Some(b) = b.water {
-                    water_tally.add(&b);
-                    log.balance("water", &b, &water_tally);
+                    rec.water.add(&b);
+                    log.balance("water", &b, &rec.water);
                 }
                 if let Some(b) = b.gas {
-                    gas_tally.add(&b);
-                    log.balance("gas", &b, &gas_tally);
+                    rec.gas.add(&b);
+                    log.balance("gas", &b, &rec.gas);
                 }
-                if let (Some((iw, ig)), Some(c)) =
-                    (inventories.as_mut(), sim.hm.fluid_content(&sim.state.x, &sim.state.d))
-                {
-                    iw.check(&c, water, &water_tally.total);
-                    ig.check(&c, Counted::Gas, &gas_tally.total);
+                if let (Some((iw, ig)), Some(c)) = (
+                    rec.inventories.as_mut(),
+                    sim.hm.fluid_content(&sim.state.x, &sim.state.d),
+                ) {
+                    iw.check(&c, water, &rec.water.total);
+                    ig.check(&c, Counted::Gas, &rec.gas.total);
                     log.inventory(iw, ig);
                 }
                 if let Some((low, high)) = sim.hm.gas_pressure_range(&sim.state.x) {
-                    pg_min = Some(pg_min.map_or(low, |m| m.min(low)));
-                    pg_max = Some(pg_max.map_or(high, |m| m.max(high)));
+                    rec.pg_min = Some(rec.pg_min.map_or(low, |m| m.min(low)));
+                    rec.pg_max = Some(rec.pg_max.map_or(high, |m| m.max(high)));
                 }
                 if let Some(e) = log.take_error() {
                     fail(&mut status, format!("cannot write log.txt: {e}"));
                 }
-                if boundary_reached.is_none() && touches_outer_side(&sim, &probes) {
-                    boundary_reached = Some(sim.state.t);
+                if rec.boundary_reached.is_none() && touches_outer_side(&sim, &probes) {
+                    rec.boundary_reached = Some(sim.state.t);
                 }
-                samples.push(sample(&sim, &probes));
+                rec.samples.push(sample(&sim, &probes));
                 // A long case keeps a current time series on disk (rewritten atomically), so
                 // that stopping it early loses nothing already computed.
                 if last_series_write.elapsed().as_secs_f64() > SERIES_WRITE_INTERVAL_S {
-                    if let Err(e) = write_timeseries(&monitor_names, &samples, &series_path) {
+                    if let Err(e) = write_timeseries(&monitor_names, &rec.samples, &series_path) {
                         fail(&mut status, format!("cannot write timeseries.csv: {e}"));
                     }
                     last_series_write = Instant::now();
                 }
                 let fields_at = &spec.outputs.fields_at;
                 if fields_at
-                    .get(next_field)
+                    .get(rec.next_field)
                     .is_some_and(|&tf| sim.state.t >= tf * (1.0 - 1e-12))
                 {
-                    let label = time_label(fields_at[next_field]);
-                    next_field += 1;
-                    sample_profiles(&sim, &spec.outputs.profiles, &mut profile_rows);
+                    let label = time_label(fields_at[rec.next_field]);
+                    rec.next_field += 1;
+                    sample_profiles(&sim, &spec.outputs.profiles, &mut rec.profile_rows);
                     if let Err(e) = fields.write(&sim.hm, &sim.state.x, &sim.state.d, sim.state.t) {
                         fail(&mut status, format!("cannot write fields: {e}"));
                     }
@@ -277,26 +402,41 @@ pub fn run(
                         fail(&mut status, format!("cannot write {}: {e}", snapshot.display()));
                     }
                 }
+                if every.is_some_and(|s| last_checkpoint.elapsed().as_secs_f64() >= s) && status == Status::Ok {
+                    save(&sim, &rec, &fields, &log, &mut status);
+                    last_checkpoint = Instant::now();
+                }
                 progress(Progress {
                     t: sim.state.t,
                     end: spec.end,
                     dt: step.dt,
                     staggered_iterations: step.staggered_iterations,
-                    rejected,
+                    rejected: rec.rejected,
                 });
             }
             Err(f) => {
-                rejected += f.rejections.len();
+                rec.rejected += f.rejections.len();
                 for r in &f.rejections {
                     log.line(format_args!(
                         "rejected t = {:.6e} s, dt = {:.3e} s: {}",
                         r.t, r.dt, r.reason
                     ));
                 }
-                log.line(format_args!("FAILED: step {}: {f}", steps + 1));
-                fail(&mut status, format!("step {}: {f}", steps + 1));
+                log.line(format_args!("FAILED: step {}: {f}", rec.steps + 1));
+                fail(&mut status, format!("step {}: {f}", rec.steps + 1));
             }
         }
+    }
+    // A finished case keeps its final checkpoint (a later resume finds nothing to do);
+    // a failed one none, since continuing would fail again.
+    match status {
+        Status::Ok => save(&sim, &rec, &fields, &log, &mut status),
+        Status::Failed(_) if fingerprint.is_some() => {
+            if let Err(e) = checkpoint::remove(dir) {
+                log.line(format_args!("cannot remove {}: {e}", checkpoint::FILE));
+            }
+        }
+        _ => {}
     }
     // The last good state, whether the case finished or not.
     if let Err(e) = fields.write(&sim.hm, &sim.state.x, &sim.state.d, sim.state.t) {
@@ -304,7 +444,7 @@ pub fn run(
     }
     let mut cuts = Vec::new();
     if !spec.outputs.profiles.is_empty() {
-        let end = sample_profiles(&sim, &spec.outputs.profiles, &mut profile_rows);
+        let end = sample_profiles(&sim, &spec.outputs.profiles, &mut rec.profile_rows);
         cuts = spec
             .outputs
             .profiles
@@ -315,7 +455,7 @@ pub fn run(
         if let Err(e) = crate::output::write_csv(
             &dir.join("profiles.csv"),
             &profile_columns(sim.hm.is_two_phase()),
-            &profile_rows,
+            &rec.profile_rows,
         ) {
             fail(&mut status, format!("cannot write profiles.csv: {e}"));
         }
@@ -324,52 +464,33 @@ pub fn run(
         fail(&mut status, format!("cannot write final_state.csv: {e}"));
     }
     let fracture = fracture_shape(&sim, &probes);
-    let wall_s = start.elapsed().as_secs_f64();
-    log.timings(&sim, steps, rejected, wall_s);
+    let wall_s = wall_before + start.elapsed().as_secs_f64();
+    log.timings(&sim, rec.steps, rec.rejected, wall_s);
     if let Some(e) = log.take_error() {
         fail(&mut status, format!("cannot write log.txt: {e}"));
     }
-    if let Err(e) = write_timeseries(&monitor_names, &samples, &series_path) {
+    if let Err(e) = write_timeseries(&monitor_names, &rec.samples, &series_path) {
         fail(&mut status, format!("cannot write timeseries.csv: {e}"));
     }
     CaseOutcome {
         status,
         monitor_names,
-        samples,
         fracture,
-        boundary_reached,
+        boundary_reached: rec.boundary_reached,
         pw0: spec.pw0(),
         least_stress: spec.initial.least_stress(),
-        steps,
-        rejected_steps: rejected,
+        steps: rec.steps,
+        rejected_steps: rec.rejected,
         wall_s,
-        mass_error_max_water: water_tally.max_relative_error,
-        mass_error_max_gas: gas_tally.max_relative_error,
-        inventory_water: inventories.as_ref().and_then(|(w, _)| InventoryOutcome::of(w)),
-        inventory_gas: inventories.as_ref().and_then(|(_, g)| InventoryOutcome::of(g)),
-        pg_min,
-        pg_max,
+        mass_error_max_water: rec.water.max_relative_error,
+        mass_error_max_gas: rec.gas.max_relative_error,
+        inventory_water: rec.inventories.as_ref().and_then(|(w, _)| InventoryOutcome::of(w)),
+        inventory_gas: rec.inventories.as_ref().and_then(|(_, g)| InventoryOutcome::of(g)),
+        pg_min: rec.pg_min,
+        pg_max: rec.pg_max,
         two_phase: sim.hm.is_two_phase(),
         cuts,
         timings: sim.timings(),
-    }
-}
-
-/// A fluid's balance summed over a run's steps.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct MassTally {
-    pub total: FluidBalance,
-    /// The largest relative error of a step (None before a step with flow).
-    pub max_relative_error: Option<f64>,
-}
-
-impl MassTally {
-    fn add(&mut self, b: &FluidBalance) {
-        self.total.injected += b.injected;
-        self.total.stored += b.stored;
-        self.total.outflow += b.outflow;
-        self.total.moved += b.moved;
-        let e = b.relative_error();
-        self.max_relative_error = Some(self.max_relative_error.map_or(e, |m| m.max(e)));
+        samples: rec.samples,
     }
 }

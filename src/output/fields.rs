@@ -23,6 +23,26 @@ impl FieldWriter {
         })
     }
 
+    /// A writer that continues a run whose fields were written at `times` (in order):
+    /// the next file follows theirs, and the collection lists them.
+    pub fn resume(out: &Path, times: &[f64]) -> io::Result<Self> {
+        let mut w = Self::new(out)?;
+        let files = times.iter().enumerate().map(|(i, &t)| (t, w.file(i)));
+        let steps: Vec<(f64, PathBuf)> = files.collect();
+        w.pvd.restore(steps);
+        w.count = times.len();
+        Ok(w)
+    }
+
+    /// The times of the fields written, in order.
+    pub fn times(&self) -> Vec<f64> {
+        self.pvd.times()
+    }
+
+    fn file(&self, index: usize) -> PathBuf {
+        self.dir.join(format!("step_{index:04}.vtu"))
+    }
+
     /// Nodal u, pw and d (two-phase runs add pg and S_w, "sw"); element σ'xx, σ'yy,
     /// σ'xy (Pa, tension positive) and in two-phase runs the gas's Darcy flux "gas_flux"
     /// (m/s).
@@ -33,7 +53,7 @@ impl FieldWriter {
         let sxx: Vec<f64> = s.iter().map(|s| s.xx).collect();
         let syy: Vec<f64> = s.iter().map(|s| s.yy).collect();
         let sxy: Vec<f64> = s.iter().map(|s| s.xy).collect();
-        let file = self.dir.join(format!("step_{:04}.vtu", self.count));
+        let file = self.file(self.count);
         let (pg, sw) = (problem.gas_pressure(x), problem.saturation(x, d));
         let mut points = vec![
             NamedField {

@@ -269,6 +269,21 @@ impl PvdCollection {
         }
     }
 
+    /// The times in the collection, in insertion order.
+    pub fn times(&self) -> Vec<f64> {
+        self.steps.iter().map(|(t, _)| *t).collect()
+    }
+
+    /// Holds `steps` as if [`add`](Self::add) had added each (time, file), without
+    /// writing: the collection of a run continued from a checkpoint, whose files exist.
+    pub fn restore(&mut self, steps: impl IntoIterator<Item = (f64, PathBuf)>) {
+        let dir = self.path.parent().unwrap_or(Path::new("")).to_path_buf();
+        self.steps = steps
+            .into_iter()
+            .map(|(t, file)| (t, pvd_file_name(&file, &dir)))
+            .collect();
+    }
+
     /// `file` is stored relative to the pvd's folder when it lies inside it.
     ///
     /// Otherwise its absolute path is stored. A non-finite `time` is `InvalidInput`;

@@ -2,9 +2,10 @@
 //! pool (one thread per case, the solver single-threaded inside), show progress, write
 //! each case's results atomically as it finishes, then collect the summary table.
 //! A case's result counts only while its stored `case.yaml` is the case the study now
-//! expands to: `--resume` reruns a changed case and the summary leaves it out. A stop
-//! asked for (Ctrl-C, see [`interrupt`]) starts no further case and ends running ones
-//! between steps. This layer knows cases only through `case::run`.
+//! expands to: `--resume` reruns a changed case and the summary leaves it out, and
+//! continues an interrupted or killed one from its checkpoint (`case::checkpoint`). A stop
+//! asked for (Ctrl-C, SIGTERM, see [`interrupt`]) starts no further case and ends running
+//! ones between steps, with a checkpoint. This layer knows cases only through `case::run`.
 
 pub mod interrupt;
 mod load;
@@ -191,7 +192,8 @@ pub fn run_planned(study: &LoadedStudy, opts: &RunOptions, plan: &Plan) -> Resul
                     .progress_chars("=> "),
             );
             bar.set_prefix(case.expanded.id.clone());
-            if let Err(e) = run_one(study, case, &out, &bar, &opts.stop) {
+            let say = |line: String| multi.suspend(|| crate::say!("{line}"));
+            if let Err(e) = run_one(study, case, &out, &bar, opts, &say) {
                 errors.lock().unwrap().push(e);
             }
             bar.finish_and_clear();
@@ -297,14 +299,17 @@ fn refreshed(
 }
 
 /// Runs one case into `out/<id>/`; a failing or panicking case becomes a failed row, one
-/// stopped by `stop` an interrupted row.
+/// stopped by `opts.stop` an interrupted row. With `opts.resume` it continues from its
+/// checkpoint if it has a usable one, and says (with `say`) from which time, or why not.
 fn run_one(
     study: &LoadedStudy,
     case: &StudyCase,
     out: &Path,
     bar: &ProgressBar,
-    stop: &StopFlag,
+    opts: &RunOptions,
+    say: &dyn Fn(String),
 ) -> Result<(), StudyError> {
+    let stop = &opts.stop;
     let expanded = &case.expanded;
     let dir = out.join(&expanded.id);
     let io = |path: PathBuf| move |source| StudyError::Io { path, source };
@@ -319,6 +324,13 @@ fn run_one(
         _ => {}
     }
     let yaml = serde_yaml::to_string(&case.config).map_err(serde)?;
+    let checkpoints = case::Checkpointing::new(&dir, case::checkpoint::fingerprint(&yaml), opts.resume);
+    if let Some(line) = checkpoints
+        .describe()
+        .filter(|_| case.spec.outputs.checkpoint_every.is_some())
+    {
+        say(format!("case {}: {line}", expanded.id));
+    }
     write_atomic(&dir.join(CASE_FILE), yaml.as_bytes()).map_err(io(dir.join(CASE_FILE)))?;
     let progress = |p: Progress| {
         bar.set_position((1000.0 * p.t / p.end) as u64);
@@ -328,7 +340,14 @@ fn run_one(
         ));
     };
     let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        case::run(&case.spec, &dir, &study.metric_times, progress, &|| stop.is_set())
+        case::run(
+            &case.spec,
+            &dir,
+            &study.metric_times,
+            Some(checkpoints),
+            progress,
+            &|| stop.is_set(),
+        )
     }))
     .unwrap_or_else(|panic| {
         let msg = panic

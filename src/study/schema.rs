@@ -527,7 +527,9 @@ pub struct SolverConfig {
     /// (`newton::Chord::AcrossSolves`). Off by default: it speeds up smooth runs (the
     /// paper mesh's gas case to 900 s: 150 s against 208 s, the same steps and p_inj
     /// within 3e-6 MPa), but through crack jumps it takes other paths to the same
-    /// tolerance and the coarse Sect. 6.1 cases then needed 2–3× the steps.
+    /// tolerance and the coarse Sect. 6.1 cases then needed 2–3× the steps. With
+    /// checkpoints (`outputs.checkpoint_every` not `none`) the LU is reused only within a
+    /// step, so that a resumed run takes the same path (`Simulation::set_clean_step_boundaries`).
     #[serde(default)]
     pub reuse_factorisation: bool,
     /// Chord steps within a Newton solve, with the LU of that solve's first correction
@@ -535,7 +537,8 @@ pub struct SolverConfig {
     /// is rejected). On by default; false gives plain Newton.
     #[serde(default = "yes")]
     pub chord_within_solve: bool,
-    /// HM linear solver.
+    /// HM linear solver. `ldlt_gmres` keeps its preconditioner across solves; with
+    /// checkpoints only within a step, as `reuse_factorisation`.
     #[serde(default)]
     pub linear: LinearWord,
     /// Cap on staggered iterations per step; 6× this at the minimum step, where a crack
@@ -613,6 +616,10 @@ pub struct OutputsConfig {
     /// Draw field maps mirrored about the symmetry axis x = 0 (default true).
     #[serde(default)]
     pub mirror: Option<bool>,
+    /// Wall time between a running case's checkpoints (`"5 min"`, `"0 s"`: after every
+    /// step), or `none`; absent: `spec::DEFAULT_CHECKPOINT_EVERY_S`.
+    #[serde(default)]
+    pub checkpoint_every: Option<RawQuantity>,
 }
 
 /// A straight cut line from `from` to `to` ([x, y] each), sampled at `points` points.

@@ -17,7 +17,7 @@ use crate::model::phase_field::{Criterion, RankineStress, ReactionMass};
 use crate::model::two_phase::{Gas, SaturationStorage, TwoPhaseParams};
 use crate::solver::newton::{Chord, LinearSolver, NewtonSettings};
 use crate::solver::staggered::{StaggeredSettings, TimeStepping};
-use crate::spec::{self, CaseSpec, Fluid, Fracture, Initial, Outputs, Zone};
+use crate::spec::{self, CaseSpec, Fluid, Fracture, Initial, Outputs, Zone, DEFAULT_CHECKPOINT_EVERY_S};
 use crate::units::{Dimension, RawQuantity, Value};
 use std::fmt;
 
@@ -891,6 +891,32 @@ fn outputs(ck: &mut Checker, o: &OutputsConfig, end: f64, width: f64, height: f6
         monitors,
         profiles,
         mirror: o.mirror.unwrap_or(true),
+        checkpoint_every: checkpoint_every(ck, o.checkpoint_every.as_ref()),
+    }
+}
+
+/// `outputs.checkpoint_every`: a wall time of 0 or more, or `none` (no checkpoints).
+fn checkpoint_every(ck: &mut Checker, q: Option<&RawQuantity>) -> Option<f64> {
+    const KEY: &str = "outputs.checkpoint_every";
+    let q = match q {
+        None => return Some(DEFAULT_CHECKPOINT_EVERY_S),
+        Some(RawQuantity::Text(t)) if t.trim() == "none" => return None,
+        Some(q) => q,
+    };
+    match q.finite_si(Dimension::Time) {
+        Ok(v) if v >= 0.0 => Some(v),
+        Ok(_) => {
+            ck.fail(
+                KEY,
+                shown(q),
+                "must be 0 or positive (a wall time such as \"5 min\"), or none",
+            );
+            None
+        }
+        Err(e) => {
+            ck.fail(KEY, shown(q), format!("{}; or none for no checkpoints", e.reason));
+            None
+        }
     }
 }
 
