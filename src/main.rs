@@ -73,6 +73,9 @@ enum Command {
     Collect { dir: PathBuf },
     /// (Re)draw a study's figures into DIR/plots/ (PNG and SVG).
     Plot { dir: PathBuf },
+    /// Write DIR/report.md: provenance, cases, summary, checks and figures as one Markdown
+    /// page (`run` and `collect` write it too).
+    Report { dir: PathBuf },
     /// Run a verification problem against its closed-form solution and write its results.
     Verify {
         #[arg(value_enum)]
@@ -195,6 +198,7 @@ fn main() -> ExitCode {
         Command::Compare { a, b, rtol, ignore } => code(workflow::compare_summaries(&a, &b, rtol, &ignore)),
         Command::Collect { dir } => code(workflow::collect(&dir)),
         Command::Plot { dir } => code(workflow::plot_dir(&dir)),
+        Command::Report { dir } => code(workflow::report_dir(&dir)),
         Command::Verify {
             problem: Problem::Terzaghi,
             out,

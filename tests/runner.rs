@@ -1212,3 +1212,162 @@ fn bench_writes_its_figures_to_a_csv() {
         "{text}"
     );
 }
+
+/// The targets of a page's Markdown images, `![alt](target)`, and links, `[text](target)`,
+/// percent-decoded.
+fn markdown_targets(md: &str) -> (Vec<String>, Vec<String>) {
+    let (mut images, mut links) = (Vec::new(), Vec::new());
+    let mut rest = md;
+    while let Some(open) = rest.find("](") {
+        let close = open + rest[open..].find(')').expect("a link closes");
+        let target = bentofrac::report::markdown::unlink(&rest[open + 2..close]);
+        let start = rest[..open].rfind('[').expect("a link opens");
+        if rest[..start].ends_with('!') {
+            images.push(target);
+        } else {
+            links.push(target);
+        }
+        rest = &rest[close..];
+    }
+    (images, links)
+}
+
+/// `run` ends by writing report.md: every case of the summary and every check of checks.csv
+/// is on the page, and every image it embeds is a figure of plots/ (each of them once);
+/// `report` writes the same page again from the folder.
+#[test]
+fn run_writes_a_report_with_every_case_check_and_figure() {
+    let dir = tmp("report");
+    let text = converging_with_outputs(
+        "    fields_at: [\"0.5 s\"]\n    profiles: { axis: { from: [\"0 m\", \"0 m\"], to: [\"0 m\", \"1 m\"], points: 11 } }",
+    );
+    let study = write_study(&dir, &text);
+    let out = dir.join("out");
+    let (code, log) = cli(&["run", study.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{log}");
+    assert!(
+        log.contains(&format!("report: {}", out.join("report.md").display())),
+        "{log}"
+    );
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    for (case, status) in summary_status(&out) {
+        assert!(md.contains(&format!("| `{case}` |")), "case {case} missing:\n{md}");
+        assert_eq!(status, "ok");
+    }
+    let rows = checks_csv(&out);
+    assert!(!rows.is_empty());
+    for (check, status, _) in &rows {
+        let name = bentofrac::report::markdown::text(check);
+        assert!(md.contains(&format!("| {name} |")), "check {check} missing:\n{md}");
+        assert_eq!(status, "pass");
+    }
+    let (images, links) = markdown_targets(&md);
+    for target in images.iter().chain(&links) {
+        assert!(out.join(target).is_file(), "{target} does not exist:\n{md}");
+    }
+    let mut pngs: Vec<String> = std::fs::read_dir(out.join("plots"))
+        .unwrap()
+        .map(|e| format!("plots/{}", e.unwrap().file_name().to_string_lossy()))
+        .filter(|n| n.ends_with(".png"))
+        .collect();
+    pngs.sort();
+    let mut embedded = images.clone();
+    embedded.sort();
+    assert_eq!(embedded, pngs);
+    for stem in ["monitor_bottom_pw", "pw_0p5s", "pw_end", "profile_axis_pw"] {
+        assert!(images.contains(&format!("plots/{stem}.png")), "{stem}: {images:?}");
+    }
+    assert!(
+        md.contains("- study_hash: `fnv1a64:") && md.contains("- binary: `"),
+        "{md}"
+    );
+    let (code, log) = cli(&["report", out.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{log}");
+    assert_eq!(std::fs::read_to_string(out.join("report.md")).unwrap(), md);
+}
+
+/// `collect` writes report.md too; with the study copy, the cases without a result are on
+/// the page as such.
+#[test]
+fn collect_writes_a_report_that_names_the_cases_without_a_result() {
+    let dir = tmp("report-collect");
+    let study = write_study(&dir, &converging());
+    let out = dir.join("out");
+    let path = study.to_str().unwrap();
+    let (code, log) = cli(&["run", path, "--out", out.to_str().unwrap(), "--shard", "0/2"]);
+    assert_eq!(code, Some(0), "{log}");
+    assert!(!out.join("report.md").exists());
+    let (code, log) = cli(&["collect", out.to_str().unwrap()]);
+    assert_eq!(code, Some(1), "{log}");
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let loaded = run::load(&study, None).unwrap();
+    let ran: Vec<String> = summary_status(&out).into_iter().map(|(c, _)| c).collect();
+    assert_eq!(ran.len(), 2, "{log}");
+    for case in loaded.cases.iter().map(|c| &c.expanded.id) {
+        let line = md
+            .lines()
+            .find(|l| l.starts_with(&format!("| `{case}` |")))
+            .unwrap_or_else(|| panic!("case {case} missing:\n{md}"));
+        assert_eq!(line.contains("*no result*"), !ran.contains(case), "{line}");
+    }
+    assert!(md.contains("2 without a result"), "{md}");
+}
+
+/// `report` needs a summary: without one it fails with exit code 2, naming the file.
+#[test]
+fn report_without_a_summary_fails_naming_the_missing_file() {
+    let dir = tmp("report-missing");
+    let (code, log) = cli(&["report", dir.to_str().unwrap()]);
+    assert_eq!(code, Some(2), "{log}");
+    let file = dir.join("summary.csv");
+    assert!(
+        log.contains(&format!("bentofrac: {}: no such file", file.display())),
+        "{log}"
+    );
+    assert!(!dir.join("report.md").exists());
+}
+
+/// A results folder as older runs committed it: no study copy, and a checks.csv with
+/// `pass` only (before `status` and `known_deviation`); the page counts and shows them.
+#[test]
+fn report_reads_a_committed_folder_with_an_older_checks_file() {
+    let dir = tmp("report-old");
+    std::fs::write(
+        dir.join("summary.csv"),
+        "case,label,sigma_v_mpa,status,peak1_mpa,wall_s,message\n\
+         sigma_v=3MPa,\"\",3.0,ok,4.6615838748090725,51.797996582,\"\"\n\
+         sigma_v=5MPa,\"\",5.0,failed,,1.5,\"Newton diverged\"\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("checks.csv"),
+        "check,cases,value,expected,pass\n\
+         peak rises,\"sigma_v=3MPa, sigma_v=5MPa\",1.0,≥ 1,true\n\
+         peak steps,sigma_v=3MPa,0.5,1 ± 0.1,false\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("provenance.yaml"),
+        "version: 0.1.0\ncommit: c3746d4\nstudy: studies/water.yaml\nstudy_hash: fnv1a64:0\nprofile: ci\n\
+         command: [/tmp/bf, run, studies/water.yaml]\n",
+    )
+    .unwrap();
+    let (code, log) = cli(&["report", dir.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{log}");
+    let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(md.starts_with("# water (profile ci)\n"), "{md}");
+    assert!(md.contains("| `sigma_v=3MPa` | 3 | ok |"), "{md}");
+    assert!(
+        md.contains("| `sigma_v=5MPa` | 5 | **failed** | Newton diverged |"),
+        "{md}"
+    );
+    assert!(md.contains("| `sigma_v=3MPa` | 4.662 | 51.8 |"), "{md}");
+    assert!(md.contains("checks: 1 passed, 0 known deviations, 1 failed"), "{md}");
+    assert!(md.contains("| 1 | peak rises |") && md.contains("| pass |"), "{md}");
+    assert!(md.contains("| 2 | peak steps |") && md.contains("| **FAIL** |"), "{md}");
+    assert!(
+        md.contains("- binary: `/tmp/bf`\n- arguments: `run studies/water.yaml`\n"),
+        "{md}"
+    );
+    assert!(md.contains("No figures in plots/."), "{md}");
+}

@@ -1,6 +1,8 @@
-//! Field maps: nodal fields drawn on the real Q4 mesh, one panel per case with equal
-//! aspect, optional mirroring and zoom, bilinear sub-cells clipped to the window, and the
-//! shared colour bar.
+//! Field maps: nodal fields drawn on the real Q4 mesh, one panel per case in rows of at
+//! most [`MAX_COLUMNS`], each with the domain's own aspect ratio (a strip thinner than
+//! [`MAX_ASPECT`] to one is stretched across, and its title says by how much), optional
+//! mirroring and zoom, bilinear sub-cells clipped to the window, and the shared colour bar
+//! with the quantity and its unit. [`fitted_size`] gives a figure size the panels fill.
 
 use std::path::Path;
 
@@ -9,8 +11,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::{
-    check_size, colour, fmt_tick, font_px, non_degenerate, register_fonts, render_png, render_svg, write_pair,
-    PlotError, FONT,
+    check_size, colour, fmt_tick, non_degenerate, register_fonts, render_png, render_svg, write_pair, PlotError, FONT,
 };
 
 /// How finely quads are split into bilinear sub-cells: about one per `sub_px` pixels, at most
@@ -29,6 +30,12 @@ const SVG_DETAIL: Detail = Detail {
     budget: 25_000,
 };
 
+/// Panels per row of a field-map figure.
+pub const MAX_COLUMNS: usize = 3;
+
+/// The most a panel's width exceeds its height, or its height its width, as drawn.
+pub const MAX_ASPECT: f64 = 6.0;
+
 /// One panel: a nodal field on a Q4 mesh (nodes in m, cells counter-clockwise).
 #[derive(Clone, Debug)]
 pub struct FieldMap<'a> {
@@ -39,8 +46,9 @@ pub struct FieldMap<'a> {
     pub range: (f64, f64),
 }
 
-/// Several nodal fields side by side (one panel per case) on the real mesh geometry, axes
-/// in mm with equal aspect and a shared colour bar (over the union of the maps' ranges).
+/// Several nodal fields side by side (one panel per case, [`MAX_COLUMNS`] to a row) on the
+/// real mesh geometry, axes in mm with equal aspect and a shared colour bar (over the union
+/// of the maps' ranges).
 /// `mirror` also draws the mirror image about x = 0 (the model is a half domain with its
 /// symmetry axis at x = 0); `window` = `[x0, x1, y0, y1]` in m zooms in (in displayed,
 /// i.e. mirrored, coordinates). Each quad is split into bilinear sub-cells, so the colour
@@ -117,6 +125,100 @@ fn map_extent(m: &FieldMap, mirror: bool, window: Option<[f64; 4]>) -> [f64; 4] 
     [x0, x1, y0, y1]
 }
 
+/// How much a panel of extent `ext` is stretched across its thin direction, `(x, y)`: 1
+/// unless it is more than [`MAX_ASPECT`] times wider than high (or higher than wide), then
+/// the least of 2, 5, 10, 20, 50, … that brings it within.
+fn stretch(ext: [f64; 4]) -> (f64, f64) {
+    let aspect = (ext[1] - ext[0]) / (ext[3] - ext[2]);
+    let factor = |a: f64| {
+        let need = a / MAX_ASPECT;
+        let mut k = 1.0;
+        for step in [2.0, 2.5, 2.0].iter().cycle() {
+            if k >= need {
+                break;
+            }
+            k *= step;
+        }
+        k
+    };
+    if aspect > MAX_ASPECT {
+        (1.0, factor(aspect))
+    } else if aspect < 1.0 / MAX_ASPECT {
+        (factor(1.0 / aspect), 1.0)
+    } else {
+        (1.0, 1.0)
+    }
+}
+
+/// The aspect ratio (width over height) a panel of extent `ext` is drawn with.
+fn drawn_aspect(ext: [f64; 4]) -> f64 {
+    let (sx, sy) = stretch(ext);
+    (ext[1] - ext[0]) * sx / ((ext[3] - ext[2]) * sy)
+}
+
+/// Base font size of the panels of a figure `(w, h)` with `cols × rows` panels.
+fn panel_font_px(w: u32, h: u32, cols: usize, rows: usize) -> f64 {
+    let (cw, ch) = (w as f64 / cols as f64, h as f64 / rows as f64);
+    (cw.min(ch) / 30.0).clamp(11.0, 24.0)
+}
+
+/// The plotting area a panel asks for (px): about 380 across, up to 760 along a wide domain.
+fn plot_box(m: &FieldMap, mirror: bool, window: Option<[f64; 4]>) -> (f64, f64) {
+    const SIDE: f64 = 380.0;
+    let a = drawn_aspect(map_extent(m, mirror, window));
+    if a >= 1.0 {
+        let w = (SIDE * a).min(2.0 * SIDE);
+        (w, w / a)
+    } else {
+        (SIDE * a, SIDE)
+    }
+}
+
+/// Base font size (px) the panel margins of [`fitted_size`] are reckoned with.
+const FITTED_FONT_PX: f64 = 15.0;
+
+/// The widths of the panel grid's columns and the heights of its rows (px at the fitted
+/// size): each the most a panel in it asks for, with room for its title and axes.
+fn grid_tracks(maps: &[FieldMap], mirror: bool, window: Option<[f64; 4]>) -> (Vec<f64>, Vec<f64>) {
+    let cols = maps.len().clamp(1, MAX_COLUMNS);
+    let rows = maps.len().div_ceil(cols).max(1);
+    let margin = 6.0 * FITTED_FONT_PX;
+    let (mut widths, mut heights) = (vec![0.0_f64; cols], vec![0.0_f64; rows]);
+    for (i, m) in maps.iter().enumerate() {
+        let (w, h) = plot_box(m, mirror, window);
+        widths[i % cols] = widths[i % cols].max(w + margin);
+        heights[i / cols] = heights[i / cols].max(h + margin);
+    }
+    (widths, heights)
+}
+
+/// A figure size for [`field_maps`] that the panels fill: each panel's plotting area about
+/// 380 px across (up to 760 px along a wide domain), [`MAX_COLUMNS`] panels to a row, each
+/// column as wide as its widest panel, and room for the titles, axes and colour bar.
+pub fn fitted_size(maps: &[FieldMap], mirror: bool, window: Option<[f64; 4]>) -> (u32, u32) {
+    let (widths, heights) = grid_tracks(maps, mirror, window);
+    let bar = 9.0 * FITTED_FONT_PX;
+    let w = widths.iter().sum::<f64>() + bar;
+    let h: f64 = heights.iter().sum();
+    (
+        w.round().clamp(400.0, 20_000.0) as u32,
+        h.round().clamp(300.0, 20_000.0) as u32,
+    )
+}
+
+/// Pixel breakpoints dividing `total` px in proportion to `tracks`.
+fn breakpoints(tracks: &[f64], total: u32) -> Vec<i32> {
+    let sum: f64 = tracks.iter().sum();
+    let mut at = 0.0;
+    tracks[..tracks.len() - 1]
+        .iter()
+        .map(|t| {
+            at += t;
+            (at / sum * total as f64).round() as i32
+        })
+        .collect()
+}
+
 /// Pixel rectangle `[x0, y0, x1, y1]` of a plotting area (x1, y1 exclusive).
 type PixelRect = [i32; 4];
 
@@ -158,8 +260,9 @@ fn draw_field_maps<DB: DrawingBackend>(
     let range = non_degenerate(lo, hi);
 
     let (w, h) = root.dim_in_pixel();
-    let n = maps.len() as u32;
-    let fs = font_px(w / n, h).min(h as f64 / 24.0).max(10.0);
+    let cols = maps.len().min(MAX_COLUMNS);
+    let rows = maps.len().div_ceil(cols);
+    let fs = panel_font_px(w, h, cols, rows);
     // Colour bar column: gap, bar, tick labels as wide as the widest likely label, bar label.
     let span = range.1 - range.0;
     let tick_style: TextStyle = (FONT, fs).into();
@@ -172,14 +275,17 @@ fn draw_field_maps<DB: DrawingBackend>(
     }
     let label_w = if bar_label.is_empty() { 0 } else { (fs * 2.0) as u32 };
     let bar_w = (fs * 2.1) as u32 + tick_w + (fs * 1.0) as u32 + label_w;
-    if w <= bar_w + 40 * n {
+    if w <= bar_w + 40 * cols as u32 {
         return Err(PlotError::Input(format!(
-            "figure width {w} px is too small for {n} panels"
+            "figure width {w} px is too small for {cols} panels in a row"
         )));
     }
     let (panels_area, bar_area) = root.split_horizontally(w - bar_w);
+    let (widths, heights) = grid_tracks(maps, mirror, window);
+    let (pw, ph) = panels_area.dim_in_pixel();
+    let cells = panels_area.split_by_breakpoints(breakpoints(&widths, pw), breakpoints(&heights, ph));
     let mut rects = Vec::with_capacity(maps.len());
-    for (m, area) in maps.iter().zip(panels_area.split_evenly((1, maps.len()))) {
+    for (m, area) in maps.iter().zip(cells) {
         rects.push(draw_panel(
             &area,
             m,
@@ -197,7 +303,8 @@ fn draw_field_maps<DB: DrawingBackend>(
 }
 
 /// One panel: title, axes in mm with equal aspect (the plotting area is shrunk to the data's
-/// aspect ratio and centred), and the field. Returns the plotting rectangle in pixels.
+/// aspect ratio, or to [`stretch`]'s, and centred), and the field. Returns the plotting
+/// rectangle in pixels.
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     m: &FieldMap,
@@ -208,32 +315,44 @@ fn draw_panel<DB: DrawingBackend>(
     detail: Detail,
 ) -> Result<PixelRect, PlotError> {
     let title_style: TextStyle = (FONT, fs * 1.1).into();
-    let (_, text_h) = area.estimate_text_size(&m.title, &title_style)?;
+    let (sx, sy) = stretch(ext);
+    let title = match (sx > 1.0, sy > 1.0) {
+        (true, _) => format!("{} (x stretched ×{sx})", m.title),
+        (_, true) => format!("{} (y stretched ×{sy})", m.title),
+        _ => m.title.clone(),
+    };
+    let (_, text_h) = area.estimate_text_size(&title, &title_style)?;
     let title_h = text_h as i32 + 2 * (text_h as i32 / 2).min(5);
     let (left, bottom) = ((fs * 4.6) as i32, (fs * 3.0) as i32);
     let (pad_top, pad_right) = ((fs * 0.6) as i32, (fs * 1.4) as i32);
+    // Room above the title, so that it does not touch the figure's edge or the row above.
+    let gap = (fs * 0.6) as i32;
     let (pw, ph) = area.dim_in_pixel();
     let aw = pw as i32 - left - pad_right;
-    let ah = ph as i32 - title_h - bottom - pad_top;
+    let ah = ph as i32 - gap - title_h - bottom - pad_top;
     if aw < 20 || ah < 20 {
         return Err(PlotError::Input(format!("panel of {pw}x{ph} px is too small")));
     }
     let (dx, dy) = (ext[1] - ext[0], ext[3] - ext[2]);
-    let (mx, my) = if dx / dy > aw as f64 / ah as f64 {
-        (0, ah - (aw as f64 * dy / dx).round() as i32)
+    let aspect = drawn_aspect(ext);
+    let (mx, my) = if aspect > aw as f64 / ah as f64 {
+        (0, ah - (aw as f64 / aspect).round() as i32)
     } else {
-        (aw - (ah as f64 * dx / dy).round() as i32, 0)
+        (aw - (ah as f64 * aspect).round() as i32, 0)
     };
-    let area = area.margin(my / 2, my - my / 2, mx / 2, mx - mx / 2);
-    let area = area.titled(&m.title, title_style)?;
+    let area = area.margin(gap + my / 2, my - my / 2, mx / 2, mx - mx / 2);
+    let area = area.titled(&title, title_style)?;
 
     let mm = |v: f64| v * 1e3;
     let (x0, x1, y0, y1) = (mm(ext[0]), mm(ext[1]), mm(ext[2]), mm(ext[3]));
+    // A margin left of the axis label, which plotters draws from the label area's very edge.
+    let pad_left = (fs * 0.6) as i32;
     let mut chart = ChartBuilder::on(&area)
         .margin_top(pad_top)
         .margin_right(pad_right)
+        .margin_left(pad_left)
         .x_label_area_size(bottom)
-        .y_label_area_size(left)
+        .y_label_area_size(left - pad_left)
         .build_cartesian_2d(x0..x1, y0..y1)?;
     let (xs, ys) = (x1 - x0, y1 - y0);
     let xf = move |v: &f64| fmt_tick(*v, xs);
@@ -257,7 +376,7 @@ fn draw_panel<DB: DrawingBackend>(
         .draw()?;
 
     // Visible cells (with the copies that show) and their size in pixels.
-    let px_per_m = paw / dx;
+    let px_per_m = (paw / dx, pah / dy);
     let signs: &[f64] = if mirror { &[1.0, -1.0] } else { &[1.0] };
     let mut visible = Vec::new();
     for cell in m.cells {
@@ -274,7 +393,7 @@ fn draw_panel<DB: DrawingBackend>(
         };
         let copies: Vec<f64> = signs.iter().copied().filter(|&s| shows(s)).collect();
         if !copies.is_empty() {
-            visible.push((cell, copies, (cx1 - cx0).max(cy1 - cy0) * px_per_m));
+            visible.push((cell, copies, ((cx1 - cx0) * px_per_m.0).max((cy1 - cy0) * px_per_m.1)));
         }
     }
     // Sub-cells per quad edge: about one per `sub_px` pixels, coarser if over the budget.
@@ -498,6 +617,76 @@ mod tests {
             lum[0],
             lum[lum.len() - 1]
         );
+    }
+
+    /// The plotting rectangles' width over height of `maps` drawn at their fitted size.
+    fn drawn_aspects(maps: &[FieldMap], mirror: bool) -> Vec<f64> {
+        register_fonts().unwrap();
+        let size = fitted_size(maps, mirror, None);
+        let (_, rects) = render_png(size, |root| {
+            draw_field_maps(root, maps, "d (-)", mirror, None, PNG_DETAIL)
+        })
+        .unwrap();
+        rects
+            .iter()
+            .map(|[x0, y0, x1, y1]| (x1 - x0) as f64 / (y1 - y0) as f64)
+            .collect()
+    }
+
+    /// The 25 mm × 50 mm half domain is drawn 1:2, and mirrored (50 × 50) square; six cases
+    /// go in two rows of three, each panel as large as one case alone.
+    #[test]
+    fn field_maps_keep_the_domain_aspect_ratio() {
+        let (nodes, cells) = grid(10, 20, 0.025, 0.05);
+        let v: Vec<f64> = nodes.iter().map(|p| p[1] / 0.05).collect();
+        let map = FieldMap {
+            title: "case".into(),
+            nodes: &nodes,
+            cells: &cells,
+            values: &v,
+            range: (0.0, 1.0),
+        };
+        for (mirror, want) in [(false, 0.5), (true, 1.0)] {
+            for a in drawn_aspects(std::slice::from_ref(&map), mirror) {
+                assert!(
+                    (a / want - 1.0).abs() < 0.02,
+                    "mirror {mirror}: aspect {a}, want {want}"
+                );
+            }
+        }
+        let six = vec![map.clone(); 6];
+        let (one, all) = (fitted_size(&six[..1], true, None), fitted_size(&six, true, None));
+        assert!(all.0 < 3 * one.0 && all.1 == 2 * one.1, "{one:?} {all:?}");
+        for a in drawn_aspects(&six, true) {
+            assert!((a - 1.0).abs() < 0.02, "aspect {a}");
+        }
+        let stem = out_dir().join("field_maps_six");
+        field_maps_labelled(&stem, &six, "d (-)", true, None, all).unwrap();
+        check_outputs(&stem, all);
+    }
+
+    /// A 100 mm × 0.5 mm strip (200:1) is drawn stretched ×50 across, 4:1, and says so.
+    #[test]
+    fn a_thin_strip_is_stretched_and_says_so() {
+        let (nodes, cells) = grid(20, 1, 0.1, 0.0005);
+        let v: Vec<f64> = nodes.iter().map(|p| p[0] / 0.1).collect();
+        let map = FieldMap {
+            title: "column".into(),
+            nodes: &nodes,
+            cells: &cells,
+            values: &v,
+            range: (0.0, 1.0),
+        };
+        assert_eq!(stretch(map_extent(&map, false, None)), (1.0, 50.0));
+        assert_eq!(stretch([0.0, 0.01, 0.0, 0.05]), (1.0, 1.0));
+        assert_eq!(stretch([0.0, 0.001, 0.0, 0.05]), (10.0, 1.0));
+        let a = drawn_aspects(std::slice::from_ref(&map), false)[0];
+        assert!((a / 4.0 - 1.0).abs() < 0.03, "aspect {a}");
+        let svg = render_svg((900, 400), |root| {
+            draw_field_maps(root, &[map], "", false, None, SVG_DETAIL).map(|_| ())
+        })
+        .unwrap();
+        assert!(svg.contains("column (y stretched ×50)"), "no note in the title");
     }
 
     #[test]

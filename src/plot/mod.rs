@@ -26,7 +26,7 @@ use plotters::style::{register_font, FontStyle};
 pub use plotters::style::RGBColor;
 
 pub use curves::{profile, time_series, Curve};
-pub use field_maps::{field_maps, field_maps_labelled, FieldMap};
+pub use field_maps::{field_maps, field_maps_labelled, fitted_size, FieldMap};
 
 /// Font family name under which the bundled DejaVu Sans is registered.
 const FONT: &str = "sans-serif";

@@ -1,8 +1,11 @@
-//! Reporting: peak detection on time series, declarative trend checks on the
-//! per-case summary table of a parameter study, and comparison of two summary tables (regression runs).
+//! Reporting: peak detection on time series, declarative trend checks on the per-case
+//! summary table of a parameter study, comparison of two summary tables (regression runs),
+//! and the results folder as a Markdown page ([`page`]).
 
 pub mod checks;
 pub mod compare;
+pub mod markdown;
+pub mod page;
 pub mod peaks;
 pub mod table;
 

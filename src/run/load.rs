@@ -23,7 +23,6 @@ struct StudyShape {
     #[allow(dead_code)]
     name: String,
     #[serde(default)]
-    #[allow(dead_code)]
     description: String,
     #[allow(dead_code)]
     base: CaseConfig,
@@ -128,6 +127,8 @@ pub struct StudyCase {
 /// A loaded, fully validated study.
 pub struct LoadedStudy {
     pub name: String,
+    /// The study's one-line `description`, empty if it has none.
+    pub description: String,
     pub file: String,
     pub cases: Vec<StudyCase>,
     pub metrics: MetricsConfig,
@@ -226,6 +227,7 @@ pub fn load(path: &Path, profile: Option<&str>) -> Result<LoadedStudy, StudyErro
     }
     let study = LoadedStudy {
         name: study.name,
+        description: shape.description.trim().to_string(),
         file,
         cases,
         metrics: shape.metrics,

@@ -6,6 +6,7 @@
 //! asked for (Ctrl-C, see [`interrupt`]) starts no further case and ends running ones
 //! between steps. This layer knows cases only through `case::run`.
 
+pub mod figure;
 pub mod interrupt;
 mod load;
 pub mod plots;

@@ -2,13 +2,17 @@
 //! every case against time with its reference line pw0 + σ0 (+ σ_cr), every monitor
 //! quantity, the phase field, water pressure (and gas pressure and saturation) of every
 //! case side by side (mirrored about the symmetry axis) at each `outputs.fields_at` time
-//! and at the end, and the cut-line profiles.
+//! and at the end, and the cut-line profiles. Each is named by its [`Figure`], which
+//! report.md reads back.
 
+use super::figure::{
+    At, FieldQuantity, Figure, MonitorQuantity, FIELD_QUANTITIES, MONITOR_QUANTITIES, PROFILE_QUANTITIES,
+};
 use super::StudyCase;
 use crate::mesh::Mesh;
 use crate::mesh::MeshError;
 use crate::output::read::{read_table, ReadError};
-use crate::plot::{field_maps_labelled, profile, time_series, Curve, FieldMap, PlotError};
+use crate::plot::{field_maps_labelled, fitted_size, profile, time_series, Curve, FieldMap, PlotError};
 use std::path::Path;
 
 /// A figure that cannot be drawn.
@@ -88,36 +92,33 @@ pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, Figur
             entry.1.push(curve(cols[i].clone(), None));
         }
     }
-    for (stem, title, y_label, curves) in [
+    for (figure, title, y_label, curves) in [
         (
-            "pressure",
+            Figure::Pressure,
             "Injection-zone pressure (dashed: pw0 + σ0 [+ σ_cr])",
             "p_inj (MPa)",
             &pressure,
         ),
         (
-            "gas_pressure",
+            Figure::GasPressure,
             "Injection-zone gas pressure (dashed: pw0 + σ0)",
             "pg_inj (MPa)",
             &gas,
         ),
     ] {
         if !curves.is_empty() {
-            let stem = dir.join(stem);
+            let stem = dir.join(figure.stem());
             time_series(&stem, title, "t (s)", y_label, curves, (1000, 650))?;
             written.push(stem.display().to_string());
         }
     }
-    for ((name, q), curves) in &monitors {
-        let stem = dir.join(format!("monitor_{name}_{}", q.file));
-        time_series(
-            &stem,
-            &format!("{} at {name}", q.title),
-            "t (s)",
-            q.axis,
-            curves,
-            (1000, 650),
-        )?;
+    for ((name, quantity), curves) in &monitors {
+        let figure = Figure::Monitor {
+            name: name.clone(),
+            quantity,
+        };
+        let stem = dir.join(figure.stem());
+        time_series(&stem, &figure.caption(), "t (s)", quantity.axis, curves, (1000, 650))?;
         written.push(stem.display().to_string());
     }
     // Nodal fields at every requested time and at the end, all cases side by side.
@@ -131,39 +132,32 @@ pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, Figur
             let Some(label) = name.strip_prefix("state_").and_then(|n| n.strip_suffix(".csv")) else {
                 continue;
             };
-            let t = label
-                .trim_end_matches('s')
-                .replace('p', ".")
-                .parse::<f64>()
-                .unwrap_or(f64::NAN);
+            let t = At::seconds_of(label).unwrap_or(f64::NAN);
             if !labels.iter().any(|l| l.1 == label) {
                 labels.push((t, label.to_string()));
             }
         }
     }
     labels.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut sets: Vec<(String, String)> = labels
+    let mut sets: Vec<(String, At)> = labels
         .into_iter()
-        .map(|(_, l)| (format!("snapshots/state_{l}.csv"), l))
+        .map(|(_, l)| (format!("snapshots/state_{l}.csv"), At::Time(l)))
         .collect();
-    sets.push(("final_state.csv".into(), "end".into()));
-    for (file, label) in &sets {
+    sets.push(("final_state.csv".into(), At::End));
+    let [phase_field, pw, pg, sw] = &FIELD_QUANTITIES;
+    for (file, at) in &sets {
         let states = nodal_states(out, cases, file)?;
         if states.is_empty() {
             continue;
         }
         // The phase field only where something is damaged.
         if states.iter().any(|s| s.d.iter().any(|&d| d > 0.0)) {
-            let stem = dir.join(format!("phase_field_{label}"));
-            draw_maps(&stem, &states, |s| &s.d, (0.0, 1.0), "phase field d")?;
+            let stem = dir.join(field_figure(phase_field, at).stem());
+            draw_maps(&stem, &states, |s| &s.d, (0.0, 1.0), phase_field.bar)?;
             written.push(stem.display().to_string());
         }
-        let maps: [(&str, NodalField, &str); 3] = [
-            ("pw", |s| &s.pw_mpa, "water pressure pw (MPa)"),
-            ("pg", |s| &s.pg_mpa, "gas pressure pg (MPa)"),
-            ("sw", |s| &s.sw, "water saturation S_w"),
-        ];
-        for (what, field, bar_label) in maps {
+        let maps: [(&FieldQuantity, NodalField); 3] = [(pw, |s| &s.pw_mpa), (pg, |s| &s.pg_mpa), (sw, |s| &s.sw)];
+        for (quantity, field) in maps {
             // A field every case has (the gas fields only in two-phase runs).
             if !states.iter().all(|s| field(s).len() == s.d.len()) {
                 continue;
@@ -174,8 +168,8 @@ pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, Figur
                 .filter(|v| v.is_finite())
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
             if range.0 < range.1 {
-                let stem = dir.join(format!("{what}_{label}"));
-                draw_maps(&stem, &states, field, range, bar_label)?;
+                let stem = dir.join(field_figure(quantity, at).stem());
+                draw_maps(&stem, &states, field, range, quantity.bar)?;
                 written.push(stem.display().to_string());
             }
         }
@@ -209,74 +203,35 @@ pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, Figur
         }
     }
     for (name, per_quantity) in &profiles {
-        for ((column, y_label), curves) in PROFILE_QUANTITIES.iter().zip(per_quantity) {
+        for (quantity, curves) in PROFILE_QUANTITIES.iter().zip(per_quantity) {
             if curves.is_empty() {
                 continue;
             }
-            let what = column.trim_end_matches("_mpa");
-            let stem = dir.join(format!("profile_{name}_{what}"));
-            profile(&stem, &format!("{y_label} along {name}"), y_label, curves, (1000, 650))?;
+            let figure = Figure::Profile {
+                cut: name.clone(),
+                quantity,
+            };
+            let stem = dir.join(figure.stem());
+            let x_label = format!("distance along {name} (mm)");
+            profile(&stem, &figure.caption(), &x_label, quantity.axis, curves, (1000, 650))?;
             written.push(stem.display().to_string());
         }
     }
     Ok(written)
 }
 
-/// A monitor quantity of `timeseries.csv`: column suffix, file-name part, title, axis.
-#[derive(PartialEq)]
-struct MonitorQuantity {
-    suffix: &'static str,
-    file: &'static str,
-    title: &'static str,
-    axis: &'static str,
+/// The map figure of `quantity` at `at`.
+fn field_figure(quantity: &'static FieldQuantity, at: &At) -> Figure {
+    Figure::Field {
+        quantity,
+        at: at.clone(),
+    }
 }
-
-const MONITOR_QUANTITIES: [MonitorQuantity; 5] = [
-    MonitorQuantity {
-        suffix: "_pw_mpa",
-        file: "pw",
-        title: "Water pressure",
-        axis: "pw (MPa)",
-    },
-    MonitorQuantity {
-        suffix: "_pg_mpa",
-        file: "pg",
-        title: "Gas pressure",
-        axis: "pg (MPa)",
-    },
-    MonitorQuantity {
-        suffix: "_sw",
-        file: "sw",
-        title: "Water saturation",
-        axis: "S_w",
-    },
-    MonitorQuantity {
-        suffix: "_uy_mm",
-        file: "uy",
-        title: "Vertical displacement",
-        axis: "u_y (mm)",
-    },
-    MonitorQuantity {
-        suffix: "_sv_mpa",
-        file: "sv",
-        title: "Total vertical stress (compression positive)",
-        axis: "σ_v (MPa)",
-    },
-];
 
 /// The monitor names of a case as its spec gives them.
 fn monitor_names(case: &StudyCase) -> Vec<String> {
     case.spec.outputs.monitors.iter().map(|m| m.0.clone()).collect()
 }
-
-/// The quantities of `profiles.csv` drawn along a cut line: column and axis label.
-const PROFILE_QUANTITIES: [(&str, &str); 5] = [
-    ("pw_mpa", "pw (MPa)"),
-    ("d", "phase field d"),
-    ("ev", "volumetric strain ε_v"),
-    ("pg_mpa", "pg (MPa)"),
-    ("sw", "S_w"),
-];
 
 /// One nodal field of a [`NodalState`].
 type NodalField = fn(&NodalState) -> &Vec<f64>;
@@ -348,9 +303,9 @@ fn draw_maps(
             range,
         })
         .collect();
-    let width = (420 * maps.len() as u32).clamp(600, 2400);
     let mirror = states.iter().any(|s| s.mirror);
-    field_maps_labelled(stem, &maps, bar_label, mirror, None, (width, 520))
+    let size = fitted_size(&maps, mirror, None);
+    field_maps_labelled(stem, &maps, bar_label, mirror, None, size)
 }
 
 /// One cut line at one time, from a `profiles.csv`: the [`PROFILE_QUANTITIES`] along it
@@ -368,7 +323,7 @@ fn read_profiles(path: &Path) -> Result<Vec<ProfileCut>, ReadError> {
     let find = |name: &str| header.iter().position(|h| h == name);
     let col = |name: &str| find(name).ok_or_else(|| ReadError::content(path, format!("no column {name}")));
     let (ip, it, is) = (col("profile")?, col("t_s")?, col("s_mm")?);
-    let iq = PROFILE_QUANTITIES.map(|(c, _)| find(c));
+    let iq = PROFILE_QUANTITIES.each_ref().map(|q| find(q.column));
     let mut out: Vec<ProfileCut> = Vec::new();
     for rec in &records {
         let num = |i: Option<usize>| {

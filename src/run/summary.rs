@@ -384,14 +384,36 @@ pub fn frame(rows: &[CaseRow]) -> PolarsResult<DataFrame> {
     DataFrame::new(cols)
 }
 
-/// A short text table of the summary: case, parameters, status and the headline metrics
-/// (with the gas-pressure peaks beside the water's when a case has them).
+/// The summary's headline metrics, which `run` prints and `report.md` shows: the water
+/// pressure's peaks, the gas pressure's (two-phase runs), the fracture's length and
+/// orientation, and the effort.
+pub const HEADLINE: [&str; 9] = [
+    "peak1_mpa",
+    "peak2_mpa",
+    "pg_peak1_mpa",
+    "pg_peak2_mpa",
+    "fracture_length_mm",
+    "orientation",
+    "steps",
+    "rejected_steps",
+    "wall_s",
+];
+
+/// The swept parameters' columns of a summary table: those between `label` and `status`
+/// (the order [`frame`] writes); none if either is missing.
+pub fn parameter_columns(df: &DataFrame) -> Vec<String> {
+    let names = df.get_column_names_str();
+    let at = |n: &str| names.iter().position(|c| *c == n);
+    match (at("label"), at("status")) {
+        (Some(l), Some(s)) if l < s => names[l + 1..s].iter().map(|c| c.to_string()).collect(),
+        _ => Vec::new(),
+    }
+}
+
+/// A short text table of the summary: case, parameters, status and the [`HEADLINE`]
+/// metrics (the gas-pressure peaks only when a case has them).
 pub fn brief(rows: &[CaseRow]) -> String {
-    const WATER: [&str; 2] = ["peak1_mpa", "peak2_mpa"];
-    const GAS: [&str; 2] = ["pg_peak1_mpa", "pg_peak2_mpa"];
-    const REST: [&str; 5] = ["fracture_length_mm", "orientation", "steps", "rejected_steps", "wall_s"];
-    let has_gas = rows.iter().any(|r| r.metrics.iter().any(|(k, _)| k == GAS[0]));
-    let gas: &[&str] = if has_gas { &GAS } else { &[] };
+    let has_gas = rows.iter().any(|r| r.metrics.iter().any(|(k, _)| k == "pg_peak1_mpa"));
     let mut headers: Vec<String> = vec!["case".into()];
     for r in rows {
         for (n, _) in &r.params {
@@ -401,7 +423,12 @@ pub fn brief(rows: &[CaseRow]) -> String {
         }
     }
     headers.push("status".into());
-    headers.extend(WATER.iter().chain(gas).chain(&REST).map(|s| s.to_string()));
+    headers.extend(
+        HEADLINE
+            .iter()
+            .filter(|h| has_gas || !h.starts_with("pg_"))
+            .map(|s| s.to_string()),
+    );
     let show = |c: Option<&Cell>| match c {
         Some(Cell::Num(x)) if *x == 0.0 || (1e-3..1e6).contains(&x.abs()) => format!("{x:.4}"),
         Some(Cell::Num(x)) => format!("{x:.4e}"),
@@ -559,6 +586,20 @@ mod tests {
             gas.contains("pg_peak1_mpa") && gas.contains("pg_peak2_mpa") && gas.contains("7.4180"),
             "{gas}"
         );
+    }
+
+    #[test]
+    fn parameter_columns_lie_between_label_and_status() {
+        let r = CaseRow {
+            case: "c".into(),
+            label: String::new(),
+            params: vec![("sigma_v_mpa".into(), Cell::Num(3.0)), ("zeta".into(), Cell::Num(1.0))],
+            status: "ok".into(),
+            message: String::new(),
+            metrics: vec![("peak1_mpa".into(), Cell::Num(3.4))],
+        };
+        assert_eq!(parameter_columns(&frame(&[r]).unwrap()), ["sigma_v_mpa", "zeta"]);
+        assert!(parameter_columns(&df!("case" => ["c"]).unwrap()).is_empty());
     }
 
     #[test]

@@ -24,6 +24,9 @@ pub enum Error {
     /// A case file with values that cannot be used.
     #[error("{path}")]
     Case { path: PathBuf, source: CaseErrors },
+    /// A file the workflow needs that the folder does not have.
+    #[error("{}: no such file ({needed})", path.display())]
+    Missing { path: PathBuf, needed: &'static str },
     /// A table that could not be read or built.
     #[error("{path}")]
     Polars { path: PathBuf, source: PolarsError },

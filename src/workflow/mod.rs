@@ -1,6 +1,7 @@
 //! The command line's workflows as library calls: running, collecting, checking, plotting
-//! and listing a study ([`study`]), running one case file ([`case`]), comparing two
-//! summaries ([`compare`]), the Terzaghi verification and the benchmarks. This module holds
+//! and listing a study ([`study`]), writing a results folder's page ([`report`]), running
+//! one case file ([`case`]), comparing two summaries ([`compare`]), the Terzaghi
+//! verification and the benchmarks. This module holds
 //! the conventions of a results folder (the study copy and profile that `check`, `collect`
 //! and `plot` reload, and its [`provenance`]), the calls into the loader and the table I/O
 //! they share, and [`say!`](crate::say), their stdout. Each workflow returns `Ok(true)` when
@@ -11,11 +12,13 @@ pub mod case;
 pub mod compare;
 pub mod error;
 pub mod provenance;
+pub mod report;
 pub mod study;
 
 pub use case::run_case;
 pub use compare::compare_summaries;
 pub use error::{Error, Result};
+pub use report::report_dir;
 pub use study::{check_dir, collect, list, plot, plot_dir, run_checks, run_study, summarise_and_check};
 
 use crate::report::{read_csv, write_csv_atomic};

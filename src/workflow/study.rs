@@ -1,6 +1,6 @@
-//! A study's workflows: `run` (the cases, then the summary, checks and figures), `collect`
-//! (the same from the per-case results in a folder, after sharded runs), `check`, `plot`
-//! and `list`. These hold the one call each of [`runner::run_planned`] and
+//! A study's workflows: `run` (the cases, then the summary, checks, figures and the page
+//! `report.md`), `collect` (the same from the per-case results in a folder, after sharded
+//! runs), `check`, `plot` and `list`. These hold the one call each of [`runner::run_planned`] and
 //! [`runner::collect_rows`].
 //!
 //! The folder's study copy (with its profile and provenance) always describes its
@@ -8,6 +8,7 @@
 //! writes none, first removes a summary of another study), and writes it at the start
 //! only into a folder without one, so that `collect` works after a killed first run.
 
+use super::report::write_report;
 use super::{create_dir, load_copy, load_study, read_table, write_table, Error, Result, StudyCopy};
 use crate::report::checks;
 use crate::run::{self as runner, summary, LoadedStudy, RunOptions};
@@ -18,7 +19,7 @@ use std::path::Path;
 
 /// Runs the selected cases of the study at `path` into `opts.out` (default
 /// `results/<study>[-<profile>]`), keeping a copy of the study there; unless sharded,
-/// then writes the summary, evaluates the checks and draws the figures. A run stopped by
+/// then writes the summary, evaluates the checks, draws the figures and writes report.md. A run stopped by
 /// `opts.stop` writes the summary of what finished and returns [`Error::Interrupted`].
 pub fn run_study(path: &Path, profile: Option<&str>, opts: RunOptions) -> Result<bool> {
     let study = load_study(path, profile)?;
@@ -82,7 +83,7 @@ pub fn run_study(path: &Path, profile: Option<&str>, opts: RunOptions) -> Result
             return Err(Error::Interrupted { out, unfinished });
         }
     }
-    report(&study, &out, &rows, &df)
+    conclude(&study, &out, &rows, &df)
 }
 
 /// Removes `path` if it exists.
@@ -106,16 +107,16 @@ fn write_summary(study: &LoadedStudy, out: &Path) -> Result<(Vec<summary::CaseRo
 }
 
 /// Writes summary.csv from every current case result in `out`, prints it, evaluates the
-/// checks and draws the figures; true when every case has a good result and no check
-/// fails.
+/// checks, draws the figures and writes report.md; true when every case has a good result
+/// and no check fails.
 pub fn summarise_and_check(study: &LoadedStudy, out: &Path) -> Result<bool> {
     let (rows, df) = write_summary(study, out)?;
-    report(study, out, &rows, &df)
+    conclude(study, out, &rows, &df)
 }
 
-/// Prints the summary `rows`, evaluates the checks on `df` and draws the figures; true
-/// when every case has a good result and no check fails.
-fn report(study: &LoadedStudy, out: &Path, rows: &[summary::CaseRow], df: &DataFrame) -> Result<bool> {
+/// Prints the summary `rows`, evaluates the checks on `df`, draws the figures, then writes
+/// report.md from all three; true when every case has a good result and no check fails.
+fn conclude(study: &LoadedStudy, out: &Path, rows: &[summary::CaseRow], df: &DataFrame) -> Result<bool> {
     let missing: Vec<&str> = study
         .cases
         .iter()
@@ -132,6 +133,7 @@ fn report(study: &LoadedStudy, out: &Path, rows: &[summary::CaseRow], df: &DataF
     }
     let ok_checks = run_checks(study, out, df)?;
     plot(study, out)?;
+    write_report(out, Some(study))?;
     Ok(ok_checks && failed.is_empty() && missing.is_empty())
 }
 

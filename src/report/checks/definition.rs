@@ -207,6 +207,13 @@ impl CheckStatus {
             CheckStatus::Deviation => "deviation",
         }
     }
+
+    /// The status of a word of [`CheckStatus::as_str`].
+    pub fn from_word(word: &str) -> Option<Self> {
+        [CheckStatus::Pass, CheckStatus::Fail, CheckStatus::Deviation]
+            .into_iter()
+            .find(|s| s.as_str() == word)
+    }
 }
 
 /// Outcome of one check (or, for per-case kinds, of one case of a check).

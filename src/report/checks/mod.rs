@@ -31,7 +31,7 @@ use std::collections::HashMap;
 
 use polars::prelude::*;
 
-use crate::report::table::text_table;
+use crate::report::table::{strings, text_table};
 
 pub use definition::{Check, CheckError, CheckResult, CheckStatus, ChecksConfig, Direction, Scalar};
 use evaluate::evaluate_one;
@@ -67,6 +67,47 @@ pub fn results_frame(r: &[CheckResult]) -> DataFrame {
         "known_deviation" => col(|x| x.known_deviation.as_deref().unwrap_or_default()),
     )
     .expect("columns have equal length")
+}
+
+/// The results back from a [`results_frame`] as `checks.csv` keeps it. A file written before
+/// the `status` column existed has `pass` only: a result is then a pass or a failure.
+pub fn results_from_frame(df: &DataFrame) -> PolarsResult<Vec<CheckResult>> {
+    let text = |name: &str| strings(df.column(name)?);
+    let optional = |name: &str| match df.column(name) {
+        Ok(c) => strings(c).map(Some),
+        Err(_) => Ok(None),
+    };
+    let (check, cases, value, expected) = (text("check")?, text("cases")?, text("value")?, text("expected")?);
+    let status: Vec<CheckStatus> = match optional("status")? {
+        Some(words) => words
+            .iter()
+            .map(|w| {
+                CheckStatus::from_word(w)
+                    .ok_or_else(|| polars_err!(ComputeError: "status `{w}`: expected pass, fail or deviation"))
+            })
+            .collect::<PolarsResult<_>>()?,
+        None => text("pass")?
+            .iter()
+            .map(|p| {
+                if p == "true" {
+                    CheckStatus::Pass
+                } else {
+                    CheckStatus::Fail
+                }
+            })
+            .collect(),
+    };
+    let marks = optional("known_deviation")?.unwrap_or_else(|| vec![String::new(); df.height()]);
+    Ok((0..df.height())
+        .map(|i| CheckResult {
+            check: check[i].clone(),
+            cases: cases[i].clone(),
+            value: value[i].clone(),
+            expected: expected[i].clone(),
+            status: status[i],
+            known_deviation: Some(marks[i].clone()).filter(|m| !m.is_empty()),
+        })
+        .collect())
 }
 
 /// Aligned plain-text table of the results, a line counting passed, known-deviation and failed
@@ -212,6 +253,33 @@ mod tests {
         }
         let counts = format!("checks: {} passed, 0 known deviations, 1 failed\n", r.len() - 1);
         assert!(t.contains("FAIL") && t.ends_with(&counts), "{t}");
+    }
+
+    #[test]
+    fn results_read_back_from_the_frame_and_from_older_files() {
+        let mut checks = config();
+        checks[4] = one(
+            "{ name: pA higher, kind: ordering, series: pw_A_mpa, higher: kn=480, lower: kn=0, \
+             known_deviation: 'lies above' }",
+        );
+        let r = run(&checks, &good_summary(), &series(0.6));
+        assert_eq!(results_from_frame(&results_frame(&r)).unwrap(), r);
+        // A checks.csv from before the status column: pass only.
+        let old = results_frame(&r).drop_many(["status", "known_deviation"]);
+        let back = results_from_frame(&old).unwrap();
+        let status: Vec<CheckStatus> = back.iter().map(|x| x.status).collect();
+        let want: Vec<CheckStatus> = r
+            .iter()
+            .map(|x| {
+                if x.passed() {
+                    CheckStatus::Pass
+                } else {
+                    CheckStatus::Fail
+                }
+            })
+            .collect();
+        assert_eq!(status, want);
+        assert!(back.iter().all(|x| x.known_deviation.is_none()));
     }
 
     #[test]
