@@ -7,6 +7,7 @@
 //! asked for (Ctrl-C, SIGTERM, see [`interrupt`]) starts no further case and ends running
 //! ones between steps, with a checkpoint. This layer knows cases only through `case::run`.
 
+pub mod figure;
 pub mod interrupt;
 mod load;
 pub mod plots;
