@@ -106,6 +106,8 @@ pub fn results_from_frame(df: &DataFrame) -> PolarsResult<Vec<CheckResult>> {
             expected: expected[i].clone(),
             status: status[i],
             known_deviation: Some(marks[i].clone()).filter(|m| !m.is_empty()),
+            // Read back for display only: the marks were applied when the file was written.
+            unmeasured: false,
         })
         .collect())
 }
