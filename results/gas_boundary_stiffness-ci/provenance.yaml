@@ -1,10 +1,10 @@
 version: 0.1.0
-commit: c3746d4b3a3797fc9bbf6352ea4dec1919424c75
+commit: 2f7dc44e969d6977a03532a0461a742103537988
 study: studies/drafts/gas_boundary_stiffness.yaml
-study_hash: fnv1a64:c8ea565e679ec776
+study_hash: fnv1a64:ecaf7a46eff1b055
 profile: ci
 command:
-- /tmp/bf_c374
+- /tmp/bf
 - run
 - studies/drafts/gas_boundary_stiffness.yaml
 - --profile
@@ -12,4 +12,4 @@ command:
 - --jobs
 - '1'
 - --out
-- /tmp/dci_gas_boundary_stiffness
+- /tmp/ci/gas_boundary_stiffness

@@ -1,13 +1,15 @@
 version: 0.1.0
-commit: 41efc7075c8d2a5db4e98f97928f6e65067263e4
+commit: 2f7dc44e969d6977a03532a0461a742103537988
 study: studies/gas_control.yaml
-study_hash: fnv1a64:fce4f15e5cb4a950
+study_hash: fnv1a64:7711529f45248f1e
 profile: ci
 command:
-- /work/main/target/release/bentofrac
+- /tmp/bf
 - run
 - studies/gas_control.yaml
 - --profile
 - ci
+- --jobs
+- '1'
 - --out
-- target/ci-results/gas_control
+- /tmp/ci/gas_control

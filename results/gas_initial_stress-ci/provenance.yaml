@@ -1,10 +1,10 @@
 version: 0.1.0
-commit: c3746d4b3a3797fc9bbf6352ea4dec1919424c75
+commit: 2f7dc44e969d6977a03532a0461a742103537988
 study: studies/drafts/gas_initial_stress.yaml
-study_hash: fnv1a64:e611dff864476030
+study_hash: fnv1a64:1e399035a0e57d7e
 profile: ci
 command:
-- /tmp/bf_c374
+- /tmp/bf
 - run
 - studies/drafts/gas_initial_stress.yaml
 - --profile
@@ -12,4 +12,4 @@ command:
 - --jobs
 - '1'
 - --out
-- /tmp/dci_gas_initial_stress
+- /tmp/ci/gas_initial_stress

@@ -1,13 +1,15 @@
 version: 0.1.0
-commit: 41efc7075c8d2a5db4e98f97928f6e65067263e4
+commit: 2f7dc44e969d6977a03532a0461a742103537988
 study: studies/verify_two_phase.yaml
-study_hash: fnv1a64:fa38dd947a7f253b
+study_hash: fnv1a64:331f980a750bcb59
 profile: ci
 command:
-- /work/main/target/release/bentofrac
+- /tmp/bf
 - run
 - studies/verify_two_phase.yaml
 - --profile
 - ci
+- --jobs
+- '1'
 - --out
-- target/ci-results/verify_two_phase
+- /tmp/ci/verify_two_phase
