@@ -6,10 +6,13 @@
 //! corrupt or of another case file is refused and the case starts from t = 0.
 //! Run: `cargo test --release --test checkpoint`.
 
+mod common;
+
 use bentofrac::case::{self, checkpoint, CaseOutcome, Checkpointing, Status};
 use bentofrac::spec::CaseSpec;
 use bentofrac::study::schema::CaseConfig;
 use bentofrac::study::validate::validate;
+use common::GAS_INJECTION;
 use std::cell::Cell;
 use std::path::{Path, PathBuf};
 
@@ -46,40 +49,18 @@ outputs:
   checkpoint_every: "0 s"
 "#;
 
-/// Helium injected into a slot of low entry value (tests/two_phase.rs), to 1000 s.
-const GAS: &str = r#"
-geometry: { width: "25 mm", height: "50 mm" }
-mesh:
-  x: [{ length: "25 mm", size: "1.25 mm" }]
-  y:
-    - { length: "20 mm", size: "2.5 mm" }
-    - { length: "10 mm", size: "1.25 mm" }
-    - { length: "20 mm", size: "2.5 mm" }
-materials:
-  clay: { young: "307 MPa", poisson: 0.4, porosity: 0.044, permeability: "3.4e-21 m^2" }
-  slot: { young: "307 MPa", poisson: 0.4, porosity: 0.044, permeability: "3.4e-21 m^2", entry_value: "10 Pa" }
-default_material: clay
-flow: two_phase
-zones:
-  injection: { kind: injection, fluid: gas, x: ["0 mm", "3.75 mm"], y: ["23.75 mm", "26.25 mm"], rate: "0.001 kg/(m^3 s)" }
-  slot: { kind: material, material: slot, x: ["0 mm", "3.75 mm"], y: ["23.75 mm", "26.25 mm"] }
-initial: { pw: "1 MPa", pg: "1.05 MPa", sigma_v: "5.8 MPa", sigma_h: "5.8 MPa" }
-boundaries:
-  left: { mechanical: symmetry }
-  right: { mechanical: confining, flow: outflow, gas: outflow }
-  top: { mechanical: confining }
-  bottom: { mechanical: confining }
-  fixed_points: [{ corner: bottom_left, direction: y }]
-hydraulics: { fracture: multiplier, multiplier: 10 }
-fracture: { criterion: griffith, gc: "1 J/m^2", length: "2.5 mm" }
-solver: { monotone_history: true }
-time: { end: "1000 s", dt0: "5 s", dt_max: "100 s" }
-outputs:
+/// The Sect. 6.2 gas injection of `common::GAS_INJECTION` to 1000 s, with outputs and a
+/// checkpoint after every step.
+fn gas() -> String {
+    let case = GAS_INJECTION.replace(r#"end: "2000 s""#, r#"end: "1000 s""#);
+    assert_ne!(case, GAS_INJECTION);
+    case + r#"outputs:
   fields_at: ["500 s"]
   monitors: { slot: ["2 mm", "25 mm"] }
   profiles: { axis: { from: ["0 mm", "25 mm"], to: ["25 mm", "25 mm"], points: 21 } }
   checkpoint_every: "0 s"
-"#;
+"#
+}
 
 /// A case file checked, and the fingerprint of its YAML as the runner writes it.
 fn case(yaml: &str) -> (CaseSpec, u64) {
@@ -191,13 +172,13 @@ fn a_water_case_killed_after_an_older_checkpoint_and_resumed_is_bit_identical() 
 
 #[test]
 fn a_two_phase_case_stopped_and_resumed_is_bit_identical() {
-    let once = stop_and_resume("gas-stop", GAS, 5, None);
+    let once = stop_and_resume("gas-stop", &gas(), 5, None);
     assert!(once.two_phase && once.inventory_gas.is_some());
 }
 
 #[test]
 fn a_two_phase_case_killed_after_an_older_checkpoint_and_resumed_is_bit_identical() {
-    stop_and_resume("gas-kill", GAS, 7, Some(3));
+    stop_and_resume("gas-kill", &gas(), 7, Some(3));
 }
 
 /// A corrupt checkpoint and one of another case file are refused with the reason in the
