@@ -296,11 +296,15 @@ pub fn run(
     let mut last_checkpoint = Instant::now();
     // The step count of the last checkpoint written (none is written twice).
     let mut checkpointed = None;
-    let mut save = |sim: &Simulation, rec: &Record, fields: &FieldWriter, log: &CaseLog, status: &mut Status| {
+    // Checkpoints written by this run and the wall time they took, s (logged at the end, so
+    // that their cost can be read against the case's).
+    let mut checkpoint_cost = (0usize, 0.0f64);
+    let mut save = |sim: &Simulation, rec: &Record, fields: &FieldWriter, log: &mut CaseLog, status: &mut Status| {
         let Some(fingerprint) = fingerprint else { return };
         if checkpointed == Some(rec.steps) {
             return;
         }
+        let began = Instant::now();
         let parts = checkpoint::Parts {
             carried: &sim.carried(),
             record: rec,
@@ -309,7 +313,15 @@ pub fn run(
             wall_s: wall_before + start.elapsed().as_secs_f64(),
         };
         match checkpoint::write(dir, fingerprint, &parts) {
-            Ok(()) => checkpointed = Some(rec.steps),
+            Ok(()) => {
+                checkpointed = Some(rec.steps);
+                let took = began.elapsed().as_secs_f64();
+                checkpoint_cost = (checkpoint_cost.0 + 1, checkpoint_cost.1 + took);
+                log.line(format_args!(
+                    "checkpoint at t = {:.6e} s after {} steps written in {:.3} s",
+                    sim.state.t, rec.steps, took
+                ));
+            }
             Err(e) => fail(status, format!("cannot write {}: {e}", checkpoint::FILE)),
         }
     };
@@ -326,7 +338,7 @@ pub fn run(
     landings.sort_by(f64::total_cmp);
     while status == Status::Ok && sim.state.t < spec.end * (1.0 - 1e-12) {
         if should_stop() {
-            save(&sim, &rec, &fields, &log, &mut status);
+            save(&sim, &rec, &fields, &mut log, &mut status);
             if status == Status::Ok {
                 status = Status::Interrupted;
             }
@@ -403,7 +415,7 @@ pub fn run(
                     }
                 }
                 if every.is_some_and(|s| last_checkpoint.elapsed().as_secs_f64() >= s) && status == Status::Ok {
-                    save(&sim, &rec, &fields, &log, &mut status);
+                    save(&sim, &rec, &fields, &mut log, &mut status);
                     last_checkpoint = Instant::now();
                 }
                 progress(Progress {
@@ -430,7 +442,7 @@ pub fn run(
     // A finished case keeps its final checkpoint (a later resume finds nothing to do);
     // a failed one none, since continuing would fail again.
     match status {
-        Status::Ok => save(&sim, &rec, &fields, &log, &mut status),
+        Status::Ok => save(&sim, &rec, &fields, &mut log, &mut status),
         Status::Failed(_) if fingerprint.is_some() => {
             if let Err(e) = checkpoint::remove(dir) {
                 log.line(format_args!("cannot remove {}: {e}", checkpoint::FILE));
@@ -465,6 +477,16 @@ pub fn run(
     }
     let fracture = fracture_shape(&sim, &probes);
     let wall_s = wall_before + start.elapsed().as_secs_f64();
+    if checkpoint_cost.0 > 0 {
+        let run_s = start.elapsed().as_secs_f64();
+        log.line(format_args!(
+            "checkpoints: {} written in {:.3} s, {:.3} % of this run's {:.1} s",
+            checkpoint_cost.0,
+            checkpoint_cost.1,
+            100.0 * checkpoint_cost.1 / run_s,
+            run_s
+        ));
+    }
     log.timings(&sim, rec.steps, rec.rejected, wall_s);
     if let Some(e) = log.take_error() {
         fail(&mut status, format!("cannot write log.txt: {e}"));

@@ -51,16 +51,25 @@ pub fn blend(z: f64, fracture: f64, matrix: f64) -> f64 {
 pub struct CubicLaw {
     pub k: [f64; 3],
     pub dk: [[f64; 3]; 3],
+    /// ∂k_i/∂n_m at fixed strain (the monolithic tangent's path through the crack normal).
+    pub dk_dn: [[f64; 2]; 3],
 }
 
 pub fn cubic_law(h_e: f64, n: [f64; 2], eps: &Sym2, w_r: f64) -> CubicLaw {
     let opening = n[0] * n[0] * eps.xx + n[1] * n[1] * eps.yy + 2.0 * n[0] * n[1] * eps.xy;
     let p = [1.0 - n[0] * n[0], 1.0 - n[1] * n[1], -n[0] * n[1]];
     let kr = w_r * w_r / 12.0;
+    // ∂p_i/∂n_m and ∂(n·ε·n)/∂n_m.
+    let dp = [[-2.0 * n[0], 0.0], [0.0, -2.0 * n[1]], [-n[1], -n[0]]];
+    let dopen = [
+        2.0 * (n[0] * eps.xx + n[1] * eps.xy),
+        2.0 * (n[1] * eps.yy + n[0] * eps.xy),
+    ];
     if opening <= 0.0 {
         return CubicLaw {
             k: [kr * p[0], kr * p[1], kr * p[2]],
             dk: [[0.0; 3]; 3],
+            dk_dn: dp.map(|row| row.map(|v| kr * v)),
         };
     }
     let w = h_e * opening;
@@ -72,10 +81,29 @@ pub fn cubic_law(h_e: f64, n: [f64; 2], eps: &Sym2, w_r: f64) -> CubicLaw {
             dk[i][j] = w / 6.0 * dw[j] * p[i];
         }
     }
+    let c = w * w / 12.0 + kr;
     CubicLaw {
-        k: [0, 1, 2].map(|i| (w * w / 12.0 + kr) * p[i]),
+        k: [0, 1, 2].map(|i| c * p[i]),
         dk,
+        dk_dn: [0, 1, 2].map(|i| [0, 1].map(|m| w / 6.0 * h_e * dopen[m] * p[i] + c * dp[i][m])),
     }
+}
+
+/// ∂n_i/∂(∇d)_j of [`crack_normal`] where it follows ∇d, (I − n⊗n)/|∇d|; `None` where
+/// the normal comes from the strain (it does not depend on d there).
+pub fn crack_normal_jacobian(grad_d: [f64; 2], h_e: f64) -> Option<[[f64; 2]; 2]> {
+    let g = grad_d[0].hypot(grad_d[1]);
+    if g * h_e < 1e-6 {
+        return None;
+    }
+    let n = [grad_d[0] / g, grad_d[1] / g];
+    Some([0, 1].map(|i| [0, 1].map(|j| (f64::from(u8::from(i == j)) - n[i] * n[j]) / g)))
+}
+
+/// dZ/dd of [`transition`]: ½ θ_t (1 − tanh²[θ_t (d − d_cr)]).
+pub fn transition_derivative(d: f64, theta_t: f64, d_cr: f64) -> f64 {
+    let t = (theta_t * (d - d_cr)).tanh();
+    0.5 * theta_t * (1.0 - t * t)
 }
 
 /// Crack normal: ∇d/|∇d|, or, where the phase field is flat (|∇d| h_e < 1e-6), the
@@ -112,6 +140,55 @@ mod tests {
         assert_eq!(porosity(0.044, 0.01), (0.054, 1.0));
         assert_eq!(porosity(0.044, -0.1), (PHI_MIN, 0.0));
         assert_eq!(porosity(0.044, 2.0), (PHI_MAX, 0.0));
+    }
+
+    #[test]
+    fn derivatives_of_the_transition_the_cubic_law_and_the_crack_normal_match_finite_differences() {
+        for d in [0.3, 0.85, 0.9, 0.97] {
+            let h = 1e-7;
+            let fd = (transition(d + h, 50.0, 0.9) - transition(d - h, 50.0, 0.9)) / (2.0 * h);
+            let exact = transition_derivative(d, 50.0, 0.9);
+            assert!((fd - exact).abs() <= 1e-6 * exact.max(1e-12), "d {d}: {fd} vs {exact}");
+        }
+        let normal = |t: f64| [t.cos(), t.sin()];
+        for (eps, wr) in [
+            (Sym2::new(3e-3, 5e-3, 1e-3), 1e-6),
+            (Sym2::new(-3e-3, -5e-3, 1e-4), 1e-6),
+        ] {
+            let n = normal(0.7);
+            let c = cubic_law(1e-3, n, &eps, wr);
+            for m in 0..2 {
+                let h = 1e-7;
+                let (mut a, mut b) = (n, n);
+                a[m] += h;
+                b[m] -= h;
+                let (kp, km) = (cubic_law(1e-3, a, &eps, wr).k, cubic_law(1e-3, b, &eps, wr).k);
+                for i in 0..3 {
+                    let fd = (kp[i] - km[i]) / (2.0 * h);
+                    let scale = c.dk_dn.iter().flatten().fold(0.0f64, |s, v| s.max(v.abs()));
+                    assert!(
+                        (fd - c.dk_dn[i][m]).abs() <= 1e-6 * scale,
+                        "{i},{m}: {fd} vs {}",
+                        c.dk_dn[i][m]
+                    );
+                }
+            }
+        }
+        let (grad, he) = ([300.0, -700.0], 1e-3);
+        let jac = crack_normal_jacobian(grad, he).unwrap();
+        let flat = Sym2::new(0.0, 0.0, 0.0);
+        for j in 0..2 {
+            let h = 1e-4;
+            let (mut a, mut b) = (grad, grad);
+            a[j] += h;
+            b[j] -= h;
+            let (np, nm) = (crack_normal(a, he, &flat), crack_normal(b, he, &flat));
+            for i in 0..2 {
+                let fd = (np[i] - nm[i]) / (2.0 * h);
+                assert!((fd - jac[i][j]).abs() <= 1e-6 / 700.0, "{i},{j}: {fd} vs {}", jac[i][j]);
+            }
+        }
+        assert!(crack_normal_jacobian([1e-4, 0.0], he).is_none());
     }
 
     #[test]

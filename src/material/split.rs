@@ -53,7 +53,7 @@ fn ramp(x: f64) -> f64 {
 }
 
 /// Derivative of the ramp, with H(0) = ½ (the central-difference value at the kink).
-fn heaviside(x: f64) -> f64 {
+pub fn heaviside(x: f64) -> f64 {
     if x > 0.0 {
         1.0
     } else if x < 0.0 {
@@ -213,6 +213,37 @@ pub fn split_stress(
     }
 }
 
+/// The part of the stress that g(d) multiplies, σ' = g σ_g + (σ' − g σ_g): σ⁺ and σ⁺_zz
+/// for `Spectral`, C ε and λ tr ε for `Isotropic` (∂σ'/∂g, for the monolithic tangent).
+pub fn degraded_part(split: EnergySplit, lambda: f64, mu: f64, eps: &Vector3<f64>) -> (Vector3<f64>, f64) {
+    match split {
+        EnergySplit::Spectral => {
+            let sp = spectral_split_with(lambda, mu, eps, false);
+            (sp.stress_pos, sp.stress_zz_pos)
+        }
+        EnergySplit::Isotropic => {
+            let c = lambda + 2.0 * mu;
+            let tr = eps[0] + eps[1];
+            (
+                Vector3::new(c * eps[0] + lambda * eps[1], lambda * eps[0] + c * eps[1], mu * eps[2]),
+                lambda * tr,
+            )
+        }
+    }
+}
+
+/// ∂σ'_zz/∂ε (Voigt) of [`split_stress`] at degradation `g`.
+pub fn stress_zz_gradient(split: EnergySplit, lambda: f64, eps: &Vector3<f64>, g: f64) -> Vector3<f64> {
+    let c = match split {
+        EnergySplit::Spectral => {
+            let tr = eps[0] + eps[1];
+            g * heaviside(tr) + heaviside(-tr)
+        }
+        EnergySplit::Isotropic => g,
+    };
+    Vector3::new(lambda * c, lambda * c, 0.0)
+}
+
 /// Driving forces (the phase-field equation's H before taking the history maximum).
 /// Eq. 40: 2ψ⁺/(Gc/l).
 pub fn griffith_driving_force(psi_pos: f64, gc: f64, l: f64) -> f64 {
@@ -225,6 +256,15 @@ pub fn rankine_driving_force(stress: &Vector3<f64>, stress_zz: f64, sigma_cr: f6
     let ([s1, s2], _) = principal_2d(stress);
     let sum: f64 = [s1, s2, stress_zz].iter().map(|&s| (ramp(s) / sigma_cr).powi(2)).sum();
     zeta * ramp(sum - 1.0)
+}
+
+/// The tensile part Σ_a ⟨σ_a⟩₊ n_a⊗n_a of a symmetric 2x2 in stress-Voigt form (tensor
+/// components xx, yy, xy): half the gradient of Σ_a ⟨σ_a⟩₊² with respect to the tensor.
+pub fn tensile_part_2d(s: &Vector3<f64>) -> Vector3<f64> {
+    let ([s1, s2], [c, si]) = principal_2d(s);
+    let (p1, p2) = (ramp(s1), ramp(s2));
+    // n1 = (c, si), n2 = (−si, c).
+    Vector3::new(p1 * c * c + p2 * si * si, p1 * si * si + p2 * c * c, (p1 - p2) * c * si)
 }
 
 /// Principal values (descending) and the unit eigenvector of the first, of a symmetric 2x2 given
