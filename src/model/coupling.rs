@@ -142,6 +142,9 @@ pub struct PhaseFieldElement {
     pub k_dd: [f64; 16],
     /// ∂r/∂x over the element's HM dofs, row-major 4 × `4 nf`.
     pub k_dx: [f64; 64],
+    /// Per row, the magnitudes of the terms of r, Σ_b |K_ab d_b| + |f_a| (the scale a
+    /// residual is judged against).
+    pub scale: [f64; 4],
     /// Gauss points where the driving force exceeds the accepted history.
     pub active: [bool; 4],
 }
@@ -183,9 +186,10 @@ pub fn phase_field_element(
     }
     let (mut k_dd, mut f) = ([0.0; 16], [0.0; 4]);
     pf.element_system(g, &h, viscous, &mut k_dd, &mut f);
-    let mut r = [0.0; 4];
+    let (mut r, mut scale) = ([0.0; 4], [0.0; 4]);
     for a in 0..4 {
         r[a] = (0..4).map(|b| k_dd[a * 4 + b] * d[b]).sum::<f64>() - f[a];
+        scale[a] = (0..4).map(|b| (k_dd[a * 4 + b] * d[b]).abs()).sum::<f64>() + f[a].abs();
     }
     let mut k_dx = [0.0; 64];
     for (q, force) in forces.iter().enumerate() {
@@ -209,7 +213,13 @@ pub fn phase_field_element(
             }
         }
     }
-    PhaseFieldElement { r, k_dd, k_dx, active }
+    PhaseFieldElement {
+        r,
+        k_dd,
+        k_dx,
+        scale,
+        active,
+    }
 }
 
 #[cfg(test)]

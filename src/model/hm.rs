@@ -313,6 +313,11 @@ impl HmProblem {
         }
     }
 
+    /// The dofs held at imposed values, sorted.
+    pub fn constrained_dofs(&self) -> impl Iterator<Item = usize> + '_ {
+        self.constraints.iter().map(|c| c.dof)
+    }
+
     pub fn has_flow(&self) -> bool {
         self.nf >= 3
     }
@@ -499,7 +504,8 @@ impl HmProblem {
         (u, p)
     }
 
-    fn element_dofs(&self, e: usize) -> &[usize] {
+    /// Element `e`'s dofs, node by node.
+    pub fn element_dofs(&self, e: usize) -> &[usize] {
         let ne = 4 * self.nf;
         &self.elem_dofs[e * ne..(e + 1) * ne]
     }
@@ -537,7 +543,7 @@ impl HmProblem {
     }
 
     /// What element `e`'s kernel needs besides the state, for a step of `dt`.
-    fn element_input(&self, e: usize, dt: f64) -> ElementInput<'_> {
+    pub(crate) fn element_input(&self, e: usize, dt: f64) -> ElementInput<'_> {
         let s = &self.setup;
         let mi = s.elem_material[e];
         let m = &s.materials[mi];

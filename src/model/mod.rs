@@ -2,6 +2,7 @@
 //! laws of `material` on the element kernels of `fem`.
 
 pub mod boundary;
+pub mod coupled_step;
 pub mod coupling;
 pub mod hm;
 pub mod kernel;
