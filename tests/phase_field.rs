@@ -14,7 +14,7 @@ use bentofrac::model::phase_field::{
     Criterion, PhaseFieldInput, PhaseFieldProblem, PhaseFieldSetup, RankineStress, ReactionMass,
 };
 use bentofrac::solver::newton::NewtonSettings;
-use bentofrac::solver::staggered::{Simulation, StaggeredSettings, TimeStepping, MIN_STEP_CAP_FACTOR};
+use bentofrac::solver::staggered::{Scheme, Simulation, StaggeredSettings, TimeStepping, MIN_STEP_CAP_FACTOR};
 use bentofrac::solver::transient::run_fixed_damage;
 
 fn solid(e: f64, nu: f64) -> PoroMaterial {
@@ -28,6 +28,7 @@ fn mechanics(mesh: Mesh, mat: PoroMaterial, sigma0: Sym2, boundaries: Boundaries
 fn settings(dt: f64) -> StaggeredSettings {
     StaggeredSettings {
         newton: NewtonSettings::default(),
+        scheme: Scheme::Staggered,
         max_iterations: 200,
         d_tol: 1e-8,
         stall_factor: 0.0,
@@ -74,6 +75,43 @@ fn bar(mat: PoroMaterial, criterion: Criterion, l: f64, rate: f64) -> Simulation
     )
     .unwrap();
     Simulation::new(hm, pf, settings(0.002), 0.0)
+}
+
+/// The AT2 bar of `gfc_bar_peak_stress_matches_closed_form` with the monolithic scheme:
+/// d follows the closed form to the same 1e-6 up to the peak, every step before it is
+/// solved by coupled Newton (no fallback), and the peak stress is the staggered run's
+/// to 1e-6.
+#[test]
+fn monolithic_gfc_bar_matches_the_closed_form_and_the_staggered_scheme() {
+    let (gc, l) = (1.0, 0.1);
+    let mat = solid(1.0, 0.3);
+    let m = mat.elastic.constrained();
+    let strain_at_peak = (1.0 / (3.0 * m * l / gc)).sqrt();
+    let mut peaks = Vec::new();
+    for scheme in [Scheme::Staggered, Scheme::Monolithic] {
+        let mut sim = bar(mat, Criterion::Griffith { gc }, l, 1.0);
+        sim.settings.scheme = scheme;
+        let mut sim = Simulation::new(sim.hm, sim.pf, sim.settings, 0.0);
+        let mut peak = 0.0_f64;
+        while sim.state.t < strain_at_peak {
+            let step = sim.advance(strain_at_peak).unwrap();
+            let eps = sim.state.t;
+            let a = m * eps * eps * l / gc;
+            let d_exact = a / (1.0 + a);
+            let dev = sim.state.d.iter().map(|d| (d - d_exact).abs()).fold(0.0, f64::max);
+            assert!(dev < 1e-6, "{scheme:?}: d at ε = {eps} off by {dev}");
+            assert_eq!(step.monolithic, scheme == Scheme::Monolithic, "t = {eps}: {step:?}");
+            peak = peak.max(mean_sxx(&sim));
+        }
+        let tm = sim.timings();
+        if scheme == Scheme::Monolithic {
+            assert_eq!(tm.fallback_steps, 0);
+            assert!(tm.monolithic_iterations >= tm.accepted_steps, "{tm:?}");
+            assert_eq!(tm.staggered_iterations, 0, "{tm:?}");
+        }
+        peaks.push(peak);
+    }
+    assert!((peaks[1] - peaks[0]).abs() <= 1e-6 * peaks[0], "peaks {peaks:?}");
 }
 
 fn mean_sxx(sim: &Simulation) -> f64 {

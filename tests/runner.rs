@@ -1517,3 +1517,29 @@ fn report_reads_a_committed_folder_with_an_older_checks_file() {
     );
     assert!(md.contains("No figures in plots/."), "{md}");
 }
+
+/// The monolithic scheme does not differentiate the two-phase kernel's dependence on d
+/// yet: asking for it in a two-phase study is refused at load, naming the key.
+#[test]
+fn the_monolithic_scheme_is_refused_for_two_phase_flow() {
+    let text =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/verify_two_phase.yaml")).unwrap();
+    let e = load_err(&text.replace(
+        "  solver: { monotone_history: true }",
+        "  solver: { monotone_history: true, scheme: monolithic }",
+    ));
+    assert!(
+        e.contains("solver.scheme") && e.contains("monolithic") && e.contains("two_phase"),
+        "{e}"
+    );
+    // The same key in a water study loads.
+    let dir = tmp("mono");
+    run::load(
+        &write_study(
+            &dir,
+            &STUDY.replace("solver: { rtol: 1e-8 }", "solver: { rtol: 1e-8, scheme: monolithic }"),
+        ),
+        None,
+    )
+    .unwrap();
+}

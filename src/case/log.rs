@@ -71,11 +71,21 @@ impl CaseLog {
                 r.t, r.dt, r.reason
             ));
         }
+        for f in &step.fallbacks {
+            self.line(format_args!(
+                "fallback t = {:.6e} s, dt = {:.3e} s: {}; solved staggered",
+                f.t, f.dt, f.reason
+            ));
+        }
+        let how = if step.monolithic {
+            "monolithic".to_string()
+        } else {
+            format!("{} staggered", step.staggered_iterations)
+        };
         self.line(format_args!(
-            "step t = {:.6e} s, dt = {:.3e} s, {} staggered, {} Newton, max|dd| = {:.3e}{}",
+            "step t = {:.6e} s, dt = {:.3e} s, {how}, {} Newton, max|dd| = {:.3e}{}",
             step.t,
             step.dt,
-            step.staggered_iterations,
             step.newton_iterations,
             step.max_dd,
             step.note.as_deref().map(|n| format!(" ({n})")).unwrap_or_default()
@@ -175,5 +185,17 @@ impl CaseLog {
             tm.newton_at_floor,
             tm.plain_newton_retries
         ));
+        if tm.monolithic_iterations + tm.fallback_steps > 0 {
+            let ms = &tm.monolithic_solver;
+            self.line(format_args!(
+                "monolithic: {:.2} s, {} coupled Newton corrections, {} factorisations ({:.2} s), \
+                 {} attempts solved staggered after coupled Newton failed",
+                tm.monolithic_s,
+                tm.monolithic_iterations,
+                ms.n_numeric,
+                ms.symbolic_s + ms.numeric_s,
+                tm.fallback_steps
+            ));
+        }
     }
 }

@@ -215,6 +215,14 @@ pub fn row(case: &ExpandedCase, o: &CaseOutcome, metrics: &MetricsConfig) -> Cas
     }
     m.push(("steps".into(), Cell::Num(o.steps as f64)));
     m.push(("rejected_steps".into(), Cell::Num(o.rejected_steps as f64)));
+    // Monolithic runs only (a staggered run's summary keeps its columns).
+    let tm = &o.timings;
+    if tm.monolithic_iterations + tm.fallback_steps > 0 {
+        m.push(("fallback_steps".into(), Cell::Num(tm.fallback_steps as f64)));
+        m.push(("coupled_newton".into(), Cell::Num(tm.monolithic_iterations as f64)));
+        let lu = tm.monolithic_solver.n_numeric + tm.hm_solver.n_numeric + tm.pf_solver.n_numeric;
+        m.push(("factorisations".into(), Cell::Num(lu as f64)));
+    }
     m.push(("wall_s".into(), Cell::Num(o.wall_s)));
     let (status, message) = match &o.status {
         Status::Ok => ("ok".to_string(), String::new()),

@@ -3,6 +3,7 @@
 //! without crack growth.
 
 pub mod anderson;
+pub mod monolithic;
 pub mod newton;
 pub mod staggered;
 pub mod transient;

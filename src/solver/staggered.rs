@@ -35,6 +35,7 @@ use crate::linsolve::{DirectSolver, Method, SolveStats};
 use crate::model::hm::HmProblem;
 use crate::model::phase_field::{PhaseFieldInput, PhaseFieldProblem};
 use crate::solver::anderson::Anderson;
+use crate::solver::monolithic::Monolithic;
 use crate::solver::newton::{self, LinearSolver, NewtonSettings};
 use std::fmt;
 use std::time::Instant;
@@ -76,9 +77,21 @@ pub struct TimeStepping {
     pub min_turn_step: f64,
 }
 
+/// How each time step is solved.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Scheme {
+    /// Fig. 4's staggered iteration (this module).
+    #[default]
+    Staggered,
+    /// Newton on (u, p, d) together ([`crate::solver::monolithic`]); an attempt it does not
+    /// converge is solved staggered (`Timings::fallback_steps`).
+    Monolithic,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StaggeredSettings {
     pub newton: NewtonSettings,
+    pub scheme: Scheme,
     /// Cap on staggered iterations per step.
     pub max_iterations: usize,
     /// Tolerance on max|Δd| between staggered iterations.
@@ -107,6 +120,7 @@ impl Default for StaggeredSettings {
     fn default() -> Self {
         Self {
             newton: NewtonSettings::default(),
+            scheme: Scheme::Staggered,
             max_iterations: 50,
             d_tol: 1e-4,
             stall_factor: 10.0,
@@ -135,6 +149,10 @@ pub struct State {
     pub d: Vec<f64>,
     pub history: Vec<[f64; 4]>,
 }
+
+/// Cap on fresh factorisations of one coupled Newton solve before the attempt falls back
+/// to the staggered scheme.
+pub const MAX_COUPLED_FACTORISATIONS: usize = 8;
 
 /// A retried step whose Δd stays above this fraction of the previous attempt's is a jump
 /// at fixed load, not rate-limited growth (which shrinks with the step, by `cut`).
@@ -185,6 +203,10 @@ pub struct StepLog {
     pub rejections: Vec<Rejection>,
     /// Set when the step was accepted at the minimum step despite a large Δd.
     pub note: Option<String>,
+    /// Solved by the monolithic scheme (otherwise staggered).
+    pub monolithic: bool,
+    /// Attempts whose coupled Newton failed and that were solved staggered instead.
+    pub fallbacks: Vec<Rejection>,
 }
 
 /// A case that cannot continue; the simulation state is the last accepted one.
@@ -228,6 +250,13 @@ pub struct Timings {
     pub plain_newton_retries: usize,
     pub accepted_steps: usize,
     pub rejected_steps: usize,
+    /// Monolithic scheme: Newton on the coupled step (assembly plus linear solves), s.
+    pub monolithic_s: f64,
+    /// Monolithic scheme: attempts solved staggered because coupled Newton failed.
+    pub fallback_steps: usize,
+    /// Monolithic scheme: Newton corrections of the coupled step.
+    pub monolithic_iterations: usize,
+    pub monolithic_solver: SolveStats,
 }
 
 /// A coupled HM–phase-field simulation.
@@ -268,6 +297,11 @@ pub struct Simulation {
     /// Each step starts without a factorisation kept from the previous one
     /// ([`Simulation::set_clean_step_boundaries`]).
     clean_step_boundaries: bool,
+    /// The monolithic scheme's coupled problem and LU, with `Scheme::Monolithic` in a
+    /// run it applies to.
+    monolithic: Option<Monolithic>,
+    /// The current step's attempts that fell back to the staggered scheme.
+    fallbacks: Vec<Rejection>,
 }
 
 /// Everything an accepted step hands to the next: with it restored, a simulation built
@@ -312,6 +346,7 @@ impl From<String> for AttemptError {
 struct Attempt {
     iterations: usize,
     newton_iterations: usize,
+    monolithic: bool,
 }
 
 /// Whether a linearly converging fixed-point iteration whose last two increments (max
@@ -372,6 +407,11 @@ impl Simulation {
             force: vec![[0.0; 4]; n_elems],
             h_trial: vec![[0.0; 4]; n_elems],
             clean_step_boundaries: false,
+            monolithic: match settings.scheme {
+                Scheme::Monolithic => Monolithic::new(&hm),
+                Scheme::Staggered => None,
+            },
+            fallbacks: Vec::new(),
             dt: settings.time.dt0,
             hm,
             pf,
@@ -395,6 +435,10 @@ impl Simulation {
         Timings {
             hm_solver: self.hm_solver.stats,
             pf_solver: self.pf_solver.stats,
+            monolithic_solver: self
+                .monolithic
+                .as_ref()
+                .map_or_else(Default::default, Monolithic::solver_stats),
             ..self.times
         }
     }
@@ -442,6 +486,9 @@ impl Simulation {
         self.pressure_trend = c.pressure_trend;
         self.hm_solver.stats = c.timings.hm_solver;
         self.pf_solver.stats = c.timings.pf_solver;
+        if let Some(m) = self.monolithic.as_mut() {
+            m.set_solver_stats(c.timings.monolithic_solver);
+        }
         self.times = c.timings;
         Ok(())
     }
@@ -451,7 +498,11 @@ impl Simulation {
         let ts = self.settings.time;
         if self.clean_step_boundaries {
             self.hm_solver.forget_factorisation();
+            if let Some(m) = self.monolithic.as_mut() {
+                m.forget_factorisation();
+            }
         }
+        self.fallbacks.clear();
         let mut rejections = Vec::new();
         let mut rejected_dd: Option<f64> = None;
         let mut rejected_turn: Option<f64> = None;
@@ -476,7 +527,7 @@ impl Simulation {
             } else {
                 self.settings.max_iterations
             };
-            let reason = match self.attempt(dt, cap, at_min || self.settings.monotone_history) {
+            let reason = match self.attempt_scheme(dt, cap, at_min || self.settings.monotone_history) {
                 Ok(a) => {
                     let max_dd = self.trial_change();
                     let jump = rejected_dd.is_some_and(|prev| max_dd > JUMP_RATIO * prev);
@@ -555,6 +606,7 @@ impl Simulation {
                         let a = Attempt {
                             iterations: e.iterations,
                             newton_iterations: e.newton_iterations,
+                            monolithic: false,
                         };
                         let when = if at_min {
                             format!("at {min_why}")
@@ -617,6 +669,8 @@ impl Simulation {
             max_dd,
             rejections,
             note,
+            monolithic: a.monolithic,
+            fallbacks: std::mem::take(&mut self.fallbacks),
         }
     }
 
@@ -637,6 +691,81 @@ impl Simulation {
         self.state.x.copy_from_slice(&self.x_trial);
         self.state.d.copy_from_slice(&self.d_trial);
         self.state.history.copy_from_slice(&self.h_trial);
+    }
+
+    /// An attempt of the configured scheme. The monolithic scheme is not used where the
+    /// history must stay monotone over a step's iterations (at the minimum step and with
+    /// `monotone_history`): that rule has no single set of equations to solve.
+    fn attempt_scheme(&mut self, dt: f64, cap: usize, monotone: bool) -> Result<Attempt, AttemptError> {
+        if !monotone && self.monolithic.is_some() {
+            match self.attempt_monolithic(dt) {
+                Ok(a) => return Ok(a),
+                Err(reason) => {
+                    self.times.fallback_steps += 1;
+                    self.fallbacks.push(Rejection {
+                        t: self.state.t,
+                        dt,
+                        reason,
+                    });
+                }
+            }
+        }
+        self.attempt(dt, cap, monotone)
+    }
+
+    /// One coupled Newton solve over `dt` into the trial buffers: from the extrapolated
+    /// x, and where that fails from the accepted state (as a staggered attempt's first
+    /// HM solve); the history then is max(Hₙ, F) of the solution.
+    fn attempt_monolithic(&mut self, dt: f64) -> Result<Attempt, String> {
+        let Some(mono) = self.monolithic.as_mut() else {
+            return Err("no coupled problem".into());
+        };
+        let newton = NewtonSettings {
+            max_iterations: self.settings.newton.max_iterations.min(MAX_COUPLED_FACTORISATIONS),
+            ..self.settings.newton
+        };
+        let t = Instant::now();
+        let mut starts = vec![false];
+        if self.have_rate {
+            starts.insert(0, true);
+        }
+        let mut result = Err(String::new());
+        for predicted in starts {
+            self.x_trial.copy_from_slice(&self.state.x);
+            if predicted {
+                for ((x, r), x0) in self.x_trial.iter_mut().zip(&self.x_rate).zip(&self.state.x) {
+                    *x = x0 + dt * r;
+                }
+            }
+            self.d_trial.copy_from_slice(&self.state.d);
+            result = mono
+                .solve(
+                    &self.hm,
+                    &self.pf,
+                    &self.state,
+                    dt,
+                    &newton,
+                    &mut self.x_trial,
+                    &mut self.d_trial,
+                )
+                .map_err(|e| format!("coupled Newton: {e}"));
+            if result.is_ok() {
+                break;
+            }
+        }
+        self.times.monolithic_s += t.elapsed().as_secs_f64();
+        let report = result?;
+        self.times.monolithic_iterations += report.iterations;
+        let t = Instant::now();
+        self.pf
+            .driving_force(&self.hm, &self.x_trial, &self.d_trial, &mut self.force);
+        update_history(&mut self.h_trial, &self.force, &self.state.history, false);
+        self.times.driving_force_s += t.elapsed().as_secs_f64();
+        Ok(Attempt {
+            iterations: 1,
+            newton_iterations: report.iterations,
+            monolithic: true,
+        })
     }
 
     /// One staggered solve over `dt` into the trial buffers, of at most `cap` iterations.
@@ -697,6 +826,7 @@ impl Simulation {
                 return Ok(Attempt {
                     iterations: it - 1,
                     newton_iterations,
+                    monolithic: false,
                 });
             }
             let t = Instant::now();

@@ -562,6 +562,20 @@ pub struct SolverConfig {
     pub monotone_history: bool,
     #[serde(default)]
     pub stabilisation: StabilisationWord,
+    /// How a step is solved: `staggered` (Sect. 5.1, the default) or `monolithic` (one
+    /// Newton iteration on (u, p, d) together, single-phase and mechanical runs; a step
+    /// it does not converge is solved staggered, and counted in `fallback_steps`).
+    #[serde(default)]
+    pub scheme: SchemeWord,
+}
+
+/// How each time step is solved (`solver::staggered::Scheme`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SchemeWord {
+    #[default]
+    Staggered,
+    Monolithic,
 }
 
 fn rtol() -> f64 {
@@ -597,6 +611,7 @@ impl Default for SolverConfig {
             anderson_depth: anderson_depth(),
             monotone_history: false,
             stabilisation: StabilisationWord::default(),
+            scheme: SchemeWord::default(),
         }
     }
 }

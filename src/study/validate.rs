@@ -16,7 +16,7 @@ use crate::model::hm::{Flow, FracturePermeability, Hydraulics, Stabilisation};
 use crate::model::phase_field::{Criterion, RankineStress, ReactionMass};
 use crate::model::two_phase::{Gas, SaturationStorage, TwoPhaseParams};
 use crate::solver::newton::{Chord, LinearSolver, NewtonSettings};
-use crate::solver::staggered::{StaggeredSettings, TimeStepping};
+use crate::solver::staggered::{Scheme, StaggeredSettings, TimeStepping};
 use crate::spec::{self, CaseSpec, Fluid, Fracture, Initial, Outputs, Zone, DEFAULT_CHECKPOINT_EVERY_S};
 use crate::units::{Dimension, RawQuantity, Value};
 use std::fmt;
@@ -218,6 +218,13 @@ pub fn validate(c: &CaseConfig) -> Result<CaseSpec, CaseErrors> {
         FlowModel::None => Flow::None,
     };
     let two_phase = two_phase(&mut ck, c.two_phase.as_ref(), flow);
+    if flow == Flow::TwoPhase && c.solver.scheme == SchemeWord::Monolithic {
+        ck.fail(
+            "solver.scheme",
+            "monolithic",
+            "is not available with `flow: two_phase` yet (the two-phase kernel's dependence on d is not differentiated): use `staggered`",
+        );
+    }
     if flow == Flow::TwoPhase {
         for (name, m) in &c.materials {
             if m.biot_intact != 1.0 {
@@ -797,6 +804,10 @@ fn solver_settings(ck: &mut Checker, t: &TimeConfig, s: &SolverConfig) -> (Stagg
         d_tol: ck.number_in("solver.d_tol", s.d_tol, 0.0, 1.0, "in (0, 1)"),
         anderson_depth: s.anderson_depth,
         monotone_history: s.monotone_history,
+        scheme: match s.scheme {
+            SchemeWord::Staggered => Scheme::Staggered,
+            SchemeWord::Monolithic => Scheme::Monolithic,
+        },
         stall_factor,
         time: TimeStepping {
             dt0,

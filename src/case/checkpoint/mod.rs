@@ -30,7 +30,7 @@ pub const FILE: &str = "checkpoint.bin";
 const MAGIC: [u8; 8] = *b"BFRCCKPT";
 
 /// Raised whenever the payload's layout or meaning changes.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// Magic, version, fingerprint, payload length.
 const HEADER_LEN: usize = 8 + 4 + 8 + 8;
@@ -243,12 +243,17 @@ fn put_timings(e: &mut Encoder, t: &Timings) {
         plain_newton_retries,
         accepted_steps,
         rejected_steps,
+        monolithic_s,
+        fallback_steps,
+        monolithic_iterations,
+        monolithic_solver,
     } = *t;
-    for v in [hm_newton_s, pf_total_s, driving_force_s] {
+    for v in [hm_newton_s, pf_total_s, driving_force_s, monolithic_s] {
         e.f64(v);
     }
     put_stats(e, &hm_solver);
     put_stats(e, &pf_solver);
+    put_stats(e, &monolithic_solver);
     for n in [
         staggered_iterations,
         newton_iterations,
@@ -256,24 +261,33 @@ fn put_timings(e: &mut Encoder, t: &Timings) {
         plain_newton_retries,
         accepted_steps,
         rejected_steps,
+        fallback_steps,
+        monolithic_iterations,
     ] {
         e.usize(n);
     }
 }
 
 fn get_timings(d: &mut Decoder) -> Result<Timings, DecodeError> {
+    // Fields in the order `put_timings` writes them.
+    let (hm_newton_s, pf_total_s, driving_force_s, monolithic_s) = (d.f64()?, d.f64()?, d.f64()?, d.f64()?);
+    let (hm_solver, pf_solver, monolithic_solver) = (get_stats(d)?, get_stats(d)?, get_stats(d)?);
     Ok(Timings {
-        hm_newton_s: d.f64()?,
-        pf_total_s: d.f64()?,
-        driving_force_s: d.f64()?,
-        hm_solver: get_stats(d)?,
-        pf_solver: get_stats(d)?,
+        hm_newton_s,
+        pf_total_s,
+        driving_force_s,
+        monolithic_s,
+        hm_solver,
+        pf_solver,
+        monolithic_solver,
         staggered_iterations: d.usize()?,
         newton_iterations: d.usize()?,
         newton_at_floor: d.usize()?,
         plain_newton_retries: d.usize()?,
         accepted_steps: d.usize()?,
         rejected_steps: d.usize()?,
+        fallback_steps: d.usize()?,
+        monolithic_iterations: d.usize()?,
     })
 }
 
