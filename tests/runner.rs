@@ -451,17 +451,41 @@ fn checks_pass_on_the_run_and_fail_on_a_violating_summary() {
     assert!(err.contains("checks") && err.contains("stif_pressure=100kPa"), "{err}");
 }
 
-/// The annotated study in the README is a valid study: it loads, expands and every case
-/// passes validation (so the documentation cannot drift from the format).
+/// The annotated study of the study-file reference (docs/study-files.md) is a valid study:
+/// it loads, expands and every case passes validation (so the documentation cannot drift
+/// from the format).
 #[test]
 fn readme_example_study_is_valid() {
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
-    let start = readme.find("```yaml\nname: example").expect("README example") + 8;
-    let end = start + readme[start..].find("```").unwrap();
+    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/study-files.md")).unwrap();
+    let start = doc.find("```yaml\nname: example").expect("docs/study-files.md example") + 8;
+    let end = start + doc[start..].find("```").unwrap();
     let dir = tmp("readme");
-    let study = run::load(&write_study(&dir, &readme[start..end]), Some("ci")).unwrap();
+    let study = run::load(&write_study(&dir, &doc[start..end]), Some("ci")).unwrap();
     assert_eq!(study.cases.len(), 8);
     assert_eq!(study.checks.len(), 5);
+}
+
+/// The README's study at a glance is valid as it is written: its first YAML block (the
+/// smallest complete study) loads alone, and with the sweep and the check of the next
+/// two blocks appended it expands to their two cases with the check tried on them.
+#[test]
+fn readme_front_page_study_is_valid() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let blocks: Vec<&str> = readme
+        .split("```yaml\n")
+        .skip(1)
+        .map(|b| &b[..b.find("```").expect("a closed yaml block")])
+        .collect();
+    assert!(blocks.len() >= 3 && blocks[0].starts_with("name: "), "{blocks:?}");
+    assert!(
+        blocks[1].starts_with("sweep:") && blocks[2].starts_with("checks:"),
+        "{blocks:?}"
+    );
+    let dir = tmp("readme-front");
+    let smallest = run::load(&write_study(&dir, blocks[0]), None).unwrap();
+    assert_eq!((smallest.cases.len(), smallest.checks.len()), (1, 0));
+    let study = run::load(&write_study(&dir, &blocks[..3].concat()), None).unwrap();
+    assert_eq!((study.cases.len(), study.checks.len()), (2, 1));
 }
 
 /// A check's `profiles:` entry replaces its fields under that profile only, and naming a
