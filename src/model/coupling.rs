@@ -307,42 +307,19 @@ mod tests {
                         let d = [0.1, 0.97, 0.99, 0.6];
                         let mut kd = vec![0.0; ne * 4];
                         hm_damage_columns(&g, &inp, nf, &x, &xn, &d, &mut kd);
-                        let (mut k, mut rp, mut rm, mut rref) =
-                            (vec![0.0; ne * ne], vec![0.0; ne], vec![0.0; ne], vec![0.0; ne]);
-                        let mut stored = 0.0;
-                        let mut r0 = vec![0.0; ne];
-                        hm_element(&g, &inp, nf, &x, &xn, &d, true, &mut k, &mut r0, &mut rref, &mut stored);
+                        // The kernel's residual (no tangent) at nodal phase field `dv`.
+                        let residual = |dv: &[f64; 4]| {
+                            let (mut k, mut r, mut rref, mut stored) =
+                                (vec![0.0; ne * ne], vec![0.0; ne], vec![0.0; ne], 0.0);
+                            hm_element(&g, &inp, nf, &x, &xn, dv, false, &mut k, &mut r, &mut rref, &mut stored);
+                            r
+                        };
                         for b in 0..4 {
                             let h = 1e-7;
                             let (mut dp, mut dm) = (d, d);
                             dp[b] += h;
                             dm[b] -= h;
-                            hm_element(
-                                &g,
-                                &inp,
-                                nf,
-                                &x,
-                                &xn,
-                                &dp,
-                                false,
-                                &mut k,
-                                &mut rp,
-                                &mut rref,
-                                &mut stored,
-                            );
-                            hm_element(
-                                &g,
-                                &inp,
-                                nf,
-                                &x,
-                                &xn,
-                                &dm,
-                                false,
-                                &mut k,
-                                &mut rm,
-                                &mut rref,
-                                &mut stored,
-                            );
+                            let (rp, rm) = (residual(&dp), residual(&dm));
                             for i in 0..ne {
                                 let fd = (rp[i] - rm[i]) / (2.0 * h);
                                 let scale = row_max(&kd, i, 4).max(1e-30);
