@@ -22,6 +22,12 @@ use crate::model::phase_field::PhaseFieldProblem;
 use crate::solver::newton::{self, NewtonReport, NewtonSettings};
 use crate::solver::staggered::State;
 
+/// Cap on fresh factorisations of one coupled Newton solve before the attempt falls back
+/// to the staggered scheme: a solve that converges takes 2–3 corrections before a crack
+/// grows and up to 10 (chord steps included) where one grows (`water_isotropic_rfc`,
+/// paper mesh), and a failing one is thrown away.
+pub const MAX_COUPLED_FACTORISATIONS: usize = 8;
+
 /// What the monolithic scheme keeps across steps: the coupled pattern, its LU (whose
 /// symbolic factorisation is reused by every solve) and work buffers.
 pub struct Monolithic {

@@ -35,7 +35,7 @@ use crate::linsolve::{DirectSolver, Method, SolveStats};
 use crate::model::hm::HmProblem;
 use crate::model::phase_field::{PhaseFieldInput, PhaseFieldProblem};
 use crate::solver::anderson::Anderson;
-use crate::solver::monolithic::Monolithic;
+use crate::solver::monolithic::{Monolithic, MAX_COUPLED_FACTORISATIONS};
 use crate::solver::newton::{self, LinearSolver, NewtonSettings};
 use std::fmt;
 use std::time::Instant;
@@ -150,10 +150,6 @@ pub struct State {
     pub history: Vec<[f64; 4]>,
 }
 
-/// Cap on fresh factorisations of one coupled Newton solve before the attempt falls back
-/// to the staggered scheme.
-pub const MAX_COUPLED_FACTORISATIONS: usize = 8;
-
 /// A retried step whose Δd stays above this fraction of the previous attempt's is a jump
 /// at fixed load, not rate-limited growth (which shrinks with the step, by `cut`).
 pub const JUMP_RATIO: f64 = 0.75;
@@ -256,6 +252,7 @@ pub struct Timings {
     pub fallback_steps: usize,
     /// Monolithic scheme: Newton corrections of the coupled step.
     pub monolithic_iterations: usize,
+    /// Monolithic scheme: the coupled LU's counters.
     pub monolithic_solver: SolveStats,
 }
 
@@ -725,12 +722,9 @@ impl Simulation {
             ..self.settings.newton
         };
         let t = Instant::now();
-        let mut starts = vec![false];
-        if self.have_rate {
-            starts.insert(0, true);
-        }
+        let starts: &[bool] = if self.have_rate { &[true, false] } else { &[false] };
         let mut result = Err(String::new());
-        for predicted in starts {
+        for &predicted in starts {
             self.x_trial.copy_from_slice(&self.state.x);
             if predicted {
                 for ((x, r), x0) in self.x_trial.iter_mut().zip(&self.x_rate).zip(&self.state.x) {
