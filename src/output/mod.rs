@@ -3,6 +3,7 @@
 pub mod atomic;
 pub mod fields;
 pub mod read;
+pub mod read_vtu;
 pub mod vtu;
 
 use std::io;

@@ -15,12 +15,18 @@ use super::{
 
 /// One case's curve: `y(t)` with an optional level drawn as a dashed horizontal line in the
 /// curve's colour (e.g. pw0 + σ0 (+ σ_cr) in MPa). For profiles `t` holds the distance (mm).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Curve {
     pub label: String,
     pub t: Vec<f64>,
     pub y: Vec<f64>,
     pub reference: Option<f64>,
+    /// The palette entry (so that curves of one case share a colour); by default the
+    /// curve's position.
+    pub colour: Option<usize>,
+    /// 0 draws a solid line, 1 long dashes, 2 and more ever shorter ones (e.g. one per
+    /// output time of a profile).
+    pub dash: u8,
 }
 
 /// Injection pressure against time, all cases overlaid, one legend entry per case
@@ -336,8 +342,13 @@ fn draw_curves<DB: DrawingBackend>(
     let marker = (fs * 0.35).round() as i32;
 
     for (i, c) in curves.iter().enumerate() {
-        let col = PALETTE[i % PALETTE.len()];
+        let col = PALETTE[c.colour.unwrap_or(i) % PALETTE.len()];
         let style = col.stroke_width(line_w);
+        // Dash length and gap in pixels (none for a solid line).
+        let dash = (c.dash > 0).then(|| {
+            let on = (fs * 1.2 / c.dash as f64).max(2.0) as i32;
+            (on, (on / 2).max(2))
+        });
         if let Some(r) = c.reference.filter(|r| r.is_finite()) {
             let dash = (fs * 0.6) as i32;
             chart.draw_series(DashedLineSeries::new([(b[0], r), (b[1], r)], dash, dash / 2 + 1, style))?;
@@ -360,6 +371,8 @@ fn draw_curves<DB: DrawingBackend>(
             } else if !run.is_empty() {
                 if run.len() == 1 {
                     chart.draw_series(std::iter::once(Circle::new(run[0], line_w + 1, col.filled())))?;
+                } else if let Some((on, off)) = dash {
+                    chart.draw_series(DashedLineSeries::new(std::mem::take(&mut run), on, off, style))?;
                 } else {
                     chart.draw_series(LineSeries::new(run.drain(..), style))?;
                 }
@@ -371,7 +384,15 @@ fn draw_curves<DB: DrawingBackend>(
         chart
             .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
             .label(c.label.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + legend_len, y)], style));
+            .legend(move |(x, y)| {
+                // Two strokes with a gap between them for a dashed curve, touching for a solid one.
+                let (a, b) = dash.map_or((legend_len / 2, legend_len / 2), |_| {
+                    (legend_len * 2 / 5, legend_len * 3 / 5)
+                });
+                EmptyElement::at((x, y))
+                    + PathElement::new(vec![(0, 0), (a, 0)], style)
+                    + PathElement::new(vec![(b, 0), (legend_len, 0)], style)
+            });
     }
     if panel.legend && !curves.is_empty() {
         chart
@@ -445,6 +466,7 @@ mod tests {
             t: s,
             y,
             reference: None,
+            ..Default::default()
         }
     }
 
@@ -490,6 +512,7 @@ mod tests {
             t: vec![],
             y: vec![],
             reference: None,
+            ..Default::default()
         }];
         assert!(matches!(
             time_series(&stem, "", "", "", &empty, (400, 300)),

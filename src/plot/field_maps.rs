@@ -44,6 +44,8 @@ pub struct FieldMap<'a> {
     pub cells: &'a [[usize; 4]],
     pub values: &'a [f64],
     pub range: (f64, f64),
+    /// A vector per cell drawn as arrows over the map ([`super::arrows`]), or none (empty).
+    pub arrows: &'a [[f64; 2]],
 }
 
 /// Several nodal fields side by side (one panel per case, [`MAX_COLUMNS`] to a row) on the
@@ -101,6 +103,9 @@ fn validate_map(m: &FieldMap) -> Result<(), PlotError> {
     }
     if m.cells.is_empty() {
         return bad("no cells".into());
+    }
+    if !m.arrows.is_empty() && m.arrows.len() != m.cells.len() {
+        return bad(format!("{} arrow vectors for {} cells", m.arrows.len(), m.cells.len()));
     }
     Ok(())
 }
@@ -429,6 +434,14 @@ fn draw_panel<DB: DrawingBackend>(
         }
     }
     chart.draw_series(polys)?;
+    if !m.arrows.is_empty() {
+        let arrows = super::arrows::glyphs(m.nodes, m.cells, m.arrows, ext, mirror, px_per_m, fs * 2.5);
+        chart.draw_series(
+            arrows
+                .into_iter()
+                .map(|g| PathElement::new(g.to_vec(), BLACK.stroke_width(1))),
+        )?;
+    }
     // Frame the plotting area (plotters draws only the left and bottom axes).
     chart
         .plotting_area()
@@ -548,6 +561,8 @@ mod tests {
             .iter()
             .map(|p| (p[0] * p[0] + p[1] * p[1]).sqrt() * 20.0)
             .collect();
+        // A flux out of the origin, drawn as arrows on the second panel.
+        let flux: Vec<[f64; 2]> = cells.iter().map(|c| nodes[c[2]]).collect();
         let maps = [
             FieldMap {
                 title: "case A, t = 60 s".into(),
@@ -555,6 +570,7 @@ mod tests {
                 cells: &cells,
                 values: &a,
                 range: (0.0, 1.0),
+                arrows: &[],
             },
             FieldMap {
                 title: "case B, t = 60 s".into(),
@@ -562,6 +578,7 @@ mod tests {
                 cells: &cells,
                 values: &b,
                 range: (0.0, 1.0),
+                arrows: &flux,
             },
         ];
         let size = (1000, 420);
@@ -584,6 +601,7 @@ mod tests {
             cells: &cells,
             values: &d,
             range: (0.0, 1.0),
+            arrows: &[],
         }];
         let size = (900, 400);
         let stem = out_dir().join("field_ramp");
@@ -645,6 +663,7 @@ mod tests {
             cells: &cells,
             values: &v,
             range: (0.0, 1.0),
+            arrows: &[],
         };
         for (mirror, want) in [(false, 0.5), (true, 1.0)] {
             for a in drawn_aspects(std::slice::from_ref(&map), mirror) {
@@ -676,6 +695,7 @@ mod tests {
             cells: &cells,
             values: &v,
             range: (0.0, 1.0),
+            arrows: &[],
         };
         assert_eq!(stretch(map_extent(&map, false, None)), (1.0, 50.0));
         assert_eq!(stretch([0.0, 0.01, 0.0, 0.05]), (1.0, 1.0));
@@ -699,6 +719,7 @@ mod tests {
             cells: &cells,
             values: &v,
             range: (0.0, 1.0),
+            arrows: &[],
         }];
         register_fonts().unwrap();
         let size = (800, 300);
@@ -731,6 +752,7 @@ mod tests {
             cells: &cells,
             values: &v,
             range: (0.0, 1.0),
+            arrows: &[],
         }];
         register_fonts().unwrap();
         let size = (1200, 400);
@@ -772,6 +794,7 @@ mod tests {
             cells: &cells,
             values: &short,
             range: (0.0, 1.0),
+            arrows: &[],
         }];
         let stem = out_dir().join("never_written_map");
         assert!(matches!(
@@ -782,6 +805,16 @@ mod tests {
             field_maps(&stem, &[], false, None, (400, 300)),
             Err(PlotError::Input(_))
         ));
+        let (values, arrows) = (vec![0.0; nodes.len()], vec![[1.0, 0.0]; cells.len() + 1]);
+        let maps = [FieldMap {
+            values: &values,
+            arrows: &arrows,
+            ..maps[0].clone()
+        }];
+        let err = field_maps(&stem, &maps, false, None, (400, 300))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("5 arrow vectors for 4 cells"), "{err}");
     }
 
     #[test]

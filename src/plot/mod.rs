@@ -9,6 +9,7 @@
 //!
 //! The functions take plain data only; reading result files is the caller's job.
 
+mod arrows;
 mod curves;
 mod field_maps;
 
@@ -336,6 +337,8 @@ mod fixtures {
                     t,
                     y,
                     reference: Some(peak - 0.5),
+                    dash: (k % 2) as u8,
+                    ..Default::default()
                 }
             })
             .collect()

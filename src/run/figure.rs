@@ -55,6 +55,8 @@ pub struct FieldQuantity {
     pub file: &'static str,
     pub name: &'static str,
     pub bar: &'static str,
+    /// What the caption adds after the time (empty for none).
+    pub note: &'static str,
 }
 
 /// The fields of a map figure, in the order the report shows them: the phase field first.
@@ -63,21 +65,25 @@ pub const FIELD_QUANTITIES: [FieldQuantity; 4] = [
         file: "phase_field",
         name: "phase field",
         bar: "phase field d (-)",
+        note: "",
     },
     FieldQuantity {
         file: "pw",
         name: "water pressure",
         bar: "water pressure pw (MPa)",
+        note: "",
     },
     FieldQuantity {
         file: "pg",
         name: "gas pressure",
         bar: "gas pressure pg (MPa)",
+        note: ", with the gas flux as arrows (length ∝ log |q| over three decades)",
     },
     FieldQuantity {
         file: "sw",
         name: "water saturation",
         bar: "water saturation S_w (-)",
+        note: "",
     },
 ];
 
@@ -239,7 +245,9 @@ impl Figure {
             Figure::Pressure => "Injection-zone pressure against time".into(),
             Figure::GasPressure => "Injection-zone gas pressure against time".into(),
             Figure::Monitor { name, quantity } => format!("{} at {name}", quantity.title),
-            Figure::Field { quantity, at } => format!("{} {}", capitalised(quantity.name), at.describe()),
+            Figure::Field { quantity, at } => {
+                format!("{} {}{}", capitalised(quantity.name), at.describe(), quantity.note)
+            }
             Figure::Profile { cut, quantity } => format!("{} along {cut}", quantity.name),
         }
     }

@@ -12,6 +12,7 @@ use super::StudyCase;
 use crate::mesh::Mesh;
 use crate::mesh::MeshError;
 use crate::output::read::{read_table, ReadError};
+use crate::output::read_vtu::{read_pvd, read_vtu_array};
 use crate::plot::{field_maps_labelled, fitted_size, profile, time_series, Curve, FieldMap, PlotError};
 use std::path::Path;
 
@@ -61,6 +62,7 @@ pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, Figur
             t: t.clone(),
             y,
             reference,
+            ..Default::default()
         };
         if let Some(p) = col("p_inj_mpa").filter(|p| p.iter().any(|v| v.is_finite())) {
             pressure.push(curve(p, Some(case.spec.reference_pressure() / 1e6)));
@@ -153,7 +155,7 @@ pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, Figur
         // The phase field only where something is damaged.
         if states.iter().any(|s| s.d.iter().any(|&d| d > 0.0)) {
             let stem = dir.join(field_figure(phase_field, at).stem());
-            draw_maps(&stem, &states, |s| &s.d, (0.0, 1.0), phase_field.bar)?;
+            draw_maps(&stem, &states, |s| &s.d, (0.0, 1.0), phase_field.bar, false)?;
             written.push(stem.display().to_string());
         }
         let maps: [(&FieldQuantity, NodalField); 3] = [(pw, |s| &s.pw_mpa), (pg, |s| &s.pg_mpa), (sw, |s| &s.sw)];
@@ -169,19 +171,26 @@ pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, Figur
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
             if range.0 < range.1 {
                 let stem = dir.join(field_figure(quantity, at).stem());
-                draw_maps(&stem, &states, field, range, quantity.bar)?;
+                draw_maps(&stem, &states, field, range, quantity.bar, std::ptr::eq(quantity, pg))?;
                 written.push(stem.display().to_string());
             }
         }
     }
     // Cut-line profiles: one figure per profile and quantity, a curve per case and time.
     let mut profiles: Vec<(String, [Vec<Curve>; PROFILE_QUANTITIES.len()])> = Vec::new();
-    for id in cases.iter().map(|c| &c.expanded.id) {
+    // A colour per case and a dash per output time, so that a case's times read as one family.
+    for (colour, id) in cases.iter().map(|c| &c.expanded.id).enumerate() {
         let path = out.join(id).join("profiles.csv");
         if !path.exists() {
             continue;
         }
-        for cut in read_profiles(&path)? {
+        let cuts = read_profiles(&path)?;
+        for (k, cut) in cuts.iter().enumerate() {
+            let dash = cuts[..k]
+                .iter()
+                .filter(|c| c.name == cut.name)
+                .count()
+                .min(u8::MAX as usize) as u8;
             let entry = match profiles.iter().position(|p| p.0 == cut.name) {
                 Some(k) => &mut profiles[k],
                 None => {
@@ -190,13 +199,15 @@ pub fn study_plots(out: &Path, cases: &[StudyCase]) -> Result<Vec<String>, Figur
                 }
             };
             let label = format!("{id}, t = {:.0} s", cut.t);
-            for (curves, y) in entry.1.iter_mut().zip(cut.values) {
+            for (curves, y) in entry.1.iter_mut().zip(&cut.values) {
                 if y.iter().any(|v| v.is_finite()) {
                     curves.push(Curve {
                         label: label.clone(),
                         t: cut.s_mm.clone(),
-                        y,
+                        y: y.clone(),
                         reference: None,
+                        colour: Some(colour),
+                        dash,
                     });
                 }
             }
@@ -246,6 +257,29 @@ struct NodalState {
     /// Gas pressure and saturation (empty unless two-phase).
     pg_mpa: Vec<f64>,
     sw: Vec<f64>,
+    /// The gas's Darcy flux per cell (m/s) from the case's VTU at the same time (empty
+    /// unless two-phase and written there).
+    gas_flux: Vec<[f64; 2]>,
+}
+
+/// The cell array `gas_flux` of the VTU the case wrote at time `t`, if its `fields.pvd`
+/// lists one at that time (fields are written at the same times as the nodal states).
+fn gas_flux_at(case_dir: &Path, t: f64) -> Result<Vec<[f64; 2]>, ReadError> {
+    let pvd = case_dir.join("fields").join("fields.pvd");
+    if !pvd.exists() {
+        return Ok(Vec::new());
+    }
+    let Some((_, vtu)) = read_pvd(&pvd)?
+        .into_iter()
+        .find(|(tv, _)| (tv - t).abs() <= 1e-9 * t.abs().max(1.0))
+    else {
+        return Ok(Vec::new());
+    };
+    let (comps, v) = read_vtu_array(&vtu, "gas_flux")?;
+    if comps < 2 {
+        return Err(ReadError::content(&vtu, format!("gas_flux has {comps} components")));
+    }
+    Ok(v.chunks_exact(comps).map(|c| [c[0], c[1]]).collect())
 }
 
 /// The nodal states in `<case>/<file>` of every case that has one.
@@ -271,27 +305,44 @@ fn nodal_states(out: &Path, cases: &[StudyCase], file: &str) -> Result<Vec<Nodal
             return Err(ReadError::content(&path, message).into());
         }
         let t = cols[it].first().copied().unwrap_or(f64::NAN);
+        let pg_mpa: Vec<f64> = col("pg_pa").map_or(Vec::new(), |i| cols[i].iter().map(|p| p / 1e6).collect());
+        let gas_flux = if pg_mpa.is_empty() {
+            Vec::new()
+        } else {
+            gas_flux_at(&out.join(id), t)?
+        };
+        if !gas_flux.is_empty() && gas_flux.len() != mesh.n_elems() {
+            let message = format!(
+                "gas_flux at t = {t} s has {} cells, the mesh {}",
+                gas_flux.len(),
+                mesh.n_elems()
+            );
+            return Err(ReadError::content(&out.join(id).join("fields"), message).into());
+        }
         states.push(NodalState {
             title: format!("{id}, t = {t:.0} s"),
             mirror: case.spec.outputs.mirror,
             mesh,
             d: cols[id_col].clone(),
             pw_mpa: cols[ip].iter().map(|p| p / 1e6).collect(),
-            pg_mpa: col("pg_pa").map_or(Vec::new(), |i| cols[i].iter().map(|p| p / 1e6).collect()),
+            pg_mpa,
             sw: col("sw").map_or(Vec::new(), |i| cols[i].clone()),
+            gas_flux,
         });
     }
     Ok(states)
 }
 
 /// One field of every state side by side, mirrored about the symmetry axis unless every
-/// case asks for the half domain (`outputs.mirror: false`).
+/// case asks for the half domain (`outputs.mirror: false`); with `flux`, the gas flux as
+/// arrows over it where a state has one.
 fn draw_maps(
     stem: &Path,
     states: &[NodalState],
     field: impl Fn(&NodalState) -> &Vec<f64>,
     range: (f64, f64),
     bar_label: &str,
+    flux: bool,
 ) -> Result<(), PlotError> {
     let maps: Vec<FieldMap> = states
         .iter()
@@ -301,8 +352,12 @@ fn draw_maps(
             cells: s.mesh.elems(),
             values: field(s),
             range,
+            arrows: if flux { &s.gas_flux } else { &[] },
         })
         .collect();
+    let arrows = maps.iter().any(|m| !m.arrows.is_empty());
+    let label = format!("{bar_label}; arrows: gas flux");
+    let bar_label = if arrows { &label } else { bar_label };
     let mirror = states.iter().any(|s| s.mirror);
     let size = fitted_size(&maps, mirror, None);
     field_maps_labelled(stem, &maps, bar_label, mirror, None, size)
