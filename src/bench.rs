@@ -665,11 +665,65 @@ pub fn paper_jacobian(t: f64) -> (Simulation, SparseSystem) {
 pub fn hm_factorisations(t: f64, repeats: usize) -> Vec<BenchRow> {
     faer::set_global_parallelism(faer::Par::Seq);
     let (sim, sys) = paper_jacobian(t);
-    let p = &sim.hm.pattern;
+    let case = format!("paper mesh HM Jacobian, t = {:.0} s", sim.state.t);
+    let (mut rows, timings) = report_factorisations(
+        &case,
+        &sim,
+        &sim.hm.pattern,
+        &sys,
+        &sim.hm.symmetrising_signs(),
+        repeats,
+    );
+    if let [ldlt, _, lu] = &timings[..] {
+        let ratio = lu.numeric_s / ldlt.numeric_s;
+        println!("LU / LDLT numeric factorisation: {ratio:.2}");
+        rows.push(BenchRow::new("factorisation", &case, "LU / LDLT numeric", ratio, ""));
+    }
+    rows
+}
+
+/// The same factorisations of the monolithic scheme's coupled (u, p, d) Jacobian at the
+/// same state (#34: the coupled LU cost 16 times the HM one on this mesh in a run): its
+/// fill and delayed pivots beside the HM Jacobian's tell the ordering from the pivoting.
+pub fn coupled_factorisations(t: f64, repeats: usize) -> Vec<BenchRow> {
+    use crate::model::coupled_step::CoupledProblem;
+    faer::set_global_parallelism(faer::Par::Seq);
+    let (sim, hm_sys) = paper_jacobian(t);
+    let case = format!("paper mesh HM Jacobian, t = {:.0} s", sim.state.t);
+    let (mut rows, _) = report_factorisations(
+        &case,
+        &sim,
+        &sim.hm.pattern,
+        &hm_sys,
+        &sim.hm.symmetrising_signs(),
+        repeats,
+    );
+    let cp = CoupledProblem::new(&sim.hm).expect("a water problem");
+    let dt = sim.next_dt();
+    let s = &sim.state;
+    let step = cp.step(&sim.hm, &sim.pf, &s.x, &s.d, &s.history, s.t + dt, dt);
+    let y: Vec<f64> = s.x.iter().chain(&s.d).copied().collect();
+    let mut sys = SparseSystem::new(&cp.pattern);
+    step.assemble(&y, &mut sys);
+    let mut signs = sim.hm.symmetrising_signs();
+    signs.resize(cp.pattern.n(), 1.0);
+    let case = format!("paper mesh coupled Jacobian, t = {:.0} s", s.t);
+    rows.extend(report_factorisations(&case, &sim, &cp.pattern, &sys, &signs, repeats).0);
+    rows
+}
+
+/// Times [`crate::linsolve::compare::factorisations`] of `sys` and prints them as a table.
+fn report_factorisations(
+    case: &str,
+    sim: &Simulation,
+    p: &crate::fem::SparsePattern,
+    sys: &SparseSystem,
+    signs: &[f64],
+    repeats: usize,
+) -> (Vec<BenchRow>, Vec<crate::linsolve::compare::FactorTiming>) {
     let max_d = sim.state.d.iter().fold(0.0f64, |m, d| m.max(*d));
     println!(
-        "\nHM Jacobian factorisations, paper mesh at t = {:.0} s (max d = {max_d:.2}): {} dofs, {} nnz, best of {repeats}",
-        sim.state.t,
+        "\n{case} (max d = {max_d:.2}): {} dofs, {} nnz, best of {repeats}",
         p.n(),
         p.nnz()
     );
@@ -677,9 +731,8 @@ pub fn hm_factorisations(t: f64, repeats: usize) -> Vec<BenchRow> {
         "{:>28} {:>12} {:>11} {:>9} {:>11} {:>8} {:>10}",
         "factorisation", "symbolic_ms", "numeric_ms", "solve_ms", "factor_nnz", "delayed", "residual"
     );
-    let case = format!("paper mesh HM Jacobian, t = {:.0} s", sim.state.t);
     let mut rows = Vec::new();
-    let timings = crate::linsolve::compare::factorisations(p, &sys, &sim.hm.symmetrising_signs(), repeats);
+    let timings = crate::linsolve::compare::factorisations(p, sys, signs, repeats);
     let opt = |v: Option<usize>| v.map_or("-".to_string(), |v| v.to_string());
     for f in &timings {
         println!(
@@ -692,7 +745,7 @@ pub fn hm_factorisations(t: f64, repeats: usize) -> Vec<BenchRow> {
             opt(f.delayed),
             f.relative_residual
         );
-        let row = |q: &str, v: f64, unit| BenchRow::new("factorisation", &case, &format!("{} {q}", f.name), v, unit);
+        let row = |q: &str, v: f64, unit| BenchRow::new("factorisation", case, &format!("{} {q}", f.name), v, unit);
         rows.extend([
             row("symbolic", f.symbolic_s, "s"),
             row("numeric", f.numeric_s, "s"),
@@ -706,12 +759,7 @@ pub fn hm_factorisations(t: f64, repeats: usize) -> Vec<BenchRow> {
             rows.push(row("delayed pivots", v as f64, ""));
         }
     }
-    if let [ldlt, _, lu] = &timings[..] {
-        let ratio = lu.numeric_s / ldlt.numeric_s;
-        println!("LU / LDLT numeric factorisation: {ratio:.2}");
-        rows.push(BenchRow::new("factorisation", &case, "LU / LDLT numeric", ratio, ""));
-    }
-    rows
+    (rows, timings)
 }
 
 #[cfg(test)]
@@ -727,6 +775,18 @@ mod tests {
             .and_then(|v| v.parse().ok())
             .unwrap_or(0.0);
         super::hm_factorisations(t, 3);
+    }
+
+    /// `BENCH_T=300 cargo test --release --lib coupled_factorisations -- --ignored --nocapture`:
+    /// the coupled Jacobian's factorisations beside the HM one's.
+    #[test]
+    #[ignore = "a measurement, not a test"]
+    fn coupled_factorisations() {
+        let t = std::env::var("BENCH_T")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(0.0);
+        super::coupled_factorisations(t, 3);
     }
 
     /// The u–p kernel row runs on a mesh other than Terzaghi's own (every per-element

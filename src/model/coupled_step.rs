@@ -23,6 +23,9 @@ pub struct CoupledProblem {
     hm_slots: Vec<usize>,
     /// Whether each HM dof is held at an imposed value.
     constrained: Vec<bool>,
+    /// The HM block, assembled by [`HmStep`] and copied into the coupled system (kept
+    /// here so that no step allocates it).
+    hm_sys: RefCell<SparseSystem>,
 }
 
 /// Local dofs of an element of the coupled problem: 4 nodes × (3 HM fields + d).
@@ -63,6 +66,7 @@ impl CoupledProblem {
             elem_dofs,
             hm_slots,
             constrained,
+            hm_sys: RefCell::new(SparseSystem::new(&hm.pattern)),
         })
     }
 
@@ -92,7 +96,6 @@ impl CoupledProblem {
             h_n,
             t,
             dt,
-            hm_sys: RefCell::new(SparseSystem::new(&hm.pattern)),
         }
     }
 }
@@ -107,8 +110,6 @@ pub struct CoupledStep<'a> {
     h_n: &'a [[f64; 4]],
     t: f64,
     dt: f64,
-    /// The HM block, assembled by [`HmStep`] and copied into the coupled system.
-    hm_sys: RefCell<SparseSystem>,
 }
 
 impl NonlinearProblem for CoupledStep<'_> {
@@ -137,7 +138,7 @@ impl NonlinearProblem for CoupledStep<'_> {
         let (x, d) = y.split_at(cp.n_x);
         let hm = self.hm;
         let step = hm.step(self.x_n, d, self.t, self.dt).with_start_damage(self.d_n);
-        let mut hs = self.hm_sys.borrow_mut();
+        let mut hs = cp.hm_sys.borrow_mut();
         let mut norms = step.assemble(x, &mut hs);
         sys.clear();
         for (&slot, v) in cp.hm_slots.iter().zip(&hs.values) {
