@@ -16,7 +16,9 @@
 use crate::fem::ElementGeometry;
 use crate::material::hydraulics::{crack_normal, crack_normal_jacobian, cubic_law, transition, transition_derivative};
 use crate::material::split::{degradation_derivative, degraded_part};
-use crate::model::kernel::{modified_strain, point_porosity, real_strain, ElementInput, FracturePermeability, OFF_P};
+use crate::model::kernel::{
+    matrix_permeability, modified_strain, point_porosity, real_strain, ElementInput, FracturePermeability, OFF_P,
+};
 use crate::model::phase_field::{PhaseFieldProblem, ReactionMass};
 
 /// ∂r_i/∂d_b of [`crate::model::kernel::hm_element`]'s residual for element dofs i (rows,
@@ -89,11 +91,7 @@ pub fn hm_damage_columns(
         if z != 0.0 {
             let e = real_strain(inp, &eps);
             let (phi, _) = point_porosity(inp, &e);
-            let kp = if h.kozeny_carman {
-                crate::material::hydraulics::kozeny_carman(m.permeability, m.porosity, phi).0
-            } else {
-                m.permeability
-            };
+            let kp = matrix_permeability(inp, phi, 0.0).0;
             let iso = [kp, kp, 0.0];
             let dz = transition_derivative(dq, h.theta_t, h.d_cr);
             let (kf, dk_dn, jac) = match h.fracture {

@@ -241,22 +241,28 @@ pub(super) fn point_porosity(inp: &ElementInput, eps: &Sym2) -> (f64, f64) {
     }
 }
 
+/// The intact matrix's isotropic permeability at porosity `phi` (Kozeny–Carman, or the
+/// constant one) and its derivative in ε_v, given dφ/dε_v = `dphi`.
+pub(super) fn matrix_permeability(inp: &ElementInput, phi: f64, dphi: f64) -> (f64, f64) {
+    let m = inp.mat;
+    if inp.hydraulics.kozeny_carman {
+        let (k, dk) = kozeny_carman(m.permeability, m.porosity, phi);
+        (k, dk * dphi)
+    } else {
+        (m.permeability, 0.0)
+    }
+}
+
 pub(super) fn hydraulic_point(
     inp: &ElementInput,
     eps_tilde: &Vector3<f64>,
     d: f64,
     grad_d: [f64; 2],
 ) -> HydraulicPoint {
-    let m = inp.mat;
-    let h = &inp.hydraulics;
+    let (m, h) = (inp.mat, &inp.hydraulics);
     let eps = real_strain(inp, eps_tilde);
     let (phi, dphi) = point_porosity(inp, &eps);
-    let (kp, dkp) = if h.kozeny_carman {
-        let (k, dk) = kozeny_carman(m.permeability, m.porosity, phi);
-        (k, dk * dphi)
-    } else {
-        (m.permeability, 0.0)
-    };
+    let (kp, dkp) = matrix_permeability(inp, phi, dphi);
     let iso = [1.0, 1.0, 0.0];
     let z = if h.fracture == FracturePermeability::None {
         0.0
