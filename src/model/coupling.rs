@@ -8,7 +8,10 @@
 //!   trial state, and how it changes with the element's displacements and phase field:
 //!   where the driving force exceeds the accepted history (the point is *active*) H
 //!   follows F, elsewhere H = Hₙ is a constant. That is the semi-smooth derivative of
-//!   the max; at a tie the point counts as inactive.
+//!   the max. A tie counts as active (the loading branch): every point that grew in the
+//!   accepted step starts the next one tied, Hₙ = F, and counted inactive there the first
+//!   coupled correction of a growing crack had a first-order error of 0.2–0.4 of the row
+//!   in the phase-field rows at its tip (`water_isotropic_rfc`, ci mesh).
 //!
 //! Two-phase elements are not covered yet: their saturations depend on d through the
 //! entry value of Eq. 58 as well.
@@ -176,7 +179,7 @@ pub fn phase_field_element(
             &eps,
             dq,
         );
-        if f.value > h_n[q] {
+        if f.value >= h_n[q] {
             h[q] = f.value;
             active[q] = true;
             forces[q] = Some(f);
@@ -393,7 +396,7 @@ mod tests {
                         let forces = probe_forces(&pf, &g, &inp, nf, &x, &d);
                         let h_n: [f64; 4] = [0, 1, 2, 3].map(|q| factors[q] * forces[q]);
                         let el = phase_field_element(&pf, &g, &inp, nf, &x, &d, &h_n, viscous);
-                        let expected = [0, 1, 2, 3].map(|q| factors[q] < 1.0 && forces[q] > 0.0);
+                        let expected = [0, 1, 2, 3].map(|q| factors[q] < 1.0 || forces[q] <= 0.0);
                         assert_eq!(el.active, expected, "{criterion:?} {split:?} {what}: forces {forces:?}");
                         if what == "cracking" {
                             assert_eq!(
@@ -440,6 +443,58 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    /// At a tie, Hₙ = F (where every point that grew in the accepted step starts), the
+    /// point is active and the tangent is the loading branch's: the one of a history just
+    /// below the force, and the forward difference along a correction that loads it.
+    #[test]
+    fn a_tied_history_takes_the_loading_branch() {
+        let g = geometry();
+        let mat = clay(1.0);
+        let criterion = Criterion::Rankine {
+            sigma_cr: 0.5e6,
+            zeta: 1.0,
+            stress: RankineStress::Degraded,
+        };
+        let pf = pf_problem(criterion, ReactionMass::Lumped, 0.0);
+        let inp = input(&mat, EnergySplit::Spectral, FracturePermeability::None);
+        let nf = 3;
+        let ne = 4 * nf;
+        let (x, _) = state(nf, 20.0);
+        let d = [0.2, 0.5, 0.4, 0.1];
+        let forces = probe_forces(&pf, &g, &inp, nf, &x, &d);
+        assert!(forces.iter().all(|&f| f > 0.0), "forces {forces:?}");
+        let tied = phase_field_element(&pf, &g, &inp, nf, &x, &d, &forces, None);
+        assert_eq!(tied.active, [true; 4]);
+        let below = forces.map(|f| f * (1.0 - 1e-12));
+        let loading = phase_field_element(&pf, &g, &inp, nf, &x, &d, &below, None);
+        for a in 0..4 {
+            let scale = row_max(&loading.k_dx, a, ne).max(row_max(&loading.k_dd, a, 4));
+            for j in 0..ne {
+                assert!((tied.k_dx[a * ne + j] - loading.k_dx[a * ne + j]).abs() <= 1e-9 * scale);
+            }
+        }
+        // Scaling the displacements up raises every point's force: along it the residual
+        // moves as the tied tangent says (a forward difference, the max having a kink).
+        let h = 1e-7;
+        let xp: Vec<f64> = x
+            .iter()
+            .enumerate()
+            .map(|(i, v)| if i % 3 == 2 { *v } else { v * (1.0 + h) })
+            .collect();
+        let grown = probe_forces(&pf, &g, &inp, nf, &xp, &d);
+        assert!(grown.iter().zip(&forces).all(|(g, f)| g > f), "{grown:?} vs {forces:?}");
+        let rp = phase_field_element(&pf, &g, &inp, nf, &xp, &d, &forces, None).r;
+        for a in 0..4 {
+            let predicted: f64 = (0..ne).map(|j| tied.k_dx[a * ne + j] * (xp[j] - x[j])).sum();
+            let scale = tied.scale[a];
+            assert!(
+                (rp[a] - tied.r[a] - predicted).abs() <= 1e-3 * predicted.abs() + 1e-12 * scale,
+                "row {a}: moved {} against {predicted}",
+                rp[a] - tied.r[a]
+            );
         }
     }
 
