@@ -162,6 +162,7 @@ fn evaluate_slope(
     trend(
         cx,
         (x, y),
+        XRange::Finite,
         exp,
         |pts| {
             let k = pts
@@ -188,6 +189,7 @@ fn evaluate_monotonic(cx: &Context, (x, y): (&str, &str), direction: Direction) 
     trend(
         cx,
         (x, y),
+        XRange::Extended,
         exp,
         |pts| format!("{y}: {}", list(pts.iter().map(|p| p.1))),
         |(_, y0), (_, y1)| {
@@ -403,13 +405,25 @@ fn compared_samples(
     pairs
 }
 
-/// Shared evaluation of the x-y trend kinds. Usable rows are sorted by `x`; rows without a finite `x`
-/// are not part of the sweep (skipped, named in the note); rows with `x` but no finite `y` fail the check
-/// (a metric that could not be extracted must not be hidden). `step` judges each consecutive pair
-/// `(x0, y0) → (x1, y1)` (with `x1 > x0`; equal `x` always fails) and returns a violation message.
+/// Which values of `x` a trend orders its rows by.
+#[derive(Clone, Copy, PartialEq)]
+enum XRange {
+    /// Finite only: a slope needs Δx.
+    Finite,
+    /// ±∞ too, ordered last (first): an ordering needs no Δx, so the constant-volume case of
+    /// a spring-stiffness sweep (`inf`) takes part in the trend with k_n.
+    Extended,
+}
+
+/// Shared evaluation of the x-y trend kinds. Usable rows are sorted by `x`; rows without a usable `x`
+/// (missing, NaN, or infinite under [`XRange::Finite`]) are not part of the sweep (skipped, named in
+/// the note); rows with `x` but no finite `y` fail the check (a metric that could not be extracted
+/// must not be hidden). `step` judges each consecutive pair `(x0, y0) → (x1, y1)` (with `x1 > x0`;
+/// equal `x` always fails) and returns a violation message.
 fn trend(
     cx: &Context,
     (x, y): (&str, &str),
+    range: XRange,
     expected: String,
     describe: impl Fn(&[(f64, f64, usize)]) -> String,
     step: impl Fn((f64, f64), (f64, f64)) -> Option<String>,
@@ -417,9 +431,13 @@ fn trend(
     let s = cx.s;
     let (xs, ys) = (s.numeric(cx.name, x)?, s.numeric(cx.name, y)?);
     let finite = |v: Option<f64>| v.filter(|v| v.is_finite());
+    let usable_x = |v: Option<f64>| match range {
+        XRange::Finite => finite(v),
+        XRange::Extended => v.filter(|v| !v.is_nan()),
+    };
     let (mut pts, mut no_x, mut no_y) = (Vec::new(), Vec::new(), Vec::new());
     for &i in &cx.sel.usable {
-        match (finite(xs[i]), finite(ys[i])) {
+        match (usable_x(xs[i]), finite(ys[i])) {
             (None, _) => no_x.push(i),
             (Some(_), None) => no_y.push(i),
             (Some(a), Some(b)) => pts.push((a, b, i)),
@@ -572,8 +590,27 @@ mod tests {
         )
         .unwrap();
         let dec = one("{ name: d, kind: monotonic, x: x, y: y, direction: decreasing }");
-        let r = run(&[dec], &shuffled, &HashMap::new());
+        let r = run(&[dec.clone()], &shuffled, &HashMap::new());
         assert!(r[0].passed() && r[0].cases == "a, b, c", "{r:?}");
+        // an infinite x (a summary's `inf`) orders last and takes part: here it breaks the trend
+        let sweep = |y_inf: f64| {
+            df!(
+                "case" => ["k0", "kinf", "k60"], "status" => ["ok"; 3],
+                "x" => ["0", "inf", "60"], "y" => [5.0, y_inf, 4.0],
+            )
+            .unwrap()
+        };
+        let r = run(&[dec.clone()], &sweep(3.0), &HashMap::new());
+        assert!(r[0].passed() && r[0].cases == "k0, k60, kinf", "{r:?}");
+        let r = run(&[dec], &sweep(4.5), &HashMap::new());
+        assert!(
+            !r[0].passed() && r[0].value.contains("not decreasing (4 → 4.5) at k60 → kinf"),
+            "{r:?}"
+        );
+        // a slope has no Δx to infinity: that row is skipped and named
+        let slope = one("{ name: s, kind: slope, x: x, y: y, expected: -0.0166666, tolerance: 0.001 }");
+        let r = run(&[slope], &sweep(3.0), &HashMap::new());
+        assert!(r[0].passed() && r[0].value.contains("skipped, no x: kinf"), "{r:?}");
     }
 
     #[test]
