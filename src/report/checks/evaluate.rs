@@ -590,7 +590,7 @@ mod tests {
         )
         .unwrap();
         let dec = one("{ name: d, kind: monotonic, x: x, y: y, direction: decreasing }");
-        let r = run(&[dec.clone()], &shuffled, &HashMap::new());
+        let r = run(std::slice::from_ref(&dec), &shuffled, &HashMap::new());
         assert!(r[0].passed() && r[0].cases == "a, b, c", "{r:?}");
         // an infinite x (a summary's `inf`) orders last and takes part: here it breaks the trend
         let sweep = |y_inf: f64| {
@@ -600,7 +600,7 @@ mod tests {
             )
             .unwrap()
         };
-        let r = run(&[dec.clone()], &sweep(3.0), &HashMap::new());
+        let r = run(std::slice::from_ref(&dec), &sweep(3.0), &HashMap::new());
         assert!(r[0].passed() && r[0].cases == "k0, k60, kinf", "{r:?}");
         let r = run(&[dec], &sweep(4.5), &HashMap::new());
         assert!(
