@@ -1,6 +1,6 @@
-# Bundled (issue #37): the ci profile passes every check (66, five skipped at ci). The
-# committed paper-resolution results predate the exact two-phase storage (README,
-# gas-driven studies) and are being rerun.
+# Bundled (issue #37): the ci profile passes every check (66, five skipped at ci); the
+# committed paper-resolution results (every case with the exact two-phase storage) pass
+# all but four, which are marked known deviations with their evidence.
 # Sect. 6.2.2: helium injected into saturated bentonite under σ0 = 5.8 MPa with normal
 # springs on top, bottom and right (MODEL.md case 6): k_n = 0 (constant confining
 # pressure, CCC), 60, 120, 240, 480 GPa/m and infinite (constant volume, CVC); the
@@ -143,6 +143,7 @@ checks:
     y: fracture_length_mm_at_20000s
     direction: decreasing
     profiles: { ci: { skip: "1 mm elements quantise the length: 8.5 mm for every k_n of 120 GPa/m and more" } }
+    known_deviation: "k_n = 60 and 120 GPa/m both end at 13.625 mm (paper resolution, exact storage, 6a3d396): the length is the farthest cracked element's centroid, in steps of 0.25 mm, and the nodal d = 0.9 contour puts the two tips at 13.783 and 13.775 mm, 0.03 of an element apart, so the model resolves no difference between these springs; over the sweep the length falls as in Fig. 14b (14.625, 13.625, 13.625, 13.125, 12.375, 11.125 mm for 0, 60, 120, 240, 480 GPa/m and inf)"
   - name: "the constant-confining fracture is never shorter than the constant-volume one"
     kind: ordering
     series: fracture_length_mm
