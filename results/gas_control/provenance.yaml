@@ -1,13 +1,15 @@
 version: 0.1.0
-commit: 76687685b624435dc1f508a83b1122b61c0be28b
-study: studies/gas_control.yaml
-study_hash: fnv1a64:fce4f15e5cb4a950
+commit: df0bf36806c46d4c62c40a62e069e8193ec45171
+study: studies-df0bf36/gas_control.yaml
+study_hash: fnv1a64:f7d1cc36d60a968d
 profile: null
 command:
-- /tmp/h/bf38
+- ./bf-df0bf36
 - run
-- studies/gas_control.yaml
+- studies-df0bf36/gas_control.yaml
 - --jobs
 - '1'
+- --only
+- fracturing
 - --out
-- /tmp/paper/gc38
+- /work/paper/gc-exact
