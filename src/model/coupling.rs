@@ -491,7 +491,7 @@ mod tests {
             let predicted: f64 = (0..ne).map(|j| tied.k_dx[a * ne + j] * (xp[j] - x[j])).sum();
             let scale = tied.scale[a];
             assert!(
-                (rp[a] - tied.r[a] - predicted).abs() <= 1e-3 * predicted.abs() + 1e-12 * scale,
+                (rp[a] - tied.r[a] - predicted).abs() <= 1e-5 * predicted.abs() + 1e-12 * scale,
                 "row {a}: moved {} against {predicted}",
                 rp[a] - tied.r[a]
             );

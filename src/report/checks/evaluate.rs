@@ -406,7 +406,7 @@ fn compared_samples(
 }
 
 /// Which values of `x` a trend orders its rows by.
-#[derive(Clone, Copy, PartialEq)]
+#[derive(Clone, Copy)]
 enum XRange {
     /// Finite only: a slope needs Δx.
     Finite,
