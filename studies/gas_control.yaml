@@ -83,8 +83,6 @@ checks:
     expr: pg_peak2_mpa
     min: 6.8
     cases: [fracturing]
-    known_deviation: "Fig. 12a's two gas peaks: at paper resolution with the exact storage (df0bf36) the first, 7.297 MPa at 663 s, falls only 0.145 MPa (to 7.152 at 951 s) before the pressure climbs again, under the summary's 0.2 MPa prominence, so the summary has one peak, the late one, 8.128 MPa at 2 895 s, 1.33 MPa above pw0 + σ0, and no second peak to check (before the exact storage: 7.418 and 8.063 MPa)"
-    profiles: { ci: { known_deviation: null } }
   - name: "the control zone's pore pressure stays below the fracturing zone's (500-20000 s)"
     kind: ordering
     series: pi_inj_mpa
