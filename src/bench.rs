@@ -12,7 +12,7 @@ use crate::model::boundary::{Boundaries, FixedPoint, FlowBc, MechanicalBc, SideB
 use crate::model::hm::{Flow, HmProblem, HmSetup, Hydraulics, PoroMaterial};
 use crate::model::phase_field::{Criterion, PhaseFieldProblem, PhaseFieldSetup, RankineStress, ReactionMass};
 use crate::solver::newton::{LinearSolver, NewtonSettings, NonlinearProblem};
-use crate::solver::staggered::{Simulation, StaggeredSettings};
+use crate::solver::staggered::{Scheme, Simulation, StaggeredSettings};
 use crate::verify::terzaghi::Terzaghi;
 use std::time::Instant;
 
@@ -514,10 +514,14 @@ fn whole_case(sel: &CaseSelector, variant: CaseVariant) -> Result<Vec<BenchRow>,
     let dir = std::env::temp_dir().join(format!("bentofrac-bench-case-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let name = variant.label(&format!(
-        "{} {}{}",
+        "{} {}{}{}",
         study.name,
         case.expanded.id,
-        sel.profile.as_deref().map(|p| format!(" @{p}")).unwrap_or_default()
+        sel.profile.as_deref().map(|p| format!(" @{p}")).unwrap_or_default(),
+        match case.spec.solver.scheme {
+            Scheme::Staggered => "",
+            Scheme::Monolithic => " monolithic",
+        }
     ));
     let mut spec = case.spec.clone();
     variant.apply(&mut spec);
@@ -582,6 +586,13 @@ fn whole_case(sel: &CaseSelector, variant: CaseVariant) -> Result<Vec<BenchRow>,
         "s",
     );
     add(MEAN_FACTORISATION, hs.numeric_s / factorisations, "s");
+    if spec.solver.scheme == Scheme::Monolithic {
+        let ms = tm.monolithic_solver;
+        add("coupled Newton (monolithic)", tm.monolithic_s, "s");
+        add("coupled numeric factorisations", ms.n_numeric as f64, "");
+        add("coupled factorisations", ms.numeric_s, "s");
+        add("attempts solved staggered (fallbacks)", tm.fallback_steps as f64, "");
+    }
     add(STEP_WALL, o.wall_s / steps, "s");
     add(
         "per step / (one factorisation + one solve)",

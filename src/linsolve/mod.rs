@@ -44,6 +44,11 @@ pub enum SolveError {
     BadSolution {
         relative_residual: f64,
     },
+    /// The LU delayed more pivots than the solver allows (`DirectSolver::set_max_delayed`).
+    Delayed {
+        delayed: usize,
+        limit: usize,
+    },
 }
 
 impl fmt::Display for SolveError {
@@ -55,6 +60,9 @@ impl fmt::Display for SolveError {
                     f,
                     "linear solve is singular or ill-conditioned (relative residual {relative_residual:.3e})"
                 )
+            }
+            SolveError::Delayed { delayed, limit } => {
+                write!(f, "the LU delayed {delayed} pivots, more than the {limit} allowed")
             }
         }
     }
@@ -100,6 +108,8 @@ pub struct DirectSolver {
     has_factor: bool,
     /// The solver of `Method::QuasiDefinite`.
     kept: Option<Box<KeptSolver>>,
+    /// Delayed pivots an LU may have before its solve is refused (`set_max_delayed`).
+    max_delayed: Option<usize>,
     /// Rows equilibrated together (`set_row_groups`), or empty.
     row_group: Vec<usize>,
     group_max: Vec<f64>,
@@ -128,7 +138,16 @@ impl DirectSolver {
             kept: None,
             row_group: Vec::new(),
             group_max: Vec::new(),
+            max_delayed: None,
         }
+    }
+
+    /// Refuses the solve of an LU that delays more than `limit` pivots (a pivot delayed
+    /// twice counts twice) with [`SolveError::Delayed`]. Such a factorisation is a sign of
+    /// a Jacobian far from any solution, and costs many times a regular one: on the paper
+    /// mesh's coupled (u, p, d) Jacobian, 3–10 s against 0.5 s.
+    pub fn set_max_delayed(&mut self, limit: Option<usize>) {
+        self.max_delayed = limit;
     }
 
     /// Rows with the same `group[i]` (other than [`NO_GROUP`]) are equilibrated together:
@@ -278,8 +297,15 @@ impl DirectSolver {
                     }
                     MultifrontalError::Pattern => SolveError::Factorisation("matrix of another pattern".into()),
                 })?;
-                self.has_factor = true;
                 self.stats.numeric_s += t.elapsed().as_secs_f64();
+                if let Some(limit) = self.max_delayed.filter(|&l| lu.counts.delayed > l) {
+                    self.stats.n_numeric += 1;
+                    return Err(SolveError::Delayed {
+                        delayed: lu.counts.delayed,
+                        limit,
+                    });
+                }
+                self.has_factor = true;
                 let t = Instant::now();
                 self.refine_b.clone_from(rhs);
                 lu.solve_in_place(rhs);
@@ -524,6 +550,22 @@ mod tests {
             "the tiny diagonal must delay pivots: {:?}",
             lu.counts
         );
+        let delayed = lu.counts.delayed;
+        // A limit below that count refuses the solve and keeps no factorisation for
+        // chord steps; the count itself is allowed.
+        solver.set_max_delayed(Some(delayed - 1));
+        assert_eq!(
+            solver.solve(&p, &s, &mut x),
+            Err(SolveError::Delayed {
+                delayed,
+                limit: delayed - 1
+            })
+        );
+        assert!(!solver.has_factor(&p));
+        assert_eq!(solver.stats.n_numeric, 3);
+        solver.set_max_delayed(Some(delayed));
+        solver.solve(&p, &s, &mut x).unwrap();
+        assert!(solver.has_factor(&p));
     }
 
     /// Grouped rows share the scale of the group's largest (weighted) entry; the solution

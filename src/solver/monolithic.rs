@@ -28,6 +28,14 @@ use crate::solver::staggered::State;
 /// paper mesh), and a failing one is thrown away.
 pub const MAX_COUPLED_FACTORISATIONS: usize = 8;
 
+/// A coupled LU that delays more than this fraction of its pivots ends the attempt
+/// (the step is then solved staggered). `water_isotropic_rfc` σ0 = 5 MPa to 300 s: every
+/// coupled solve that converged delayed at most 0.4 % of its pivots on the paper mesh
+/// (133 of 36 360) and 1 % on the ci mesh (30 of 3 120); failing ones delayed up to twice
+/// the unknowns (a pivot delayed twice counts twice), at 3–10 s an LU against 0.5 s, and
+/// the run to 300 s took 1 002 s without this limit and 343 s with it (246 s staggered).
+pub const MAX_DELAYED_FRACTION: f64 = 0.02;
+
 /// What the monolithic scheme keeps across steps: the coupled pattern, its LU (whose
 /// symbolic factorisation is reused by every solve) and work buffers.
 pub struct Monolithic {
@@ -43,10 +51,12 @@ impl Monolithic {
     pub fn new(hm: &HmProblem) -> Option<Self> {
         let problem = CoupledProblem::new(hm)?;
         let n = problem.pattern.n();
+        let mut solver = DirectSolver::new(Method::Lu);
+        solver.set_max_delayed(Some((MAX_DELAYED_FRACTION * n as f64) as usize));
         Some(Self {
             sys: SparseSystem::new(&problem.pattern),
             problem,
-            solver: DirectSolver::new(Method::Lu),
+            solver,
             y: vec![0.0; n],
             dy: vec![0.0; n],
         })
