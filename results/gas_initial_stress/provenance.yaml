@@ -1,16 +1,15 @@
 version: 0.1.0
-commit: 2ffcb685a4de71ea735dd6769f5c038f035bb2eb
-study: studies/drafts/gas_initial_stress.yaml
-study_hash: fnv1a64:df269f66456a78b5
+commit: df0bf36806c46d4c62c40a62e069e8193ec45171
+study: studies-df0bf36/gas_initial_stress.yaml
+study_hash: fnv1a64:602fd8ed435e5aed
 profile: null
 command:
-- /tmp/bf_p
+- ./bf-df0bf36
 - run
-- studies/drafts/gas_initial_stress.yaml
-- --resume
-- --only
-- '4.8'
+- studies-df0bf36/gas_initial_stress.yaml
 - --jobs
 - '1'
+- --only
+- sigma_v=6.8MPa
 - --out
-- /tmp/paper/gis_all
+- /work/paper/gis-exact
