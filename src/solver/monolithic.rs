@@ -32,8 +32,9 @@ pub const MAX_COUPLED_FACTORISATIONS: usize = 8;
 /// (the step is then solved staggered). `water_isotropic_rfc` σ0 = 5 MPa to 300 s: every
 /// coupled solve that converged delayed at most 0.4 % of its pivots on the paper mesh
 /// (133 of 36 360) and 1 % on the ci mesh (30 of 3 120); failing ones delayed up to twice
-/// the unknowns (a pivot delayed twice counts twice), at 3–10 s an LU against 0.5 s, and
-/// the run to 300 s took 1 002 s without this limit and 343 s with it (246 s staggered).
+/// the unknowns (a pivot delayed twice counts twice), at 3–10 s an LU against 0.5 s. The
+/// run to 300 s took 1 002 s without this limit and 367 s with it, against 248 s
+/// staggered in the same bench run (`results/bench-mono`).
 pub const MAX_DELAYED_FRACTION: f64 = 0.02;
 
 /// What the monolithic scheme keeps across steps: the coupled pattern, its LU (whose
