@@ -1567,3 +1567,76 @@ fn the_monolithic_scheme_is_refused_for_two_phase_flow() {
     )
     .unwrap();
 }
+
+/// The monolithic scheme through crack onset and growth (`water_isotropic_rfc`'s ci
+/// profile, σ0 = 5 MPa to 1000 s): the staggered scheme's peaks and fracture to within the
+/// solvers' tolerances, and most of the steps in which d moves solved by coupled Newton.
+/// (Its first form, Newton on (u, p, d) at once, fell back to the staggered scheme on all
+/// but one of them: the water rows' linear model fails where Z(d) switches at a tip.)
+#[test]
+fn the_monolithic_scheme_follows_a_growing_crack_with_the_staggered_results() {
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/water_isotropic_rfc.yaml"))
+        .unwrap();
+    let mono = text.replace("\n  outputs:\n", "\n  solver: { scheme: monolithic }\n  outputs:\n");
+    assert_ne!(mono, text);
+    let dir = tmp("mono-crack");
+    let mut found = Vec::new();
+    for (name, text) in [("staggered", &text), ("monolithic", &mono)] {
+        let sub = dir.join(name);
+        std::fs::create_dir_all(&sub).unwrap();
+        let study = run::load(&write_study(&sub, text), Some("ci")).unwrap();
+        let out = sub.join("out");
+        let rows = run::run(
+            &study,
+            &RunOptions {
+                only: Some("sigma_v=5MPa".into()),
+                ..opts(&out, 1)
+            },
+        )
+        .unwrap();
+        assert_eq!(rows.len(), 1);
+        assert_eq!(rows[0].status, "ok", "{name}: {}", rows[0].message);
+        let num = |key: &str| match rows[0].metrics.iter().find(|(k, _)| k == key) {
+            Some((_, summary::Cell::Num(v))) => *v,
+            other => panic!("{name}: {key}: {other:?}"),
+        };
+        let log = std::fs::read_to_string(out.join(&rows[0].case).join("log.txt")).unwrap();
+        // Accepted steps in which d moved, and of those the ones solved monolithically.
+        let moving: Vec<&str> = log
+            .lines()
+            .filter(|l| l.starts_with("step t = "))
+            .filter(|l| {
+                let dd: f64 = l
+                    .rsplit("max|dd| = ")
+                    .next()
+                    .unwrap()
+                    .split_whitespace()
+                    .next()
+                    .unwrap()
+                    .parse()
+                    .unwrap();
+                dd > 1e-3
+            })
+            .collect();
+        let coupled = moving.iter().filter(|l| l.contains(", monolithic, ")).count();
+        let peaks = [num("peak1_mpa"), num("peak2_mpa")];
+        found.push((peaks, num("fracture_length_mm"), moving.len(), coupled));
+    }
+    let [(p_s, l_s, n_s, c_s), (p_m, l_m, n_m, c_m)] = [found[0], found[1]];
+    assert_eq!(c_s, 0, "{found:?}");
+    assert!(
+        n_s >= 5 && n_m >= 5 && l_s > 0.0,
+        "the crack grows over several steps: {found:?}"
+    );
+    for (m, s) in p_m.iter().zip(&p_s) {
+        assert!((m - s).abs() <= 1e-4, "peaks {p_m:?} against {p_s:?} MPa");
+    }
+    assert!(
+        (l_m - l_s).abs() <= 1.0 + 1e-9,
+        "fracture {l_m} against {l_s} mm (1 mm elements)"
+    );
+    assert!(
+        2 * c_m > n_m,
+        "{c_m} of {n_m} steps in which d moved were solved by coupled Newton"
+    );
+}

@@ -1,31 +1,41 @@
 //! The monolithic scheme (#34): each attempted step solves the coupled residual of
-//! (u, p, d) with Newton's method on [`CoupledStep`], whose tangent is exact.
+//! (u, p, d) by Newton's method on d with the HM unknowns eliminated nonlinearly.
 //!
+//! - *The iteration.* The HM equations are solved at the trial d (as a staggered pass
+//!   does); then the exact coupled tangent of [`CoupledStep`], with the HM rows' residual
+//!   taken as zero, gives δd of Newton on the reduced residual R_d(x(d), d) and δx its
+//!   linear prediction, the next HM solve's start. The step is solved once a correction
+//!   moved d by at most `d_tol` and the HM equations are solved at the corrected d, or once
+//!   the d rows' residual is below Newton's `rtol` at an HM solution.
+//! - *Why not Newton on (x, d) at once.* That was the first form of this scheme. Where the
+//!   transition Z(d) of a crack tip switches (θ_t = 50) the cubic-law conductance is
+//!   1e8–1e10 times the matrix's and changes by 2θ_t δd, so the linear model of the water
+//!   rows fails for corrections of d as small as 2e-3; it fell back on 17 of 30 ci steps.
+//!   Solving the HM rows to convergence at each d keeps that nonlinearity out of the
+//!   linearisation (docs/performance.md, "Reduced Newton").
 //! - *Irreversibility* is the history H = max(Hₙ, F) at the trial state, as in a
 //!   converged staggered pass: a Gauss point is active where F > Hₙ and its history then
 //!   moves with the state; the tangent is the max's semi-smooth derivative (a
-//!   primal-dual active set that Newton updates at every iterate).
-//! - *Non-convexity*: the shared Newton solver halves a correction that makes the
-//!   largest relative residual grow (backtracking on that merit), and a correction of d
-//!   is cut at [0, 1]. Where that is not enough, as when a crack jumps at fixed load and
-//!   the coupled problem has no nearby solution, the attempt fails and the step is solved
-//!   with the staggered scheme instead (`Timings::fallback_steps`), whose acceptance rules
-//!   are the same; the step controller of [`super::staggered`] is shared.
-//! - The first iterate extrapolates x as the staggered scheme does and starts d from the
-//!   accepted field (a predictor only: the equations are unchanged).
+//!   primal-dual active set that every correction updates).
+//! - *Non-convexity*: a correction of d is cut at [0, 1]. Where a crack jumps at fixed
+//!   load the reduced problem has no nearby solution and the iteration cycles; after
+//!   [`MAX_COUPLED_FACTORISATIONS`] corrections the step is solved with the staggered
+//!   scheme instead (`Timings::fallback_steps`), whose acceptance rules are the same; the
+//!   step controller of [`super::staggered`] is shared.
+//! - The first HM solve starts from x extrapolated as in the staggered scheme and from
+//!   the accepted d (a predictor only: the equations are unchanged).
 
+use crate::fem::nonlinear::NonlinearProblem;
 use crate::fem::SparseSystem;
-use crate::linsolve::{DirectSolver, Method};
-use crate::model::coupled_step::CoupledProblem;
+use crate::linsolve::{DirectSolver, Method, SolveError};
+use crate::model::coupled_step::{CoupledProblem, CoupledStep};
 use crate::model::hm::HmProblem;
 use crate::model::phase_field::PhaseFieldProblem;
-use crate::solver::newton::{self, NewtonReport, NewtonSettings};
 use crate::solver::staggered::State;
 
-/// Cap on fresh factorisations of one coupled Newton solve before the attempt falls back
-/// to the staggered scheme: a solve that converges takes 2–3 corrections before a crack
-/// grows and up to 10 (chord steps included) where one grows (`water_isotropic_rfc`,
-/// paper mesh), and a failing one is thrown away.
+/// Cap on coupled corrections (each a fresh coupled factorisation) of one attempt before
+/// it falls back to the staggered scheme: on `water_isotropic_rfc`'s ci profile every
+/// attempt that converged took at most 7, a failing one cycles.
 pub const MAX_COUPLED_FACTORISATIONS: usize = 8;
 
 /// A coupled LU that delays more than this fraction of its pivots ends the attempt
@@ -34,7 +44,8 @@ pub const MAX_COUPLED_FACTORISATIONS: usize = 8;
 /// (133 of 36 360) and 1 % on the ci mesh (30 of 3 120); failing ones delayed up to twice
 /// the unknowns (a pivot delayed twice counts twice), at 3–10 s an LU against 0.5 s. The
 /// run to 300 s took 1 002 s without this limit and 367 s with it, against 248 s
-/// staggered in the same bench run (`results/bench-mono`).
+/// staggered in the same bench run (`results/bench-mono`; that was the first form of this
+/// scheme, Newton on (x, d) at once).
 pub const MAX_DELAYED_FRACTION: f64 = 0.02;
 
 /// What the monolithic scheme keeps across steps: the coupled pattern, its LU (whose
@@ -63,36 +74,49 @@ impl Monolithic {
         })
     }
 
-    /// Solves the step of `dt` from the accepted `state`, starting from `x` (the
-    /// predicted HM state) and `d`; on success both hold the solution.
-    #[allow(clippy::too_many_arguments)]
-    pub fn solve(
+    /// Assembles the coupled tangent at (x, d), where x solves the HM equations at d, and
+    /// returns the d rows' relative residual there (the reduced problem's).
+    pub fn assemble(
         &mut self,
         hm: &HmProblem,
         pf: &PhaseFieldProblem,
         state: &State,
         dt: f64,
-        settings: &NewtonSettings,
-        x: &mut [f64],
-        d: &mut [f64],
-    ) -> Result<NewtonReport, newton::NewtonError> {
+        x: &[f64],
+        d: &[f64],
+    ) -> f64 {
         let n_x = self.problem.n_x();
         self.y[..n_x].copy_from_slice(x);
         self.y[n_x..].copy_from_slice(d);
-        let step = self
-            .problem
-            .step(hm, pf, &state.x, &state.d, &state.history, state.t + dt, dt);
-        let report = newton::solve(
-            &step,
-            &mut self.y,
-            &mut self.solver,
-            &mut self.sys,
-            &mut self.dy,
-            settings,
-        )?;
-        x.copy_from_slice(&self.y[..n_x]);
-        d.copy_from_slice(&self.y[n_x..]);
-        Ok(report)
+        let norms = step(&self.problem, hm, pf, state, dt).assemble(&self.y, &mut self.sys);
+        norms.last().map_or(0.0, |n| n.relative())
+    }
+
+    /// Applies the reduced Newton correction of the last [`Self::assemble`] to `x` and `d`
+    /// (d cut at [0, 1]); returns the largest |δd|.
+    pub fn correct(
+        &mut self,
+        hm: &HmProblem,
+        pf: &PhaseFieldProblem,
+        state: &State,
+        dt: f64,
+        x: &mut [f64],
+        d: &mut [f64],
+    ) -> Result<f64, SolveError> {
+        let n_x = self.problem.n_x();
+        self.sys.rhs[..n_x].fill(0.0);
+        self.solver.solve(&self.problem.pattern, &self.sys, &mut self.dy)?;
+        step(&self.problem, hm, pf, state, dt).limit_correction(&self.y, &mut self.dy);
+        let (dx, dd) = self.dy.split_at(n_x);
+        for (v, dv) in x.iter_mut().zip(dx) {
+            *v += dv;
+        }
+        let mut max_dd: f64 = 0.0;
+        for (v, dv) in d.iter_mut().zip(dd) {
+            *v += dv;
+            max_dd = max_dd.max(dv.abs());
+        }
+        Ok(max_dd)
     }
 
     pub fn solver_stats(&self) -> crate::linsolve::SolveStats {
@@ -107,4 +131,15 @@ impl Monolithic {
     pub fn forget_factorisation(&mut self) {
         self.solver.forget_factorisation();
     }
+}
+
+/// The coupled step of `dt` from the accepted `state`.
+fn step<'a>(
+    cp: &'a CoupledProblem,
+    hm: &'a HmProblem,
+    pf: &'a PhaseFieldProblem,
+    state: &'a State,
+    dt: f64,
+) -> CoupledStep<'a> {
+    cp.step(hm, pf, &state.x, &state.d, &state.history, state.t + dt, dt)
 }

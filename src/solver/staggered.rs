@@ -710,56 +710,109 @@ impl Simulation {
         self.attempt(dt, cap, monotone)
     }
 
-    /// One coupled Newton solve over `dt` into the trial buffers: from the extrapolated
-    /// x, and where that fails from the accepted state (as a staggered attempt's first
-    /// HM solve); the history then is max(Hₙ, F) of the solution.
+    /// The monolithic scheme's attempt over `dt` into the trial buffers: HM solves at the
+    /// trial d alternating with reduced Newton corrections of d ([`crate::solver::monolithic`]);
+    /// the history then is max(Hₙ, F) of the solution.
     fn attempt_monolithic(&mut self, dt: f64) -> Result<Attempt, String> {
-        let Some(mono) = self.monolithic.as_mut() else {
-            return Err("no coupled problem".into());
-        };
-        let newton = NewtonSettings {
-            max_iterations: self.settings.newton.max_iterations.min(MAX_COUPLED_FACTORISATIONS),
-            ..self.settings.newton
-        };
-        let t = Instant::now();
-        let starts: &[bool] = if self.have_rate { &[true, false] } else { &[false] };
-        let mut result = Err(String::new());
-        for &predicted in starts {
-            self.x_trial.copy_from_slice(&self.state.x);
-            if predicted {
-                for ((x, r), x0) in self.x_trial.iter_mut().zip(&self.x_rate).zip(&self.state.x) {
-                    *x = x0 + dt * r;
-                }
-            }
-            self.d_trial.copy_from_slice(&self.state.d);
-            result = mono
-                .solve(
-                    &self.hm,
-                    &self.pf,
-                    &self.state,
-                    dt,
-                    &newton,
-                    &mut self.x_trial,
-                    &mut self.d_trial,
-                )
-                .map_err(|e| format!("coupled Newton: {e}"));
-            if result.is_ok() {
+        let s = self.settings;
+        self.start_trial(dt);
+        let mut newton_iterations = 0;
+        let mut last_dd = f64::INFINITY;
+        let mut corrections = 0;
+        let mut trace = String::new();
+        for it in 1.. {
+            let report = self
+                .solve_hm(dt, it == 1)
+                .map_err(|e| format!("coupled iteration {it}: HM solve: {e}; {trace}"))?;
+            newton_iterations += report.iterations;
+            if last_dd <= s.d_tol {
                 break;
             }
+            let t = Instant::now();
+            let mono = self.monolithic.as_mut().ok_or("no coupled problem")?;
+            let rel = mono.assemble(&self.hm, &self.pf, &self.state, dt, &self.x_trial, &self.d_trial);
+            if rel <= s.newton.rtol {
+                self.times.monolithic_s += t.elapsed().as_secs_f64();
+                break;
+            }
+            if corrections == MAX_COUPLED_FACTORISATIONS {
+                self.times.monolithic_s += t.elapsed().as_secs_f64();
+                return Err(format!(
+                    "coupled Newton did not converge in {corrections} corrections: {trace}"
+                ));
+            }
+            let dd = mono.correct(
+                &self.hm,
+                &self.pf,
+                &self.state,
+                dt,
+                &mut self.x_trial,
+                &mut self.d_trial,
+            );
+            self.times.monolithic_s += t.elapsed().as_secs_f64();
+            let dd = dd.map_err(|e| format!("coupled iteration {it}: {e}; {trace}"))?;
+            corrections += 1;
+            self.times.monolithic_iterations += 1;
+            trace.push_str(&format!("[{it}: d rows {rel:.2e}, max|δd| {dd:.2e}]"));
+            last_dd = dd;
         }
-        self.times.monolithic_s += t.elapsed().as_secs_f64();
-        let report = result?;
-        self.times.monolithic_iterations += report.iterations;
         let t = Instant::now();
         self.pf
             .driving_force(&self.hm, &self.x_trial, &self.d_trial, &mut self.force);
         update_history(&mut self.h_trial, &self.force, &self.state.history, false);
         self.times.driving_force_s += t.elapsed().as_secs_f64();
         Ok(Attempt {
-            iterations: 1,
-            newton_iterations: report.iterations,
+            iterations: corrections + 1,
+            newton_iterations,
             monolithic: true,
         })
+    }
+
+    /// Starts an attempt of `dt`: the trial x extrapolated along the last accepted step's
+    /// rate (the accepted x before the first step), d and the history the accepted ones.
+    fn start_trial(&mut self, dt: f64) {
+        self.x_trial.copy_from_slice(&self.state.x);
+        self.d_trial.copy_from_slice(&self.state.d);
+        if self.have_rate {
+            for ((x, r), x0) in self.x_trial.iter_mut().zip(&self.x_rate).zip(&self.state.x) {
+                *x = x0 + dt * r;
+            }
+        }
+        self.h_trial.copy_from_slice(&self.state.history);
+    }
+
+    /// Newton on the HM unknowns of the step of `dt` at the trial d, from the trial x. The
+    /// extrapolated start of a step's `first` solve can lie where Newton does not converge
+    /// (an opening fracture's cubic law); the accepted state is then the safe start.
+    fn solve_hm(&mut self, dt: f64, first: bool) -> Result<newton::NewtonReport, newton::NewtonError> {
+        let step = self
+            .hm
+            .step(&self.state.x, &self.d_trial, self.state.t + dt, dt)
+            .with_start_damage(&self.state.d);
+        let t = Instant::now();
+        let mut safe_start = !(first && self.have_rate);
+        let report = loop {
+            let (r, redone) = newton::solve_or_plain(
+                &step,
+                &mut self.x_trial,
+                &mut self.x_start,
+                &mut self.hm_solver,
+                &mut self.hm_sys,
+                &mut self.dx,
+                &self.settings.newton,
+            );
+            self.times.plain_newton_retries += usize::from(redone);
+            if r.is_ok() || safe_start {
+                break r;
+            }
+            self.x_trial.copy_from_slice(&self.state.x);
+            safe_start = true;
+        };
+        self.times.hm_newton_s += t.elapsed().as_secs_f64();
+        let report = report?;
+        self.times.newton_iterations += report.iterations;
+        self.times.newton_at_floor += usize::from(report.at_floor);
+        Ok(report)
     }
 
     /// One staggered solve over `dt` into the trial buffers, of at most `cap` iterations.
@@ -767,16 +820,7 @@ impl Simulation {
     /// (otherwise that of the latest one), so that d cannot fall back between iterations.
     fn attempt(&mut self, dt: f64, mut cap: usize, monotone: bool) -> Result<Attempt, AttemptError> {
         let s = self.settings;
-        let t1 = self.state.t + dt;
-        self.x_trial.copy_from_slice(&self.state.x);
-        self.d_trial.copy_from_slice(&self.state.d);
-        let predicted = self.have_rate;
-        if predicted {
-            for ((x, r), x0) in self.x_trial.iter_mut().zip(&self.x_rate).zip(&self.state.x) {
-                *x = x0 + dt * r;
-            }
-        }
-        self.h_trial.copy_from_slice(&self.state.history);
+        self.start_trial(dt);
         self.anderson.reset();
         let mut newton_iterations = 0;
         let mut last_dd = f64::INFINITY;
@@ -784,38 +828,11 @@ impl Simulation {
         let mut it = 0;
         while another_pass(it, cap, last_dd, prev_dd, s.d_tol) {
             it += 1;
-            let step = self
-                .hm
-                .step(&self.state.x, &self.d_trial, t1, dt)
-                .with_start_damage(&self.state.d);
-            let t = Instant::now();
-            // The extrapolated start of a step's first iteration can lie where Newton does
-            // not converge (an opening fracture's cubic law); the accepted state is the
-            // safe start.
-            let mut safe_start = !(it == 1 && predicted);
-            let report = loop {
-                let (r, redone) = newton::solve_or_plain(
-                    &step,
-                    &mut self.x_trial,
-                    &mut self.x_start,
-                    &mut self.hm_solver,
-                    &mut self.hm_sys,
-                    &mut self.dx,
-                    &s.newton,
-                );
-                self.times.plain_newton_retries += usize::from(redone);
-                if r.is_ok() || safe_start {
-                    break r;
-                }
-                self.x_trial.copy_from_slice(&self.state.x);
-                safe_start = true;
-            };
-            self.times.hm_newton_s += t.elapsed().as_secs_f64();
-            let report = report.map_err(|e| format!("staggered iteration {it}: {e}"))?;
+            let report = self
+                .solve_hm(dt, it == 1)
+                .map_err(|e| format!("staggered iteration {it}: {e}"))?;
             newton_iterations += report.iterations;
-            self.times.newton_iterations += report.iterations;
             self.times.staggered_iterations += 1;
-            self.times.newton_at_floor += usize::from(report.at_floor);
             if fixed_point_converged(last_dd, prev_dd, s.d_tol) {
                 return Ok(Attempt {
                     iterations: it - 1,
