@@ -1569,10 +1569,12 @@ fn the_monolithic_scheme_is_refused_for_two_phase_flow() {
 }
 
 /// The monolithic scheme through crack onset and growth (`water_isotropic_rfc`'s ci
-/// profile, σ0 = 5 MPa to 1000 s): the staggered scheme's peaks and fracture to within the
-/// solvers' tolerances, and most of the steps in which d moves solved by coupled Newton.
-/// (Its first form, Newton on (u, p, d) at once, fell back to the staggered scheme on all
-/// but one of them: the water rows' linear model fails where Z(d) switches at a tip.)
+/// profile, σ0 = 3, 5, 7 MPa to 1000 s): the staggered scheme's peaks and fractures to
+/// within the solvers' tolerances, and most of the steps in which d moves solved by
+/// coupled Newton. (Its first form, Newton on (u, p, d) at once, fell back to the
+/// staggered scheme on all but one of σ0 = 5 MPa's: the water rows' linear model fails
+/// where Z(d) switches at a tip. Judging convergence by the correction after its cut at
+/// [0, 1] accepted σ0 = 3 MPa's healed crack, with peak1 6.32 MPa against 4.66.)
 #[test]
 fn the_monolithic_scheme_follows_a_growing_crack_with_the_staggered_results() {
     let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/water_isotropic_rfc.yaml"))
@@ -1586,57 +1588,69 @@ fn the_monolithic_scheme_follows_a_growing_crack_with_the_staggered_results() {
         std::fs::create_dir_all(&sub).unwrap();
         let study = run::load(&write_study(&sub, text), Some("ci")).unwrap();
         let out = sub.join("out");
-        let rows = run::run(
-            &study,
-            &RunOptions {
-                only: Some("sigma_v=5MPa".into()),
-                ..opts(&out, 1)
-            },
-        )
-        .unwrap();
-        assert_eq!(rows.len(), 1);
-        assert_eq!(rows[0].status, "ok", "{name}: {}", rows[0].message);
-        let num = |key: &str| match rows[0].metrics.iter().find(|(k, _)| k == key) {
-            Some((_, summary::Cell::Num(v))) => *v,
-            other => panic!("{name}: {key}: {other:?}"),
-        };
-        let log = std::fs::read_to_string(out.join(&rows[0].case).join("log.txt")).unwrap();
-        // Accepted steps in which d moved, and of those the ones solved monolithically.
-        let moving: Vec<&str> = log
-            .lines()
-            .filter(|l| l.starts_with("step t = "))
-            .filter(|l| {
-                let dd: f64 = l
-                    .rsplit("max|dd| = ")
-                    .next()
-                    .unwrap()
-                    .split_whitespace()
-                    .next()
-                    .unwrap()
-                    .parse()
-                    .unwrap();
-                dd > 1e-3
-            })
-            .collect();
-        let coupled = moving.iter().filter(|l| l.contains(", monolithic, ")).count();
-        let peaks = [num("peak1_mpa"), num("peak2_mpa")];
-        found.push((peaks, num("fracture_length_mm"), moving.len(), coupled));
+        let rows = run::run(&study, &opts(&out, 2)).unwrap();
+        assert_eq!(rows.len(), 3);
+        let mut cases = Vec::new();
+        for row in &rows {
+            assert_eq!(row.status, "ok", "{name} {}: {}", row.case, row.message);
+            let num = |key: &str| match row.metrics.iter().find(|(k, _)| k == key) {
+                Some((_, summary::Cell::Num(v))) => *v,
+                other => panic!("{name} {}: {key}: {other:?}", row.case),
+            };
+            let log = std::fs::read_to_string(out.join(&row.case).join("log.txt")).unwrap();
+            // Accepted steps in which d moved, and of those the ones solved monolithically.
+            let moving: Vec<&str> = log
+                .lines()
+                .filter(|l| l.starts_with("step t = "))
+                .filter(|l| {
+                    let dd: f64 = l
+                        .rsplit("max|dd| = ")
+                        .next()
+                        .unwrap()
+                        .split_whitespace()
+                        .next()
+                        .unwrap()
+                        .parse()
+                        .unwrap();
+                    dd > 1e-3
+                })
+                .collect();
+            let coupled = moving.iter().filter(|l| l.contains(", monolithic, ")).count();
+            let peaks = [num("peak1_mpa"), num("peak2_mpa")];
+            cases.push((
+                row.case.clone(),
+                peaks,
+                num("fracture_length_mm"),
+                moving.len(),
+                coupled,
+            ));
+        }
+        found.push(cases);
     }
-    let [(p_s, l_s, n_s, c_s), (p_m, l_m, n_m, c_m)] = [found[0], found[1]];
-    assert_eq!(c_s, 0, "{found:?}");
-    assert!(
-        n_s >= 5 && n_m >= 5 && l_s > 0.0,
-        "the crack grows over several steps: {found:?}"
-    );
-    for (m, s) in p_m.iter().zip(&p_s) {
-        assert!((m - s).abs() <= 1e-4, "peaks {p_m:?} against {p_s:?} MPa");
+    let (mut moving, mut coupled) = (0, 0);
+    for (s, m) in found[0].iter().zip(&found[1]) {
+        assert_eq!(s.0, m.0);
+        assert_eq!(s.4, 0, "{s:?}");
+        assert!(s.3 >= 5, "the crack grows over several steps: {s:?}");
+        for (a, b) in m.1.iter().zip(&s.1) {
+            assert!((a - b).abs() <= 1e-4, "{}: peaks {:?} against {:?} MPa", s.0, m.1, s.1);
+        }
+        assert!(
+            (m.2 - s.2).abs() <= 1.0 + 1e-9,
+            "{}: fracture {} against {} mm (1 mm elements)",
+            s.0,
+            m.2,
+            s.2
+        );
+        moving += m.3;
+        coupled += m.4;
     }
     assert!(
-        (l_m - l_s).abs() <= 1.0 + 1e-9,
-        "fracture {l_m} against {l_s} mm (1 mm elements)"
+        found[0].iter().any(|s| s.2 > 0.0),
+        "a fracture leaves the slot: {found:?}"
     );
     assert!(
-        2 * c_m > n_m,
-        "{c_m} of {n_m} steps in which d moved were solved by coupled Newton"
+        2 * coupled > moving,
+        "{coupled} of {moving} steps in which d moved were solved by coupled Newton: {found:?}"
     );
 }

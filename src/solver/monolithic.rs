@@ -4,9 +4,10 @@
 //! - *The iteration.* The HM equations are solved at the trial d (as a staggered pass
 //!   does); then the exact coupled tangent of [`CoupledStep`], with the HM rows' residual
 //!   taken as zero, gives δd of Newton on the reduced residual R_d(x(d), d) and δx its
-//!   linear prediction, the next HM solve's start. The step is solved once a correction
-//!   moved d by at most `d_tol` and the HM equations are solved at the corrected d, or once
-//!   the d rows' residual is below Newton's `rtol` at an HM solution.
+//!   linear prediction, the next HM solve's start. The step is solved once a correction,
+//!   measured before its cut at [0, 1], moved d by at most `d_tol` and the HM equations
+//!   are solved at the corrected d, or once the d rows' residual is exactly zero at an HM
+//!   solution (no Gauss point loading, as before a crack starts).
 //! - *Why not Newton on (x, d) at once.* That was the first form of this scheme. Where the
 //!   transition Z(d) of a crack tip switches (θ_t = 50) the cubic-law conductance is
 //!   1e8–1e10 times the matrix's and changes by 2θ_t δd, so the linear model of the water
@@ -93,7 +94,10 @@ impl Monolithic {
     }
 
     /// Applies the reduced Newton correction of the last [`Self::assemble`] to `x` and `d`
-    /// (d cut at [0, 1]); returns the largest |δd|.
+    /// (d cut at [0, 1]); returns the largest |δd| before the cut. That, not the cut
+    /// correction, measures the distance to the solution: where the reduced problem is not
+    /// convex (a crack growing unstably), δd can point out of [0, 1] at a node whose
+    /// residual is large, and the cut correction is then zero.
     pub fn correct(
         &mut self,
         hm: &HmProblem,
@@ -106,15 +110,14 @@ impl Monolithic {
         let n_x = self.problem.n_x();
         self.sys.rhs[..n_x].fill(0.0);
         self.solver.solve(&self.problem.pattern, &self.sys, &mut self.dy)?;
+        let max_dd = self.dy[n_x..].iter().fold(0.0, |m: f64, v| m.max(v.abs()));
         step(&self.problem, hm, pf, state, dt).limit_correction(&self.y, &mut self.dy);
         let (dx, dd) = self.dy.split_at(n_x);
         for (v, dv) in x.iter_mut().zip(dx) {
             *v += dv;
         }
-        let mut max_dd: f64 = 0.0;
         for (v, dv) in d.iter_mut().zip(dd) {
             *v += dv;
-            max_dd = max_dd.max(dv.abs());
         }
         Ok(max_dd)
     }

@@ -731,7 +731,11 @@ impl Simulation {
             let t = Instant::now();
             let mono = self.monolithic.as_mut().ok_or("no coupled problem")?;
             let rel = mono.assemble(&self.hm, &self.pf, &self.state, dt, &self.x_trial, &self.d_trial);
-            if rel <= s.newton.rtol {
+            // A d residual of exactly zero (no Gauss point loading, as before a crack
+            // starts) needs no correction. A small one does: its 2-norm relative to the
+            // whole field's terms can hide a crack tip's residual that a correction would
+            // move by more than `d_tol`, the staggered scheme's test.
+            if rel == 0.0 {
                 self.times.monolithic_s += t.elapsed().as_secs_f64();
                 break;
             }
