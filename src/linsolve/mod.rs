@@ -298,8 +298,8 @@ impl DirectSolver {
                     MultifrontalError::Pattern => SolveError::Factorisation("matrix of another pattern".into()),
                 })?;
                 self.stats.numeric_s += t.elapsed().as_secs_f64();
+                self.stats.n_numeric += 1;
                 if let Some(limit) = self.max_delayed.filter(|&l| lu.counts.delayed > l) {
-                    self.stats.n_numeric += 1;
                     return Err(SolveError::Delayed {
                         delayed: lu.counts.delayed,
                         limit,
@@ -319,12 +319,12 @@ impl DirectSolver {
                 .map_err(|_| SolveError::Factorisation("Cholesky failed (matrix not positive definite)".into()))?
                 .map_err(|e| SolveError::Factorisation(format!("{e:?}")))?;
                 self.stats.numeric_s += t.elapsed().as_secs_f64();
+                self.stats.n_numeric += 1;
                 let t = Instant::now();
                 llt.solve_in_place(ColMut::from_slice_mut(rhs));
                 self.stats.solve_s += t.elapsed().as_secs_f64();
             }
         }
-        self.stats.n_numeric += 1;
         for i in 0..n {
             x[i] = self.col_scale[i] * rhs[i];
         }

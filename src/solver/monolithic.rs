@@ -20,7 +20,7 @@
 //!   primal-dual active set that every correction updates).
 //! - *Non-convexity*: a correction of d is cut at [0, 1]. Where a crack jumps at fixed
 //!   load the reduced problem has no nearby solution and the iteration cycles; after
-//!   [`MAX_COUPLED_FACTORISATIONS`] corrections the step is solved with the staggered
+//!   [`MAX_COUPLED_CORRECTIONS`] corrections the step is solved with the staggered
 //!   scheme instead (`Timings::fallback_steps`), whose acceptance rules are the same; the
 //!   step controller of [`super::staggered`] is shared.
 //! - The first HM solve starts from x extrapolated as in the staggered scheme and from
@@ -37,7 +37,7 @@ use crate::solver::staggered::State;
 /// Cap on coupled corrections (each a fresh coupled factorisation) of one attempt before
 /// it falls back to the staggered scheme: on `water_isotropic_rfc`'s ci profile every
 /// attempt that converged took at most 7, a failing one cycles.
-pub const MAX_COUPLED_FACTORISATIONS: usize = 8;
+pub const MAX_COUPLED_CORRECTIONS: usize = 8;
 
 /// A coupled LU that delays more than this fraction of its pivots ends the attempt
 /// (the step is then solved staggered). `water_isotropic_rfc` σ0 = 5 MPa to 300 s: every

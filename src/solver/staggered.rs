@@ -35,9 +35,9 @@ use crate::linsolve::{DirectSolver, Method, SolveStats};
 use crate::model::hm::HmProblem;
 use crate::model::phase_field::{PhaseFieldInput, PhaseFieldProblem};
 use crate::solver::anderson::Anderson;
-use crate::solver::monolithic::{Monolithic, MAX_COUPLED_FACTORISATIONS};
+use crate::solver::monolithic::{Monolithic, MAX_COUPLED_CORRECTIONS};
 use crate::solver::newton::{self, LinearSolver, NewtonSettings};
-use std::fmt;
+use std::fmt::{self, Write as _};
 use std::time::Instant;
 
 /// Adaptive time-step control, seconds.
@@ -728,6 +728,11 @@ impl Simulation {
             if last_dd <= s.d_tol {
                 break;
             }
+            if corrections == MAX_COUPLED_CORRECTIONS {
+                return Err(format!(
+                    "coupled Newton did not converge in {corrections} corrections: {trace}"
+                ));
+            }
             let t = Instant::now();
             let mono = self.monolithic.as_mut().ok_or("no coupled problem")?;
             let rel = mono.assemble(&self.hm, &self.pf, &self.state, dt, &self.x_trial, &self.d_trial);
@@ -735,29 +740,22 @@ impl Simulation {
             // starts) needs no correction. A small one does: its 2-norm relative to the
             // whole field's terms can hide a crack tip's residual that a correction would
             // move by more than `d_tol`, the staggered scheme's test.
-            if rel == 0.0 {
-                self.times.monolithic_s += t.elapsed().as_secs_f64();
-                break;
-            }
-            if corrections == MAX_COUPLED_FACTORISATIONS {
-                self.times.monolithic_s += t.elapsed().as_secs_f64();
-                return Err(format!(
-                    "coupled Newton did not converge in {corrections} corrections: {trace}"
-                ));
-            }
-            let dd = mono.correct(
-                &self.hm,
-                &self.pf,
-                &self.state,
-                dt,
-                &mut self.x_trial,
-                &mut self.d_trial,
-            );
+            let dd = (rel != 0.0).then(|| {
+                mono.correct(
+                    &self.hm,
+                    &self.pf,
+                    &self.state,
+                    dt,
+                    &mut self.x_trial,
+                    &mut self.d_trial,
+                )
+            });
             self.times.monolithic_s += t.elapsed().as_secs_f64();
+            let Some(dd) = dd else { break };
             let dd = dd.map_err(|e| format!("coupled iteration {it}: {e}; {trace}"))?;
             corrections += 1;
             self.times.monolithic_iterations += 1;
-            trace.push_str(&format!("[{it}: d rows {rel:.2e}, max|δd| {dd:.2e}]"));
+            let _ = write!(trace, "[{it}: d rows {rel:.2e}, max|δd| {dd:.2e}]");
             last_dd = dd;
         }
         let t = Instant::now();
