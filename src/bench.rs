@@ -12,7 +12,7 @@ use crate::model::boundary::{Boundaries, FixedPoint, FlowBc, MechanicalBc, SideB
 use crate::model::hm::{Flow, HmProblem, HmSetup, Hydraulics, PoroMaterial};
 use crate::model::phase_field::{Criterion, PhaseFieldProblem, PhaseFieldSetup, RankineStress, ReactionMass};
 use crate::solver::newton::{LinearSolver, NewtonSettings, NonlinearProblem};
-use crate::solver::staggered::{Scheme, Simulation, StaggeredSettings};
+use crate::solver::simulation::{Scheme, Simulation, SolverSettings};
 use crate::verify::terzaghi::Terzaghi;
 use std::time::Instant;
 
@@ -260,12 +260,12 @@ pub fn paper_water_simulation(sigma_v: f64, sigma_h: f64, hydraulics: Hydraulics
     setup.elem_source = source;
     setup.hydraulics = hydraulics;
     let pf = paper_phase_field(&mesh, h);
-    let settings = StaggeredSettings {
+    let settings = SolverSettings {
         newton: NewtonSettings {
             linear,
             ..NewtonSettings::default()
         },
-        ..StaggeredSettings::default()
+        ..SolverSettings::default()
     };
     Simulation::new(HmProblem::new(setup), pf, settings, p0)
 }

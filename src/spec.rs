@@ -13,7 +13,7 @@ use crate::model::boundary::{Boundaries, Fluid as FluidKind};
 use crate::model::hm::{Flow, Hydraulics, Stabilisation};
 use crate::model::phase_field::{Criterion, ReactionMass};
 use crate::model::two_phase::TwoPhaseParams;
-use crate::solver::staggered::StaggeredSettings;
+use crate::solver::simulation::SolverSettings;
 
 /// A validated case.
 #[derive(Clone, Debug, PartialEq)]
@@ -38,7 +38,7 @@ pub struct CaseSpec {
     pub hydraulics: Hydraulics,
     pub stabilisation: Stabilisation,
     /// Newton, staggered and time-step settings.
-    pub solver: StaggeredSettings,
+    pub solver: SolverSettings,
     /// End time, s.
     pub end: f64,
     pub outputs: Outputs,

@@ -14,7 +14,7 @@ use bentofrac::model::phase_field::{
     Criterion, PhaseFieldInput, PhaseFieldProblem, PhaseFieldSetup, RankineStress, ReactionMass,
 };
 use bentofrac::solver::newton::NewtonSettings;
-use bentofrac::solver::staggered::{Scheme, Simulation, StaggeredSettings, TimeStepping, MIN_STEP_CAP_FACTOR};
+use bentofrac::solver::simulation::{Scheme, Simulation, SolverSettings, TimeStepping, MIN_STEP_CAP_FACTOR};
 use bentofrac::solver::transient::run_fixed_damage;
 
 fn solid(e: f64, nu: f64) -> PoroMaterial {
@@ -25,8 +25,8 @@ fn mechanics(mesh: Mesh, mat: PoroMaterial, sigma0: Sym2, boundaries: Boundaries
     HmSetup::uniform(mesh, Flow::None, mat, sigma0, boundaries)
 }
 
-fn settings(dt: f64) -> StaggeredSettings {
-    StaggeredSettings {
+fn settings(dt: f64) -> SolverSettings {
+    SolverSettings {
         newton: NewtonSettings::default(),
         scheme: Scheme::Staggered,
         max_iterations: 200,

@@ -1568,6 +1568,112 @@ fn the_monolithic_scheme_is_refused_for_two_phase_flow() {
     .unwrap();
 }
 
+/// One case of a study run under both schemes: its id, peak1 and peak2 (MPa), fracture
+/// length (mm) and orientation, and its accepted steps in which d moved by more than
+/// 1e-3 against those of them solved by coupled Newton.
+#[derive(Debug)]
+struct SchemeCase {
+    case: String,
+    peaks: [f64; 2],
+    length: f64,
+    orientation: String,
+    moving: usize,
+    coupled: usize,
+}
+
+/// Runs the ci profile of `staggered` and of `monolithic` (two study texts) and returns
+/// each one's cases.
+fn run_both_schemes(tag: &str, staggered: &str, monolithic: &str) -> [Vec<SchemeCase>; 2] {
+    let dir = tmp(tag);
+    [("staggered", staggered), ("monolithic", monolithic)].map(|(name, text)| {
+        let sub = dir.join(name);
+        std::fs::create_dir_all(&sub).unwrap();
+        let study = run::load(&write_study(&sub, text), Some("ci")).unwrap();
+        let out = sub.join("out");
+        let rows = run::run(&study, &opts(&out, 2)).unwrap();
+        rows.iter()
+            .map(|row| {
+                assert_eq!(row.status, "ok", "{name} {}: {}", row.case, row.message);
+                let cell = |key: &str| row.metrics.iter().find(|(k, _)| k == key).map(|(_, c)| c);
+                let num = |key: &str| match cell(key) {
+                    Some(summary::Cell::Num(v)) => *v,
+                    other => panic!("{name} {}: {key}: {other:?}", row.case),
+                };
+                let log = std::fs::read_to_string(out.join(&row.case).join("log.txt")).unwrap();
+                let moving: Vec<&str> = log
+                    .lines()
+                    .filter(|l| l.starts_with("step t = "))
+                    .filter(|l| {
+                        let dd: f64 = l
+                            .rsplit("max|dd| = ")
+                            .next()
+                            .unwrap()
+                            .split_whitespace()
+                            .next()
+                            .unwrap()
+                            .parse()
+                            .unwrap();
+                        dd > 1e-3
+                    })
+                    .collect();
+                SchemeCase {
+                    case: row.case.clone(),
+                    peaks: [num("peak1_mpa"), num("peak2_mpa")],
+                    length: num("fracture_length_mm"),
+                    orientation: format!("{:?}", cell("orientation")),
+                    moving: moving.len(),
+                    coupled: moving.iter().filter(|l| l.contains(", monolithic, ")).count(),
+                }
+            })
+            .collect()
+    })
+}
+
+/// Asserts that the monolithic run `found[1]` gives the staggered run's peaks to within
+/// `peak_tol` MPa, fractures within one 1 mm element, the same orientations, and solves
+/// most of the steps in which d moves by coupled Newton.
+fn assert_schemes_agree(found: &[Vec<SchemeCase>; 2], peak_tol: f64) {
+    let [stag, mono] = found;
+    assert_eq!(stag.len(), mono.len());
+    let (mut moving, mut coupled) = (0, 0);
+    for (s, m) in stag.iter().zip(mono) {
+        assert_eq!(s.case, m.case);
+        assert_eq!(s.coupled, 0, "{s:?}");
+        assert!(s.moving >= 5, "the crack grows over several steps: {s:?}");
+        for (a, b) in m.peaks.iter().zip(&s.peaks) {
+            assert!(
+                (a - b).abs() <= peak_tol,
+                "{}: peaks {:?} against {:?} MPa",
+                s.case,
+                m.peaks,
+                s.peaks
+            );
+        }
+        assert!(
+            (m.length - s.length).abs() <= 1.0 + 1e-9,
+            "{}: fracture {} against {} mm (1 mm elements)",
+            s.case,
+            m.length,
+            s.length
+        );
+        assert_eq!(m.orientation, s.orientation, "{}", s.case);
+        moving += m.moving;
+        coupled += m.coupled;
+    }
+    assert!(
+        stag.iter().any(|s| s.length > 0.0),
+        "a fracture leaves the slot: {found:?}"
+    );
+    assert!(
+        2 * coupled > moving,
+        "{coupled} of {moving} steps in which d moved were solved by coupled Newton: {found:?}"
+    );
+}
+
+fn bundled_study(name: &str) -> String {
+    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("studies").join(name)).unwrap()
+}
+
 /// The monolithic scheme through crack onset and growth (`water_isotropic_rfc`'s ci
 /// profile, σ0 = 3, 5, 7 MPa to 1000 s): the staggered scheme's peaks and fractures to
 /// within the solvers' tolerances, and most of the steps in which d moves solved by
@@ -1577,80 +1683,44 @@ fn the_monolithic_scheme_is_refused_for_two_phase_flow() {
 /// [0, 1] accepted σ0 = 3 MPa's healed crack, with peak1 6.32 MPa against 4.66.)
 #[test]
 fn the_monolithic_scheme_follows_a_growing_crack_with_the_staggered_results() {
-    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/water_isotropic_rfc.yaml"))
-        .unwrap();
+    let text = bundled_study("water_isotropic_rfc.yaml");
     let mono = text.replace("\n  outputs:\n", "\n  solver: { scheme: monolithic }\n  outputs:\n");
     assert_ne!(mono, text);
-    let dir = tmp("mono-crack");
-    let mut found = Vec::new();
-    for (name, text) in [("staggered", &text), ("monolithic", &mono)] {
-        let sub = dir.join(name);
-        std::fs::create_dir_all(&sub).unwrap();
-        let study = run::load(&write_study(&sub, text), Some("ci")).unwrap();
-        let out = sub.join("out");
-        let rows = run::run(&study, &opts(&out, 2)).unwrap();
-        assert_eq!(rows.len(), 3);
-        let mut cases = Vec::new();
-        for row in &rows {
-            assert_eq!(row.status, "ok", "{name} {}: {}", row.case, row.message);
-            let num = |key: &str| match row.metrics.iter().find(|(k, _)| k == key) {
-                Some((_, summary::Cell::Num(v))) => *v,
-                other => panic!("{name} {}: {key}: {other:?}", row.case),
-            };
-            let log = std::fs::read_to_string(out.join(&row.case).join("log.txt")).unwrap();
-            // Accepted steps in which d moved, and of those the ones solved monolithically.
-            let moving: Vec<&str> = log
-                .lines()
-                .filter(|l| l.starts_with("step t = "))
-                .filter(|l| {
-                    let dd: f64 = l
-                        .rsplit("max|dd| = ")
-                        .next()
-                        .unwrap()
-                        .split_whitespace()
-                        .next()
-                        .unwrap()
-                        .parse()
-                        .unwrap();
-                    dd > 1e-3
-                })
-                .collect();
-            let coupled = moving.iter().filter(|l| l.contains(", monolithic, ")).count();
-            let peaks = [num("peak1_mpa"), num("peak2_mpa")];
-            cases.push((
-                row.case.clone(),
-                peaks,
-                num("fracture_length_mm"),
-                moving.len(),
-                coupled,
-            ));
-        }
-        found.push(cases);
-    }
-    let (mut moving, mut coupled) = (0, 0);
-    for (s, m) in found[0].iter().zip(&found[1]) {
-        assert_eq!(s.0, m.0);
-        assert_eq!(s.4, 0, "{s:?}");
-        assert!(s.3 >= 5, "the crack grows over several steps: {s:?}");
-        for (a, b) in m.1.iter().zip(&s.1) {
-            assert!((a - b).abs() <= 1e-4, "{}: peaks {:?} against {:?} MPa", s.0, m.1, s.1);
-        }
-        assert!(
-            (m.2 - s.2).abs() <= 1.0 + 1e-9,
-            "{}: fracture {} against {} mm (1 mm elements)",
-            s.0,
-            m.2,
-            s.2
+    let found = run_both_schemes("mono-crack", &text, &mono);
+    assert_eq!(found[0].len(), 3);
+    assert_schemes_agree(&found, 1e-4);
+}
+
+/// The monolithic scheme with `monotone_history` (`water_anisotropic_rfc`'s ci profile,
+/// (3,5), (5,7) and (7,5) to 1000 s, at steps of at most 25 s): the history's floor
+/// holds the forces of an attempt's earlier iterates, which differ between the schemes,
+/// so the results agree to Deliver 4's 0.02 MPa of #34 rather than to the solvers'
+/// tolerances. Measured: peaks within 4.4e-3 MPa (all five cases). At the study's 50 s
+/// steps the (3,5) propagation peak lands on another step (4.670 against 4.695 MPa);
+/// halving the step brings both schemes to 4.691–4.692 MPa.
+#[test]
+fn the_monolithic_scheme_with_a_monotone_history_follows_the_staggered_results() {
+    // Three of the five cases, so without the study's checks (which name the others).
+    let full = bundled_study("water_anisotropic_rfc.yaml");
+    let text = full[..full.find("\nchecks:\n").unwrap() + 1]
+        .replace(
+            "    - { label: \"4-5\", set: { initial.sigma_v: \"4 MPa\", initial.sigma_h: \"5 MPa\" } }\n",
+            "",
+        )
+        .replace(
+            "    - { label: \"5-6\", set: { initial.sigma_v: \"5 MPa\", initial.sigma_h: \"6 MPa\" } }\n",
+            "",
+        )
+        .replace(
+            "    time.end: \"1000 s\"\n",
+            "    time.end: \"1000 s\"\n    time.dt_max: \"25 s\"\n",
         );
-        moving += m.3;
-        coupled += m.4;
-    }
-    assert!(
-        found[0].iter().any(|s| s.2 > 0.0),
-        "a fracture leaves the slot: {found:?}"
+    let mono = text.replace(
+        "  solver: { monotone_history: true }\n",
+        "  solver: { scheme: monolithic, monotone_history: true }\n",
     );
-    assert!(
-        2 * coupled > moving,
-        "{coupled} of {moving} steps in which d moved were solved by coupled Newton: {found:?}"
-    );
+    assert_ne!(mono, text);
+    let found = run_both_schemes("mono-monotone", &text, &mono);
+    assert_eq!(found[0].len(), 3, "{found:?}");
+    assert_schemes_agree(&found, 0.02);
 }

@@ -8,7 +8,7 @@ mod common;
 use bentofrac::case::build::build;
 use bentofrac::case::inventory::{Counted, Inventory};
 use bentofrac::model::hm::{Balances, FluidBalance};
-use bentofrac::solver::staggered::Simulation;
+use bentofrac::solver::simulation::Simulation;
 use bentofrac::study::schema::CaseConfig;
 use bentofrac::study::validate::validate;
 use common::GAS_INJECTION;

@@ -7,7 +7,7 @@ use crate::mesh::{Mesh, MeshError};
 use crate::model::boundary::Fluid;
 use crate::model::hm::{HmProblem, HmSetup, PoroMaterial};
 use crate::model::phase_field::{Criterion, PhaseFieldProblem, PhaseFieldSetup, RankineStress, ReactionMass};
-use crate::solver::staggered::Simulation;
+use crate::solver::simulation::Simulation;
 use crate::spec::{CaseSpec, ZoneKind};
 
 /// A case's simulation and the element and node sets its metrics read.

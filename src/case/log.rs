@@ -3,7 +3,7 @@
 //! so that a case whose log could not be written does not pass as complete.
 
 use crate::model::hm::FluidBalance;
-use crate::solver::staggered::{Simulation, StepLog};
+use crate::solver::simulation::{Simulation, StepLog};
 use crate::spec::CaseSpec;
 use std::fmt;
 use std::fs::File;

@@ -4,7 +4,7 @@
 
 use super::build::Probes;
 use super::series::{GasValue, MonitorValue, Sample};
-use crate::solver::staggered::Simulation;
+use crate::solver::simulation::Simulation;
 
 /// Phase-field value above which a point counts as fractured (the Z(d) threshold d_cr).
 pub const CRACKED: f64 = 0.9;

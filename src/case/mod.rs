@@ -24,7 +24,7 @@ pub use record::{MassTally, Record};
 pub use series::{read_timeseries, time_label, MonitorValue, Sample, SERIES_COLUMNS};
 
 use crate::output::fields::FieldWriter;
-use crate::solver::staggered::{Simulation, Timings};
+use crate::solver::simulation::{Simulation, Timings};
 use crate::spec::CaseSpec;
 use cut::CutMetrics;
 use inventory::{Counted, Inventory};

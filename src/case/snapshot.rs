@@ -3,7 +3,7 @@
 
 use crate::case::cut::Cut;
 use crate::output::write_csv;
-use crate::solver::staggered::Simulation;
+use crate::solver::simulation::Simulation;
 use std::path::Path;
 
 /// The columns of `profiles.csv`; two-phase runs add [`PROFILE_GAS_COLUMNS`].

@@ -1,9 +1,10 @@
 //! A time step of the coupled problem as one nonlinear problem, for the monolithic scheme
 //! (#34): the HM residual of [`HmStep`] at the trial phase field, Eq. 67's residual with
-//! the history H = max(Hₙ, F) at the trial state, and the exact coupled tangent of
+//! the history H = max(H₀, F) at the trial state, and the exact coupled tangent of
 //! [`super::coupling`]. The unknowns are y = [x; d]: the HM dofs, then one d per node.
-//! A converged step solves the same discrete equations as a converged staggered pass
-//! (without `monotone_history`). Single-phase and purely mechanical runs only: the
+//! With H₀ the accepted history a converged step solves the same discrete equations as a
+//! converged staggered pass; with `monotone_history` the caller's H₀ also holds the
+//! forces of earlier iterates. Single-phase and purely mechanical runs only: the
 //! two-phase kernel's dependence on d is not differentiated yet.
 
 use super::coupling::{hm_damage_columns, phase_field_element};
@@ -75,7 +76,8 @@ impl CoupledProblem {
         self.n_x
     }
 
-    /// One step from (`x_n`, `d_n`) with the accepted history `h_n` to time `t`.
+    /// One step from (`x_n`, `d_n`) to time `t`, with the history floor `h_n` (the
+    /// accepted history, or more with `monotone_history`).
     #[allow(clippy::too_many_arguments)]
     pub fn step<'a>(
         &'a self,

@@ -32,7 +32,9 @@ use crate::linsolve::{DirectSolver, Method, SolveError};
 use crate::model::coupled_step::{CoupledProblem, CoupledStep};
 use crate::model::hm::HmProblem;
 use crate::model::phase_field::PhaseFieldProblem;
-use crate::solver::staggered::State;
+use crate::solver::simulation::{update_history, Attempt, Simulation, State};
+use std::fmt::Write as _;
+use std::time::Instant;
 
 /// Cap on coupled corrections (each a fresh coupled factorisation) of one attempt before
 /// it falls back to the staggered scheme: on `water_isotropic_rfc`'s ci profile every
@@ -76,12 +78,16 @@ impl Monolithic {
     }
 
     /// Assembles the coupled tangent at (x, d), where x solves the HM equations at d, and
-    /// returns the d rows' relative residual there (the reduced problem's).
+    /// returns the d rows' relative residual there (the reduced problem's). The history is
+    /// max(`floor`, F) at (x, d): `floor` is the accepted history, or with
+    /// `monotone_history` the largest force of the attempt's earlier iterates as well.
+    #[allow(clippy::too_many_arguments)]
     pub fn assemble(
         &mut self,
         hm: &HmProblem,
         pf: &PhaseFieldProblem,
         state: &State,
+        floor: &[[f64; 4]],
         dt: f64,
         x: &[f64],
         d: &[f64],
@@ -89,7 +95,7 @@ impl Monolithic {
         let n_x = self.problem.n_x();
         self.y[..n_x].copy_from_slice(x);
         self.y[n_x..].copy_from_slice(d);
-        let norms = step(&self.problem, hm, pf, state, dt).assemble(&self.y, &mut self.sys);
+        let norms = step(&self.problem, hm, pf, state, floor, dt).assemble(&self.y, &mut self.sys);
         norms.last().map_or(0.0, |n| n.relative())
     }
 
@@ -98,11 +104,13 @@ impl Monolithic {
     /// correction, measures the distance to the solution: where the reduced problem is not
     /// convex (a crack growing unstably), δd can point out of [0, 1] at a node whose
     /// residual is large, and the cut correction is then zero.
+    #[allow(clippy::too_many_arguments)]
     pub fn correct(
         &mut self,
         hm: &HmProblem,
         pf: &PhaseFieldProblem,
         state: &State,
+        floor: &[[f64; 4]],
         dt: f64,
         x: &mut [f64],
         d: &mut [f64],
@@ -111,7 +119,7 @@ impl Monolithic {
         self.sys.rhs[..n_x].fill(0.0);
         self.solver.solve(&self.problem.pattern, &self.sys, &mut self.dy)?;
         let max_dd = self.dy[n_x..].iter().fold(0.0, |m: f64, v| m.max(v.abs()));
-        step(&self.problem, hm, pf, state, dt).limit_correction(&self.y, &mut self.dy);
+        step(&self.problem, hm, pf, state, floor, dt).limit_correction(&self.y, &mut self.dy);
         let (dx, dd) = self.dy.split_at(n_x);
         for (v, dv) in x.iter_mut().zip(dx) {
             *v += dv;
@@ -136,13 +144,88 @@ impl Monolithic {
     }
 }
 
-/// The coupled step of `dt` from the accepted `state`.
+/// The coupled step of `dt` from the accepted `state`, with the history floor `floor`.
 fn step<'a>(
     cp: &'a CoupledProblem,
     hm: &'a HmProblem,
     pf: &'a PhaseFieldProblem,
     state: &'a State,
+    floor: &'a [[f64; 4]],
     dt: f64,
 ) -> CoupledStep<'a> {
-    cp.step(hm, pf, &state.x, &state.d, &state.history, state.t + dt, dt)
+    cp.step(hm, pf, &state.x, &state.d, floor, state.t + dt, dt)
+}
+
+impl Simulation {
+    /// The monolithic scheme's attempt over `dt` into the trial buffers: HM solves at the
+    /// trial d alternating with reduced Newton corrections of d ([`crate::solver::monolithic`]);
+    /// the history then is max(Hₙ, F) of the solution. With `monotone` it is the largest
+    /// force of all the attempt's HM solutions instead, as in the staggered scheme's
+    /// `monotone_history`: before each correction the trial history takes the current
+    /// force, and the tangent is the max's there too (a tie counts as loading).
+    pub(super) fn attempt_monolithic(&mut self, dt: f64, monotone: bool) -> Result<Attempt, String> {
+        let s = self.settings;
+        self.start_trial(dt);
+        let mut newton_iterations = 0;
+        let mut last_dd = f64::INFINITY;
+        let mut corrections = 0;
+        let mut trace = String::new();
+        for it in 1.. {
+            let report = self
+                .solve_hm(dt, it == 1)
+                .map_err(|e| format!("coupled iteration {it}: HM solve: {e}; {trace}"))?;
+            newton_iterations += report.iterations;
+            if last_dd <= s.d_tol {
+                break;
+            }
+            if corrections == MAX_COUPLED_CORRECTIONS {
+                return Err(format!(
+                    "coupled Newton did not converge in {corrections} corrections: {trace}"
+                ));
+            }
+            if monotone {
+                let t = Instant::now();
+                self.pf
+                    .driving_force(&self.hm, &self.x_trial, &self.d_trial, &mut self.force);
+                update_history(&mut self.h_trial, &self.force, &self.state.history, true);
+                self.times.driving_force_s += t.elapsed().as_secs_f64();
+            }
+            let t = Instant::now();
+            let mono = self.monolithic.as_mut().ok_or("no coupled problem")?;
+            let floor = if monotone { &self.h_trial } else { &self.state.history };
+            let rel = mono.assemble(&self.hm, &self.pf, &self.state, floor, dt, &self.x_trial, &self.d_trial);
+            // A d residual of exactly zero (no Gauss point loading, as before a crack
+            // starts) needs no correction. A small one does: its 2-norm relative to the
+            // whole field's terms can hide a crack tip's residual that a correction would
+            // move by more than `d_tol`, the staggered scheme's test.
+            let dd = (rel != 0.0).then(|| {
+                mono.correct(
+                    &self.hm,
+                    &self.pf,
+                    &self.state,
+                    floor,
+                    dt,
+                    &mut self.x_trial,
+                    &mut self.d_trial,
+                )
+            });
+            self.times.monolithic_s += t.elapsed().as_secs_f64();
+            let Some(dd) = dd else { break };
+            let dd = dd.map_err(|e| format!("coupled iteration {it}: {e}; {trace}"))?;
+            corrections += 1;
+            self.times.monolithic_iterations += 1;
+            let _ = write!(trace, "[{it}: d rows {rel:.2e}, max|δd| {dd:.2e}]");
+            last_dd = dd;
+        }
+        let t = Instant::now();
+        self.pf
+            .driving_force(&self.hm, &self.x_trial, &self.d_trial, &mut self.force);
+        update_history(&mut self.h_trial, &self.force, &self.state.history, monotone);
+        self.times.driving_force_s += t.elapsed().as_secs_f64();
+        Ok(Attempt {
+            iterations: corrections + 1,
+            newton_iterations,
+            monolithic: true,
+        })
+    }
 }

@@ -451,7 +451,7 @@ fn dt_max() -> RawQuantity {
     RawQuantity::Text("50 s".into())
 }
 /// The solver's own defaults, so that a study file's defaults are stated once.
-fn solver_defaults() -> crate::solver::staggered::StaggeredSettings {
+fn solver_defaults() -> crate::solver::simulation::SolverSettings {
     Default::default()
 }
 fn growth() -> f64 {
@@ -557,7 +557,7 @@ pub struct SolverConfig {
     #[serde(default = "anderson_depth")]
     pub anderson_depth: usize,
     /// Keep the history monotone over every staggered iteration of a step, not only at
-    /// the minimum step (see `StaggeredSettings::monotone_history`). Off by default.
+    /// the minimum step (see `SolverSettings::monotone_history`). Off by default.
     #[serde(default)]
     pub monotone_history: bool,
     #[serde(default)]
@@ -569,7 +569,7 @@ pub struct SolverConfig {
     pub scheme: SchemeWord,
 }
 
-/// How each time step is solved (`solver::staggered::Scheme`).
+/// How each time step is solved (`solver::simulation::Scheme`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SchemeWord {

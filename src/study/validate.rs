@@ -16,7 +16,7 @@ use crate::model::hm::{Flow, FracturePermeability, Hydraulics, Stabilisation};
 use crate::model::phase_field::{Criterion, RankineStress, ReactionMass};
 use crate::model::two_phase::{Gas, SaturationStorage, TwoPhaseParams};
 use crate::solver::newton::{Chord, LinearSolver, NewtonSettings};
-use crate::solver::staggered::{Scheme, StaggeredSettings, TimeStepping};
+use crate::solver::simulation::{Scheme, SolverSettings, TimeStepping};
 use crate::spec::{self, CaseSpec, Fluid, Fracture, Initial, Outputs, Zone, DEFAULT_CHECKPOINT_EVERY_S};
 use crate::units::{Dimension, RawQuantity, Value};
 use std::fmt;
@@ -756,7 +756,7 @@ fn fracture(ck: &mut Checker, f: &FractureConfig) -> Fracture {
 }
 
 /// The solver settings and the end time.
-fn solver_settings(ck: &mut Checker, t: &TimeConfig, s: &SolverConfig) -> (StaggeredSettings, f64) {
+fn solver_settings(ck: &mut Checker, t: &TimeConfig, s: &SolverConfig) -> (SolverSettings, f64) {
     let end = ck.positive("time.end", &t.end, Dimension::Time);
     let dt0 = ck.positive("time.dt0", &t.dt0, Dimension::Time);
     let dt_min = ck.positive("time.dt_min", &t.dt_min, Dimension::Time);
@@ -784,7 +784,7 @@ fn solver_settings(ck: &mut Checker, t: &TimeConfig, s: &SolverConfig) -> (Stagg
             "reuse_factorisation: true reuses LUs across solves, which includes within one; drop one of the two",
         );
     }
-    let settings = StaggeredSettings {
+    let settings = SolverSettings {
         newton: NewtonSettings {
             rtol: ck.number_in("solver.rtol", s.rtol, 0.0, 1.0, "in (0, 1)"),
             max_iterations: s.max_newton,

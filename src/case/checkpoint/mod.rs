@@ -18,7 +18,7 @@ use super::series::{GasValue, MonitorValue, Sample};
 use crate::linsolve::SolveStats;
 use crate::model::hm::FluidBalance;
 use crate::output::atomic::write_atomic;
-use crate::solver::staggered::{Carried, State, Timings};
+use crate::solver::simulation::{Carried, State, Timings};
 use crate::study::sweep::fnv1a;
 use codec::{DecodeError, Decoder, Encoder};
 use std::io;
