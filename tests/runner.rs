@@ -291,6 +291,36 @@ fn bad_input_is_rejected_naming_the_key() {
     assert!(e.contains("outputs.profiles.axis.points") && e.contains("limit"), "{e}");
 }
 
+/// `mesh.refine` divides every size and grading target by a whole number, so a sweep
+/// over it is a mesh-convergence study; 0 and fractions are refused, naming the key.
+#[test]
+fn mesh_refine_divides_every_size_and_refuses_what_is_not_a_whole_number() {
+    let graded = STUDY.replace("size: \"0.25 m\" }", "size: \"0.25 m\", grade_to: \"0.125 m\" }");
+    let refined = graded.replace(
+        "    y: [{ length: \"1 m\", size: \"0.25 m\", grade_to: \"0.125 m\" }]\n",
+        "    y: [{ length: \"1 m\", size: \"0.25 m\", grade_to: \"0.125 m\" }]\n    refine: 2\n",
+    );
+    assert_ne!(refined, graded);
+    let dir = tmp("refine");
+    let mesh = |text: &str| {
+        run::load(&write_study(&dir, text), None).unwrap().cases[0]
+            .spec
+            .mesh
+            .clone()
+    };
+    let (m1, m2) = (mesh(&graded), mesh(&refined));
+    for (a, b) in m1.x.iter().chain(&m1.y).zip(m2.x.iter().chain(&m2.y)) {
+        assert_eq!(b.length, a.length);
+        assert_eq!(b.size, a.size / 2.0);
+        assert_eq!(b.grade_to, a.grade_to.map(|g| g / 2.0));
+    }
+    assert_eq!(m2.y[0].grade_to, Some(0.0625));
+    let e = load_err(&refined.replace("refine: 2", "refine: 0"));
+    assert!(e.contains("mesh.refine") && e.contains("at least 1"), "{e}");
+    let e = load_err(&refined.replace("refine: 2", "refine: 1.5"));
+    assert!(e.contains("refine"), "{e}");
+}
+
 #[test]
 fn failing_case_is_reported_and_the_others_finish_and_resume_skips_them() {
     let dir = tmp("fail");

@@ -57,6 +57,10 @@ pub struct MeshConfig {
     pub x: Vec<SegmentConfig>,
     /// Segments along y (their lengths add up to the height).
     pub y: Vec<SegmentConfig>,
+    /// Divides every segment's `size` and `grade_to` by this whole number (1 if absent),
+    /// so that one study can sweep the mesh at fixed segments (mesh convergence).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub refine: Option<u32>,
 }
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]

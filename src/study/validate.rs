@@ -177,9 +177,16 @@ pub fn validate(c: &CaseConfig) -> Result<CaseSpec, CaseErrors> {
     for (name, z) in &c.zones {
         rects.push(zone_rect(&mut ck, &format!("zones.{name}"), z, width, height));
     }
+    let refine = match c.mesh.refine {
+        Some(0) => {
+            ck.fail("mesh.refine", "0", "must be a whole number of at least 1");
+            1.0
+        }
+        r => f64::from(r.unwrap_or(1)),
+    };
     let mesh_spec = MeshSpec {
-        x: axis(&mut ck, "x", &c.mesh.x, width),
-        y: axis(&mut ck, "y", &c.mesh.y, height),
+        x: axis(&mut ck, "x", &c.mesh.x, width, refine),
+        y: axis(&mut ck, "y", &c.mesh.y, height, refine),
         zones: rects.clone(),
     };
     // Only a mesh whose values are all usable is built; it then checks that every zone
@@ -382,7 +389,8 @@ fn zone_rect(ck: &mut Checker, key: &str, z: &ZoneConfig, width: f64, height: f6
     Rect::new(x0, x1, y0, y1)
 }
 
-fn axis(ck: &mut Checker, name: &str, segs: &[SegmentConfig], total: f64) -> Vec<AxisSegment> {
+/// The segments of axis `name`, their sizes divided by `refine` (`mesh.refine`).
+fn axis(ck: &mut Checker, name: &str, segs: &[SegmentConfig], total: f64, refine: f64) -> Vec<AxisSegment> {
     if segs.is_empty() {
         ck.fail(&format!("mesh.{name}"), "[]", "needs at least one segment");
     }
@@ -402,7 +410,11 @@ fn axis(ck: &mut Checker, name: &str, segs: &[SegmentConfig], total: f64) -> Vec
                 format!("grades by more than a factor of {MAX_GRADING:.0e}"),
             );
         }
-        out.push(AxisSegment { length, size, grade_to });
+        out.push(AxisSegment {
+            length,
+            size: size / refine,
+            grade_to: grade_to.map(|g| g / refine),
+        });
     }
     let sum: f64 = out.iter().map(|s| s.length).sum();
     if sum.is_finite() && total.is_finite() && !segs.is_empty() && (sum - total).abs() > 1e-9 * total {
