@@ -709,7 +709,7 @@ pub fn coupled_factorisations(t: f64, repeats: usize) -> Vec<BenchRow> {
         &sim.hm.symmetrising_signs(),
         repeats,
     );
-    let cp = CoupledProblem::new(&sim.hm).expect("a water problem");
+    let cp = CoupledProblem::new(&sim.hm);
     let dt = sim.next_dt();
     let s = &sim.state;
     let step = cp.step(&sim.hm, &sim.pf, &s.x, &s.d, &s.history, s.t + dt, dt);

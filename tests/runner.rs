@@ -1572,35 +1572,27 @@ fn report_reads_a_committed_folder_with_an_older_checks_file() {
     assert!(md.contains("No figures in plots/."), "{md}");
 }
 
-/// The monolithic scheme does not differentiate the two-phase kernel's dependence on d
-/// yet: asking for it in a two-phase study is refused at load, naming the key.
+/// The monolithic scheme with two-phase flow (`gas_cvc_chain_rule`'s ci profile: gas
+/// injection into a constant-volume cell to 20 000 s, with the chain-rule storage whose
+/// start content depends on d, and `monotone_history`): the staggered gas-pressure peaks
+/// to Deliver 4's 0.02 MPa of #34, the fracture within an element, coupled Newton on most
+/// of the steps in which d moves. Measured: peaks within 4.7e-5 MPa, the same fracture.
 #[test]
-fn the_monolithic_scheme_is_refused_for_two_phase_flow() {
-    let text =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/verify_two_phase.yaml")).unwrap();
-    let e = load_err(&text.replace(
-        "  solver: { monotone_history: true }",
-        "  solver: { monotone_history: true, scheme: monolithic }",
-    ));
-    assert!(
-        e.contains("solver.scheme") && e.contains("monolithic") && e.contains("two_phase"),
-        "{e}"
+fn the_monolithic_scheme_with_two_phase_flow_follows_the_staggered_results() {
+    let text = bundled_study("gas_cvc_chain_rule.yaml");
+    let mono = text.replace(
+        "  solver: { monotone_history: true, rtol: 1e-9 }\n",
+        "  solver: { scheme: monolithic, monotone_history: true, rtol: 1e-9 }\n",
     );
-    // The same key in a water study loads.
-    let dir = tmp("mono");
-    run::load(
-        &write_study(
-            &dir,
-            &STUDY.replace("solver: { rtol: 1e-8 }", "solver: { rtol: 1e-8, scheme: monolithic }"),
-        ),
-        None,
-    )
-    .unwrap();
+    assert_ne!(mono, text);
+    let found = run_both_schemes("mono-gas", &text, &mono, ["pg_peak1_mpa", "pg_peak2_mpa"]);
+    assert_eq!(found[0].len(), 1);
+    assert_schemes_agree(&found, 0.02);
 }
 
-/// One case of a study run under both schemes: its id, peak1 and peak2 (MPa), fracture
-/// length (mm) and orientation, and its accepted steps in which d moved by more than
-/// 1e-3 against those of them solved by coupled Newton.
+/// One case of a study run under both schemes: its id, two peaks (MPa), fracture length
+/// (mm) and orientation, and its accepted steps in which d moved by more than 1e-3
+/// against those of them solved by coupled Newton.
 #[derive(Debug)]
 struct SchemeCase {
     case: String,
@@ -1612,8 +1604,8 @@ struct SchemeCase {
 }
 
 /// Runs the ci profile of `staggered` and of `monolithic` (two study texts) and returns
-/// each one's cases.
-fn run_both_schemes(tag: &str, staggered: &str, monolithic: &str) -> [Vec<SchemeCase>; 2] {
+/// each one's cases, with the summary's `peaks` columns.
+fn run_both_schemes(tag: &str, staggered: &str, monolithic: &str, peaks: [&str; 2]) -> [Vec<SchemeCase>; 2] {
     let dir = tmp(tag);
     [("staggered", staggered), ("monolithic", monolithic)].map(|(name, text)| {
         let sub = dir.join(name);
@@ -1648,7 +1640,7 @@ fn run_both_schemes(tag: &str, staggered: &str, monolithic: &str) -> [Vec<Scheme
                     .collect();
                 SchemeCase {
                     case: row.case.clone(),
-                    peaks: [num("peak1_mpa"), num("peak2_mpa")],
+                    peaks: peaks.map(num),
                     length: num("fracture_length_mm"),
                     orientation: format!("{:?}", cell("orientation")),
                     moving: moving.len(),
@@ -1716,7 +1708,7 @@ fn the_monolithic_scheme_follows_a_growing_crack_with_the_staggered_results() {
     let text = bundled_study("water_isotropic_rfc.yaml");
     let mono = text.replace("\n  outputs:\n", "\n  solver: { scheme: monolithic }\n  outputs:\n");
     assert_ne!(mono, text);
-    let found = run_both_schemes("mono-crack", &text, &mono);
+    let found = run_both_schemes("mono-crack", &text, &mono, ["peak1_mpa", "peak2_mpa"]);
     assert_eq!(found[0].len(), 3);
     assert_schemes_agree(&found, 1e-4);
 }
@@ -1750,7 +1742,7 @@ fn the_monolithic_scheme_with_a_monotone_history_follows_the_staggered_results()
         "  solver: { scheme: monolithic, monotone_history: true }\n",
     );
     assert_ne!(mono, text);
-    let found = run_both_schemes("mono-monotone", &text, &mono);
+    let found = run_both_schemes("mono-monotone", &text, &mono, ["peak1_mpa", "peak2_mpa"]);
     assert_eq!(found[0].len(), 3, "{found:?}");
     assert_schemes_agree(&found, 0.02);
 }

@@ -4,12 +4,14 @@
 //! [`super::coupling`]. The unknowns are y = [x; d]: the HM dofs, then one d per node.
 //! With H₀ the accepted history a converged step solves the same discrete equations as a
 //! converged staggered pass; with `monotone_history` the caller's H₀ also holds the
-//! forces of earlier iterates. Single-phase and purely mechanical runs only: the
-//! two-phase kernel's dependence on d is not differentiated yet.
+//! forces of the attempt's iterates. The HM residual's d columns are
+//! [`super::coupling`]'s for single-phase and purely mechanical runs and
+//! [`super::two_phase_coupling`]'s for two-phase ones.
 
 use super::coupling::{hm_damage_columns, phase_field_element};
 use super::hm::HmProblem;
 use super::phase_field::PhaseFieldProblem;
+use super::two_phase_coupling::two_phase_damage_columns;
 use crate::fem::nonlinear::{GroupNorm, NonlinearProblem};
 use crate::fem::{SparsePattern, SparseSystem};
 use std::cell::RefCell;
@@ -29,15 +31,11 @@ pub struct CoupledProblem {
     hm_sys: RefCell<SparseSystem>,
 }
 
-/// Local dofs of an element of the coupled problem: 4 nodes × (3 HM fields + d).
-const MAX_LOCAL: usize = 16;
+/// Local dofs of an element of the coupled problem: 4 nodes × (4 HM fields + d).
+const MAX_LOCAL: usize = 20;
 
 impl CoupledProblem {
-    /// `None` for a two-phase problem.
-    pub fn new(hm: &HmProblem) -> Option<Self> {
-        if hm.is_two_phase() {
-            return None;
-        }
+    pub fn new(hm: &HmProblem) -> Self {
         let mesh = &hm.setup.mesh;
         let n_x = hm.dofs.n_dofs();
         let ne = hm.element_dofs(0).len() + 4;
@@ -61,14 +59,14 @@ impl CoupledProblem {
         for dof in hm.constrained_dofs() {
             constrained[dof] = true;
         }
-        Some(Self {
+        Self {
             pattern,
             n_x,
             elem_dofs,
             hm_slots,
             constrained,
             hm_sys: RefCell::new(SparseSystem::new(&hm.pattern)),
-        })
+        }
     }
 
     /// Number of HM unknowns (the phase field follows them in y).
@@ -120,7 +118,9 @@ impl NonlinearProblem for CoupledStep<'_> {
     }
 
     fn group_names(&self) -> &'static [&'static str] {
-        if self.hm.has_flow() {
+        if self.hm.is_two_phase() {
+            &["u", "pw", "pg", "d"]
+        } else if self.hm.has_flow() {
             &["u", "pw", "d"]
         } else {
             &["u", "d"]
@@ -166,7 +166,11 @@ impl NonlinearProblem for CoupledStep<'_> {
             let de = nodes.map(|n| d[n]);
             let g = &hm.geometry.elems[e];
             let inp = hm.element_input(e, self.dt);
-            hm_damage_columns(g, &inp, nf, &xe[..nx_e], &xne[..nx_e], &de, &mut kd);
+            if hm.is_two_phase() {
+                two_phase_damage_columns(g, &inp, &hm.setup.two_phase, &xe[..nx_e], &xne[..nx_e], &de, &mut kd);
+            } else {
+                hm_damage_columns(g, &inp, nf, &xe[..nx_e], &xne[..nx_e], &de, &mut kd);
+            }
             let v = viscous.map(|(rate, d_n)| (rate, nodes.map(|n| d_n[n])));
             let pe = phase_field_element(self.pf, g, &inp, nf, &xe[..nx_e], &de, &self.h_n[e], v);
             k[..ne * ne].fill(0.0);
@@ -231,6 +235,7 @@ mod tests {
     use crate::model::hm::{Flow, HmSetup};
     use crate::model::kernel::{Hydraulics, PoroMaterial};
     use crate::model::phase_field::{Criterion, PhaseFieldSetup, RankineStress, ReactionMass};
+    use crate::model::two_phase::SaturationStorage;
 
     /// The assembled coupled tangent is the derivative of the assembled residual: central
     /// differences of −rhs in every unknown of a 3 × 2 mesh with a cracking band, for
@@ -239,19 +244,50 @@ mod tests {
     fn the_coupled_tangent_is_the_derivative_of_the_coupled_residual() {
         let mesh = Mesh::uniform(3e-3, 2e-3, 3, 2);
         let drained = SideBc::new(MechanicalBc::Symmetry, FlowBc::Pressure(0.0));
+        let mat = PoroMaterial::with_water(Elastic::from_young_poisson(307e6, 0.4), 0.044, 3.4e-21);
+        let mut setup = HmSetup::uniform(mesh, Flow::Water, mat, Sym2::new(-1e6, -2e6, 0.0), bounded(drained));
+        setup.hydraulics = Hydraulics::DEFAULT;
+        assert_tangent_is_exact(&HmProblem::new(setup), 1e5, "water");
+    }
+
+    /// The same for two-phase flow (water and gas), with both storage forms: the two-phase
+    /// element's d columns ([`super::super::two_phase_coupling`]) in the assembled system.
+    #[test]
+    fn the_two_phase_coupled_tangent_is_the_derivative_of_the_coupled_residual() {
+        for storage in [SaturationStorage::Conservative, SaturationStorage::ChainRule] {
+            let mesh = Mesh::uniform(3e-3, 2e-3, 3, 2);
+            let sealed = SideBc::new(MechanicalBc::Symmetry, FlowBc::NoFlow);
+            let mat = PoroMaterial {
+                entry_value: 0.3e6,
+                ..PoroMaterial::with_water(Elastic::from_young_poisson(307e6, 0.4), 0.044, 3.4e-21)
+            };
+            let mut setup = HmSetup::uniform(mesh, Flow::TwoPhase, mat, Sym2::new(-1e6, -2e6, 0.0), bounded(sealed));
+            setup.hydraulics = Hydraulics::DEFAULT;
+            setup.initial_gas_pressure = 1.3e6;
+            setup.two_phase.storage = storage;
+            assert_tangent_is_exact(&HmProblem::new(setup), 1e6, &format!("two-phase, {storage:?}"));
+        }
+    }
+
+    /// Sides of the test mesh: `left` as given, symmetry below, free and sealed elsewhere.
+    fn bounded(left: SideBc) -> Boundaries {
         let free = SideBc::new(MechanicalBc::Free, FlowBc::NoFlow);
-        let bcs = Boundaries {
-            left: drained,
+        Boundaries {
+            left,
             right: free,
             bottom: SideBc::new(MechanicalBc::Symmetry, FlowBc::NoFlow),
             top: free,
             points: vec![],
-        };
-        let mat = PoroMaterial::with_water(Elastic::from_young_poisson(307e6, 0.4), 0.044, 3.4e-21);
-        let mut setup = HmSetup::uniform(mesh.clone(), Flow::Water, mat, Sym2::new(-1e6, -2e6, 0.0), bcs);
-        setup.hydraulics = Hydraulics::DEFAULT;
-        let hm = HmProblem::new(setup);
-        let cp = CoupledProblem::new(&hm).unwrap();
+        }
+    }
+
+    /// Central differences of the coupled residual of `hm` against its assembled tangent,
+    /// under both criteria, at a perturbed state from pressures `p0` (and the setup's gas
+    /// pressure) with a cracking band and a history active on some points only.
+    fn assert_tangent_is_exact(hm: &HmProblem, p0: f64, what: &str) {
+        let mesh = &hm.setup.mesh;
+        let cp = CoupledProblem::new(hm);
+        let nf = hm.element_dofs(0).len() / 4;
         for criterion in [
             Criterion::Griffith { gc: 50.0 },
             Criterion::Rankine {
@@ -261,7 +297,7 @@ mod tests {
             },
         ] {
             let pf = PhaseFieldProblem::new(
-                &mesh,
+                mesh,
                 PhaseFieldSetup {
                     length: 1e-3,
                     criterion,
@@ -273,17 +309,18 @@ mod tests {
             .unwrap();
             let n_x = cp.n_x();
             let nodes = mesh.n_nodes();
-            let x_n = hm.initial_state(1e5);
+            let x_n = hm.initial_state(p0);
             let d_n: Vec<f64> = (0..nodes).map(|n| 0.05 * (n % 4) as f64).collect();
             // A history below the forces on some points and above on others.
             let h_n: Vec<[f64; 4]> = (0..mesh.n_elems())
                 .map(|e| [0.0, 1e9, 0.0, 1e9].map(|v| v * (e % 2) as f64))
                 .collect();
-            let step = cp.step(&hm, &pf, &x_n, &d_n, &h_n, 10.0, 10.0);
+            let step = cp.step(hm, &pf, &x_n, &d_n, &h_n, 10.0, 10.0);
             let mut y: Vec<f64> = x_n.iter().chain(&d_n).copied().collect();
+            let is_pressure = |i: usize| nf > 2 && i % nf >= 2;
             for (i, v) in y.iter_mut().enumerate().take(n_x) {
                 let s = (i as f64 * 0.77).sin();
-                *v += if i % 3 == 2 { 3e5 * s } else { 4e-5 * s + 2e-5 };
+                *v += if is_pressure(i) { 3e5 * s } else { 4e-5 * s + 2e-5 };
             }
             for (n, v) in y[n_x..].iter_mut().enumerate() {
                 *v = (0.3 + 0.6 * ((n as f64) * 1.3).sin().abs()).min(0.97);
@@ -301,7 +338,7 @@ mod tests {
                 }
                 let h = if j >= n_x {
                     1e-7
-                } else if j % 3 == 2 {
+                } else if is_pressure(j) {
                     1.0
                 } else {
                     // Small beside displacements of 6e-5 m, large enough that the round-off
@@ -325,7 +362,7 @@ mod tests {
                         .fold(0.0, f64::max);
                     assert!(
                         (fd - col[i]).abs() <= 1e-6 * row_max,
-                        "{criterion:?}: K[{i}][{j}] = {} vs fd {fd} (row max {row_max})",
+                        "{what}, {criterion:?}: K[{i}][{j}] = {} vs fd {fd} (row max {row_max})",
                         col[i]
                     );
                 }

@@ -13,8 +13,8 @@
 //!   coupled correction of a growing crack had a first-order error of 0.2–0.4 of the row
 //!   in the phase-field rows at its tip (`water_isotropic_rfc`, ci mesh).
 //!
-//! Two-phase elements are not covered yet: their saturations depend on d through the
-//! entry value of Eq. 58 as well.
+//! The two-phase element's d columns are in [`super::two_phase_coupling`], which shares
+//! the permeability's derivative with this module.
 
 use crate::fem::ElementGeometry;
 use crate::material::hydraulics::{crack_normal, crack_normal_jacobian, cubic_law, transition, transition_derivative};
@@ -23,6 +23,7 @@ use crate::model::kernel::{
     matrix_permeability, modified_strain, point_porosity, real_strain, ElementInput, FracturePermeability, OFF_P,
 };
 use crate::model::phase_field::{PhaseFieldProblem, ReactionMass};
+use nalgebra::Vector3;
 
 /// ∂r_i/∂d_b of [`crate::model::kernel::hm_element`]'s residual for element dofs i (rows,
 /// `4 nf` of them) and the element's four nodal phase-field values b, row-major into
@@ -83,40 +84,7 @@ pub fn hm_damage_columns(
         if !flow {
             continue;
         }
-        // ∂K/∂d_b = Z'(d) N_b (K_f − K_p) + Z ∂K_f/∂n ∂n/∂∇d ∇N_b, with K_p the matrix's
-        // (Kozeny–Carman) isotropic permeability.
-        let z = if h.fracture == FracturePermeability::None {
-            0.0
-        } else {
-            transition(dq, h.theta_t, h.d_cr)
-        };
-        let mut dk_dd = [[0.0; 3]; 4];
-        if z != 0.0 {
-            let e = real_strain(inp, &eps);
-            let (phi, _) = point_porosity(inp, &e);
-            let kp = matrix_permeability(inp, phi, 0.0).0;
-            let iso = [kp, kp, 0.0];
-            let dz = transition_derivative(dq, h.theta_t, h.d_cr);
-            let (kf, dk_dn, jac) = match h.fracture {
-                FracturePermeability::Multiplier(f) => ([f * kp, f * kp, 0.0], [[0.0; 2]; 3], None),
-                FracturePermeability::CubicLaw { residual_aperture } => {
-                    let c = cubic_law(inp.h_e, crack_normal(grad_d, inp.h_e, &e), &e, residual_aperture);
-                    (c.k, c.dk_dn, crack_normal_jacobian(grad_d, inp.h_e))
-                }
-                FracturePermeability::None => unreachable!("z = 0 without fracture flow"),
-            };
-            for b in 0..4 {
-                for i in 0..3 {
-                    dk_dd[b][i] = dz * n[b] * (kf[i] - iso[i]);
-                    if let Some(jac) = jac {
-                        for mm in 0..2 {
-                            let dn_b = jac[mm][0] * dn[b][0] + jac[mm][1] * dn[b][1];
-                            dk_dd[b][i] += z * dk_dn[i][mm] * dn_b;
-                        }
-                    }
-                }
-            }
-        }
+        let dk_dd = permeability_damage_derivative(inp, &eps, dq, grad_d, n, dn);
         let visc = m.viscosity;
         for a in 0..4 {
             let (ax, ay) = (dn[a][0], dn[a][1]);
@@ -131,6 +99,53 @@ pub fn hm_damage_columns(
             }
         }
     }
+}
+
+/// ∂K/∂d_b at a Gauss point of the blended permeability of Eq. 54 (Voigt xx, yy, xy per
+/// node b): Z'(d) N_b (K_f − K_p) + Z ∂K_f/∂n ∂n/∂∇d ∇N_b, with K_p the matrix's
+/// (Kozeny–Carman) isotropic permeability; zero where Z = 0. `eps` is the modified strain.
+pub(super) fn permeability_damage_derivative(
+    inp: &ElementInput,
+    eps: &Vector3<f64>,
+    dq: f64,
+    grad_d: [f64; 2],
+    n: &[f64; 4],
+    dn: &[[f64; 2]; 4],
+) -> [[f64; 3]; 4] {
+    let h = &inp.hydraulics;
+    let z = if h.fracture == FracturePermeability::None {
+        0.0
+    } else {
+        transition(dq, h.theta_t, h.d_cr)
+    };
+    let mut dk_dd = [[0.0; 3]; 4];
+    if z != 0.0 {
+        let e = real_strain(inp, eps);
+        let (phi, _) = point_porosity(inp, &e);
+        let kp = matrix_permeability(inp, phi, 0.0).0;
+        let iso = [kp, kp, 0.0];
+        let dz = transition_derivative(dq, h.theta_t, h.d_cr);
+        let (kf, dk_dn, jac) = match h.fracture {
+            FracturePermeability::Multiplier(f) => ([f * kp, f * kp, 0.0], [[0.0; 2]; 3], None),
+            FracturePermeability::CubicLaw { residual_aperture } => {
+                let c = cubic_law(inp.h_e, crack_normal(grad_d, inp.h_e, &e), &e, residual_aperture);
+                (c.k, c.dk_dn, crack_normal_jacobian(grad_d, inp.h_e))
+            }
+            FracturePermeability::None => unreachable!("z = 0 without fracture flow"),
+        };
+        for b in 0..4 {
+            for i in 0..3 {
+                dk_dd[b][i] = dz * n[b] * (kf[i] - iso[i]);
+                if let Some(jac) = jac {
+                    for mm in 0..2 {
+                        let dn_b = jac[mm][0] * dn[b][0] + jac[mm][1] * dn[b][1];
+                        dk_dd[b][i] += z * dk_dn[i][mm] * dn_b;
+                    }
+                }
+            }
+        }
+    }
+    dk_dd
 }
 
 /// The phase-field residual of one element with the history at the trial state and its

@@ -8,3 +8,4 @@ pub mod hm;
 pub mod kernel;
 pub mod phase_field;
 pub mod two_phase;
+pub mod two_phase_coupling;

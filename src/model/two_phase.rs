@@ -133,7 +133,7 @@ pub struct PorePoint {
 
 /// The retention curves of the matrix and of the fracture that Eq. 54 blends at `z`
 /// (one curve twice with [`RetentionBlend::EntryValue`]).
-fn retention_pair(params: &TwoPhaseParams, pe_matrix: f64, pc: f64, z: f64) -> (Saturation, Saturation) {
+pub(super) fn retention_pair(params: &TwoPhaseParams, pe_matrix: f64, pc: f64, z: f64) -> (Saturation, Saturation) {
     let m = params.m;
     match params.blend {
         RetentionBlend::EntryValue => {

@@ -28,7 +28,7 @@
 
 use crate::fem::nonlinear::NonlinearProblem;
 use crate::fem::SparseSystem;
-use crate::linsolve::{DirectSolver, Method, SolveError};
+use crate::linsolve::{DirectSolver, Method, SolveError, NO_GROUP};
 use crate::model::coupled_step::{CoupledProblem, CoupledStep};
 use crate::model::hm::HmProblem;
 use crate::model::phase_field::PhaseFieldProblem;
@@ -62,25 +62,31 @@ pub struct Monolithic {
 }
 
 impl Monolithic {
-    /// `None` where the scheme does not apply (two-phase flow).
-    pub fn new(hm: &HmProblem) -> Option<Self> {
-        let problem = CoupledProblem::new(hm)?;
+    pub fn new(hm: &HmProblem) -> Self {
+        let problem = CoupledProblem::new(hm);
         let n = problem.pattern.n();
         let mut solver = DirectSolver::new(Method::Lu);
         solver.set_max_delayed(Some((MAX_DELAYED_FRACTION * n as f64) as usize));
-        Some(Self {
+        // A two-phase node's pressure rows are equilibrated together, as in the HM LU
+        // (`DirectSolver::set_row_groups`); the d rows on their own.
+        if let Some(mut groups) = hm.pressure_row_groups() {
+            groups.resize(n, NO_GROUP);
+            solver.set_row_groups(groups);
+        }
+        Self {
             sys: SparseSystem::new(&problem.pattern),
             problem,
             solver,
             y: vec![0.0; n],
             dy: vec![0.0; n],
-        })
+        }
     }
 
     /// Assembles the coupled tangent at (x, d), where x solves the HM equations at d, and
     /// returns the d rows' relative residual there (the reduced problem's). The history is
     /// max(`floor`, F) at (x, d): `floor` is the accepted history, or with
-    /// `monotone_history` the largest force of the attempt's earlier iterates as well.
+    /// `monotone_history` the largest force of the attempt's HM solutions so far (the
+    /// current one's included, a tie then counting as loading).
     #[allow(clippy::too_many_arguments)]
     pub fn assemble(
         &mut self,

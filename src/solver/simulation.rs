@@ -274,8 +274,7 @@ pub struct Simulation {
     /// Each step starts without a factorisation kept from the previous one
     /// ([`Simulation::set_clean_step_boundaries`]).
     pub(super) clean_step_boundaries: bool,
-    /// The monolithic scheme's coupled problem and LU, with `Scheme::Monolithic` in a
-    /// run it applies to.
+    /// The monolithic scheme's coupled problem and LU, with `Scheme::Monolithic`.
     pub(super) monolithic: Option<Monolithic>,
     /// The current step's attempts that fell back to the staggered scheme.
     pub(super) fallbacks: Vec<Rejection>,
@@ -366,7 +365,7 @@ impl Simulation {
             h_trial: vec![[0.0; 4]; n_elems],
             clean_step_boundaries: false,
             monolithic: match settings.scheme {
-                Scheme::Monolithic => Monolithic::new(&hm),
+                Scheme::Monolithic => Some(Monolithic::new(&hm)),
                 Scheme::Staggered => None,
             },
             fallbacks: Vec::new(),

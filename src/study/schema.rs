@@ -567,8 +567,8 @@ pub struct SolverConfig {
     #[serde(default)]
     pub stabilisation: StabilisationWord,
     /// How a step is solved: `staggered` (Sect. 5.1, the default) or `monolithic` (one
-    /// Newton iteration on (u, p, d) together, single-phase and mechanical runs; a step
-    /// it does not converge is solved staggered, and counted in `fallback_steps`).
+    /// Newton iteration on d with the HM unknowns solved at each trial d, every flow; a
+    /// step it does not converge is solved staggered, and counted in `fallback_steps`).
     #[serde(default)]
     pub scheme: SchemeWord,
 }

@@ -225,13 +225,6 @@ pub fn validate(c: &CaseConfig) -> Result<CaseSpec, CaseErrors> {
         FlowModel::None => Flow::None,
     };
     let two_phase = two_phase(&mut ck, c.two_phase.as_ref(), flow);
-    if flow == Flow::TwoPhase && c.solver.scheme == SchemeWord::Monolithic {
-        ck.fail(
-            "solver.scheme",
-            "monolithic",
-            "is not available with `flow: two_phase` yet (the two-phase kernel's dependence on d is not differentiated): use `staggered`",
-        );
-    }
     if flow == Flow::TwoPhase {
         for (name, m) in &c.materials {
             if m.biot_intact != 1.0 {
