@@ -10,10 +10,9 @@
 
 use super::coupling::permeability_damage_derivative;
 use super::kernel::{hydraulic_point, modified_strain, point_porosity, real_strain, ElementInput};
-use super::two_phase::{retention_pair, SaturationStorage, TwoPhaseParams, OFF_PG, OFF_PW};
+use super::two_phase::{pore_laws, PoreLaws, SaturationStorage, TwoPhaseParams, OFF_PG, OFF_PW};
 use crate::fem::ElementGeometry;
 use crate::material::hydraulics::{blend, transition, transition_derivative};
-use crate::material::relperm::{fourar_lenormand_gas, fourar_lenormand_water, matrix_gas, mualem_water};
 use crate::material::retention::RetentionBlend;
 use crate::material::split::{degradation_derivative, degraded_part};
 
@@ -31,13 +30,7 @@ pub struct PoreDz {
 /// ∂S_w/∂p_c, and P_e moves by P_f − P_p per unit Z; each relative permeability changes
 /// through the blend and through S_w. With the saturations blended, only the blend moves.
 pub fn pore_point_dz(params: &TwoPhaseParams, pe_matrix: f64, water_viscosity: f64, pc: f64, z: f64) -> PoreDz {
-    let m = params.m;
-    let (sp, sf) = retention_pair(params, pe_matrix, pc, z);
-    let (wp, wf) = (mualem_water(sp.s_w, m), fourar_lenormand_water(sf.s_w));
-    let (gp, gf) = (
-        matrix_gas(params.matrix_gas, sp.s_w, m),
-        fourar_lenormand_gas(sf.s_w, params.gas.viscosity, water_viscosity),
-    );
+    let PoreLaws { sp, sf, wp, wf, gp, gf } = pore_laws(params, pe_matrix, water_viscosity, pc, z);
     match params.blend {
         RetentionBlend::EntryValue => {
             let pe = blend(z, params.fracture_entry_value, pe_matrix);
@@ -174,12 +167,10 @@ pub fn two_phase_damage_columns(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::material::elasticity::{Elastic, Sym2};
     use crate::material::relperm::MatrixGasRelPerm;
-    use crate::material::retention::Saturation;
-    use crate::material::split::EnergySplit;
-    use crate::model::kernel::{FracturePermeability, Hydraulics, PoroMaterial, Stabilisation};
-    use crate::model::two_phase::{element_content, pore_point, pore_saturation, two_phase_element};
+    use crate::model::kernel::{FracturePermeability, Hydraulics};
+    use crate::model::two_phase::tests::{clay, inputs, node_saturations, skewed_element, tangent_state};
+    use crate::model::two_phase::{element_content, pore_point, two_phase_element};
 
     fn params(blend: RetentionBlend, storage: SaturationStorage) -> TwoPhaseParams {
         TwoPhaseParams {
@@ -225,33 +216,6 @@ mod tests {
                 }
             }
         }
-    }
-
-    fn inputs(mat: &PoroMaterial, fracture: FracturePermeability, crack_pressure: f64) -> ElementInput<'_> {
-        ElementInput {
-            mat,
-            eps0: Sym2::new(-1e-2, 2e-3, 3e-3),
-            source: 0.0,
-            gas_source: 1e-3,
-            dt: 10.0,
-            stabilisation: Stabilisation::Ppp,
-            degradation_k: 1e-6,
-            split: EnergySplit::Spectral,
-            crack_pressure,
-            hydraulics: Hydraulics {
-                fracture,
-                ..Hydraulics::DEFAULT
-            },
-            h_e: 1e-3,
-        }
-    }
-
-    fn node_saturations(tp: &TwoPhaseParams, inp: &ElementInput, x: &[f64], d: &[f64; 4]) -> [Saturation; 4] {
-        std::array::from_fn(|a| {
-            let h = &inp.hydraulics;
-            let pc = x[4 * a + OFF_PG] - x[4 * a + OFF_PW];
-            pore_saturation(tp, inp.mat.entry_value, pc, transition(d[a], h.theta_t, h.d_cr))
-        })
     }
 
     /// The element residual at phase field `d`, with the start content as each storage
@@ -305,29 +269,7 @@ mod tests {
     /// permeabilities, both storage forms and a crack pressure.
     #[test]
     fn the_damage_columns_of_the_two_phase_residual_match_finite_differences() {
-        let g = ElementGeometry::new(&[[0.0, 0.0], [1.1e-3, 0.1e-3], [1.2e-3, 0.9e-3], [-0.1e-3, 1.0e-3]]);
-        let mat = PoroMaterial {
-            entry_value: 0.3e6,
-            ..PoroMaterial::with_water(Elastic::from_young_poisson(307e6, 0.4), 0.044, 3.4e-21)
-        };
-        let (mut x, mut xn) = (vec![0.0; 16], vec![0.0; 16]);
-        for i in 0..16 {
-            let s = (i as f64 * 0.37).sin();
-            match i % 4 {
-                2 => {
-                    x[i] = 1e6 * (1.0 + 0.2 * s);
-                    xn[i] = 1e6;
-                }
-                3 => {
-                    x[i] = 1.3e6 + 0.4e6 * s;
-                    xn[i] = 1.05e6 + 0.1e6 * s;
-                }
-                _ => {
-                    x[i] = 1e-5 * s;
-                    xn[i] = 0.5e-5 * s;
-                }
-            }
-        }
+        let (g, mat, (x, xn)) = (skewed_element(), clay(), tangent_state());
         let states = [
             ("intact", [0.01, 0.02, 0.0, 0.03], [0.0; 4]),
             ("cracking", [0.1, 0.85, 0.95, 0.3], [0.05, 0.8, 0.9, 0.2]),
@@ -351,7 +293,16 @@ mod tests {
         for storage in [SaturationStorage::Conservative, SaturationStorage::ChainRule] {
             for (blend, fracture, crack_pressure) in forms {
                 let tp = params(blend, storage);
-                let inp = inputs(&mat, fracture, crack_pressure);
+                let inp = ElementInput {
+                    crack_pressure,
+                    ..inputs(
+                        &mat,
+                        Hydraulics {
+                            fracture,
+                            ..Hydraulics::DEFAULT
+                        },
+                    )
+                };
                 for (state, d, d_n) in states {
                     let what = format!("{storage:?} {blend:?} {fracture:?} p_c,crack {crack_pressure}, {state}");
                     let mut k = vec![0.0; 256];
