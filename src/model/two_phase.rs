@@ -133,7 +133,7 @@ pub struct PorePoint {
 
 /// The retention curves of the matrix and of the fracture that Eq. 54 blends at `z`
 /// (one curve twice with [`RetentionBlend::EntryValue`]).
-fn retention_pair(params: &TwoPhaseParams, pe_matrix: f64, pc: f64, z: f64) -> (Saturation, Saturation) {
+pub(super) fn retention_pair(params: &TwoPhaseParams, pe_matrix: f64, pc: f64, z: f64) -> (Saturation, Saturation) {
     let m = params.m;
     match params.blend {
         RetentionBlend::EntryValue => {
@@ -157,6 +157,21 @@ pub(super) struct PoreLaws {
     pub wf: RelPerm,
     pub gp: RelPerm,
     pub gf: RelPerm,
+}
+
+impl PoreLaws {
+    /// The point's properties, each blended at `z` by Eq. 54 ([`pore_point`]).
+    pub(super) fn blended(&self, z: f64) -> PorePoint {
+        let PoreLaws { sp, sf, wp, wf, gp, gf } = self;
+        PorePoint {
+            s_w: blend(z, sf.s_w, sp.s_w),
+            ds_dpc: blend(z, sf.ds_dpc, sp.ds_dpc),
+            krw: blend(z, wf.kr, wp.kr),
+            dkrw_dpc: blend(z, wf.dkr_ds * sf.ds_dpc, wp.dkr_ds * sp.ds_dpc),
+            krg: blend(z, gf.kr, gp.kr),
+            dkrg_dpc: blend(z, gf.dkr_ds * sf.ds_dpc, gp.dkr_ds * sp.ds_dpc),
+        }
+    }
 }
 
 pub(super) fn pore_laws(params: &TwoPhaseParams, pe_matrix: f64, water_viscosity: f64, pc: f64, z: f64) -> PoreLaws {
@@ -190,15 +205,7 @@ pub fn pore_saturation(params: &TwoPhaseParams, pe_matrix: f64, pc: f64, z: f64)
 /// both relative-permeability laws; with [`RetentionBlend::Saturation`] each law takes the
 /// saturation of its own curve.
 pub fn pore_point(params: &TwoPhaseParams, pe_matrix: f64, water_viscosity: f64, pc: f64, z: f64) -> PorePoint {
-    let PoreLaws { sp, sf, wp, wf, gp, gf } = pore_laws(params, pe_matrix, water_viscosity, pc, z);
-    PorePoint {
-        s_w: blend(z, sf.s_w, sp.s_w),
-        ds_dpc: blend(z, sf.ds_dpc, sp.ds_dpc),
-        krw: blend(z, wf.kr, wp.kr),
-        dkrw_dpc: blend(z, wf.dkr_ds * sf.ds_dpc, wp.dkr_ds * sp.ds_dpc),
-        krg: blend(z, gf.kr, gp.kr),
-        dkrg_dpc: blend(z, gf.dkr_ds * sf.ds_dpc, gp.dkr_ds * sp.ds_dpc),
-    }
+    pore_laws(params, pe_matrix, water_viscosity, pc, z).blended(z)
 }
 
 /// Water volume and gas mass an element stores over a step (per metre of thickness).

@@ -10,10 +10,11 @@
 
 use super::coupling::permeability_damage_derivative;
 use super::kernel::{hydraulic_point, modified_strain, point_porosity, real_strain, ElementInput};
-use super::two_phase::{pore_laws, PoreLaws, SaturationStorage, TwoPhaseParams, OFF_PG, OFF_PW};
+use super::two_phase::{pore_laws, retention_pair, PoreLaws, SaturationStorage, TwoPhaseParams, OFF_PG, OFF_PW};
 use crate::fem::ElementGeometry;
 use crate::material::hydraulics::{blend, transition, transition_derivative};
 use crate::material::retention::RetentionBlend;
+use crate::material::retention::Saturation;
 use crate::material::split::{degradation_derivative, degraded_part};
 
 /// Derivatives in the transition value Z of the point properties of
@@ -30,27 +31,49 @@ pub struct PoreDz {
 /// ∂S_w/∂p_c, and P_e moves by P_f − P_p per unit Z; each relative permeability changes
 /// through the blend and through S_w. With the saturations blended, only the blend moves.
 pub fn pore_point_dz(params: &TwoPhaseParams, pe_matrix: f64, water_viscosity: f64, pc: f64, z: f64) -> PoreDz {
-    let PoreLaws { sp, sf, wp, wf, gp, gf } = pore_laws(params, pe_matrix, water_viscosity, pc, z);
+    laws_dz(
+        params,
+        &pore_laws(params, pe_matrix, water_viscosity, pc, z),
+        pe_matrix,
+        pc,
+        z,
+    )
+}
+
+/// [`pore_point_dz`] from the laws already evaluated at the point.
+fn laws_dz(params: &TwoPhaseParams, laws: &PoreLaws, pe_matrix: f64, pc: f64, z: f64) -> PoreDz {
+    let PoreLaws { sp, sf, wp, wf, gp, gf } = laws;
+    let ds = saturation_dz(params, sp, sf, pe_matrix, pc, z);
     match params.blend {
-        RetentionBlend::EntryValue => {
-            let pe = blend(z, params.fracture_entry_value, pe_matrix);
-            let ds = if pc > 0.0 {
-                -(pc / pe) * sp.ds_dpc * (params.fracture_entry_value - pe_matrix)
-            } else {
-                0.0
-            };
-            PoreDz {
-                s_w: ds,
-                krw: wf.kr - wp.kr + blend(z, wf.dkr_ds, wp.dkr_ds) * ds,
-                krg: gf.kr - gp.kr + blend(z, gf.dkr_ds, gp.dkr_ds) * ds,
-            }
-        }
+        RetentionBlend::EntryValue => PoreDz {
+            s_w: ds,
+            krw: wf.kr - wp.kr + blend(z, wf.dkr_ds, wp.dkr_ds) * ds,
+            krg: gf.kr - gp.kr + blend(z, gf.dkr_ds, gp.dkr_ds) * ds,
+        },
         RetentionBlend::Saturation => PoreDz {
-            s_w: sf.s_w - sp.s_w,
+            s_w: ds,
             krw: wf.kr - wp.kr,
             krg: gf.kr - gp.kr,
         },
     }
+}
+
+/// ∂S_w/∂Z of [`pore_point_dz`] from the matrix's and fracture's retention `sp`, `sf`.
+fn saturation_dz(params: &TwoPhaseParams, sp: &Saturation, sf: &Saturation, pe_matrix: f64, pc: f64, z: f64) -> f64 {
+    match params.blend {
+        RetentionBlend::EntryValue if pc > 0.0 => {
+            let pe = blend(z, params.fracture_entry_value, pe_matrix);
+            -(pc / pe) * sp.ds_dpc * (params.fracture_entry_value - pe_matrix)
+        }
+        RetentionBlend::EntryValue => 0.0,
+        RetentionBlend::Saturation => sf.s_w - sp.s_w,
+    }
+}
+
+/// ∂S_w/∂Z alone (the storage needs no relative permeability).
+fn pore_saturation_dz(params: &TwoPhaseParams, pe_matrix: f64, pc: f64, z: f64) -> f64 {
+    let (sp, sf) = retention_pair(params, pe_matrix, pc, z);
+    saturation_dz(params, &sp, &sf, pe_matrix, pc, z)
 }
 
 /// ∂r_i/∂d_b of the two-phase element's residual for its 16 dofs i (per node u_x, u_y,
@@ -98,8 +121,8 @@ pub fn two_phase_damage_columns(
         let pc = pg - pw;
         let z = transition(dq, hy.theta_t, hy.d_cr);
         let dz = transition_derivative(dq, hy.theta_t, hy.d_cr);
-        let pp = super::two_phase::pore_point(tp, m.entry_value, muw, pc, z);
-        let pz = pore_point_dz(tp, m.entry_value, muw, pc, z);
+        let laws = pore_laws(tp, m.entry_value, muw, pc, z);
+        let (pp, pz) = (laws.blended(z), laws_dz(tp, &laws, m.entry_value, pc, z));
         // π = p_g − S_w p_c, so ∂π/∂d(point) = −∂S_w/∂Z Z' p_c.
         let dpi = -pz.s_w * dz * pc;
         let hp = hydraulic_point(inp, &eps, dq, grad_d);
@@ -135,7 +158,7 @@ pub fn two_phase_damage_columns(
             let epsn = modified_strain(dn, NF, |i| xn[i], &inp.eps0);
             let (phin, _) = point_porosity(inp, &real_strain(inp, &epsn));
             let (pwn, pgn) = (at(xn, n, OFF_PW), at(xn, n, OFF_PG));
-            let dwwn = phin * pore_point_dz(tp, m.entry_value, muw, pgn - pwn, z).s_w * dz * pwn / kw;
+            let dwwn = phin * pore_saturation_dz(tp, m.entry_value, pgn - pwn, z) * dz * pwn / kw;
             for a in 0..4 {
                 phi_wn[a] += w * n[a] * phin;
                 for b in 0..4 {
@@ -151,7 +174,7 @@ pub fn two_phase_damage_columns(
         let dza = transition_derivative(d[a], hy.theta_t, hy.d_cr);
         let ds = |v: &[f64]| {
             let pc = v[ga] - v[wa];
-            pore_point_dz(tp, m.entry_value, muw, pc, za).s_w * dza
+            pore_saturation_dz(tp, m.entry_value, pc, za) * dza
         };
         let s_d = ds(x);
         kd[wa * 4 + a] += phi_w[a] * s_d;
