@@ -225,6 +225,9 @@ fn refused_checkpoints_start_from_zero_and_a_finished_case_takes_no_step() {
     let log = std::fs::read_to_string(dir.join("log.txt")).unwrap();
     assert!(log.contains("checkpoint not used") && log.contains("corrupt"), "{log}");
     assert!(!log.contains("resumed from"), "{log}");
+    assert!(log.contains(checkpoint::REFUSED_FILE), "{log}");
+    // The refused file is kept as it was, not removed.
+    assert_eq!(std::fs::read(dir.join(checkpoint::REFUSED_FILE)).unwrap(), bytes);
     assert_eq!(comparable(o), comparable(once.clone()));
     assert_same_files(&whole, &dir);
 

@@ -157,6 +157,11 @@ pub struct Checkpointing {
     pub start: Start,
 }
 
+/// What happens to a refused checkpoint, for the log and the console.
+fn kept_note() -> String {
+    format!("kept as {}; starting from t = 0", checkpoint::REFUSED_FILE)
+}
+
 /// Where a run starts.
 pub enum Start {
     /// From t = 0 (any checkpoint in the folder is removed); `refused` says why the
@@ -192,7 +197,7 @@ impl Checkpointing {
                 "resuming from its checkpoint at t = {:.6e} s ({} steps done)",
                 c.carried.state.t, c.record.steps
             )),
-            Start::Fresh { refused: Some(why) } => Some(format!("checkpoint not used: {why}; starting from t = 0")),
+            Start::Fresh { refused: Some(why) } => Some(format!("checkpoint not used: {why}; {}", kept_note())),
             Start::Fresh { refused: None } => None,
         }
     }
@@ -265,12 +270,18 @@ pub fn run(
             (c.record, fields, c.wall_s)
         }
         Start::Fresh { refused } => {
-            if let Err(e) = checkpoint::remove(dir) {
-                return CaseOutcome::failed_setup(format!("cannot remove {}: {e}", checkpoint::FILE), 0.0);
+            // A refused checkpoint is kept (it may hold hours of a run that a fixed or
+            // older program can continue); any other is of a run this one replaces.
+            let cleared = match refused {
+                Some(_) => checkpoint::set_aside(dir),
+                None => checkpoint::remove(dir),
+            };
+            if let Err(e) = cleared {
+                return CaseOutcome::failed_setup(format!("cannot move or remove {}: {e}", checkpoint::FILE), 0.0);
             }
             log.describe(&sim, spec);
             if let Some(why) = refused {
-                log.line(format_args!("checkpoint not used: {why}; starting from t = 0"));
+                log.line(format_args!("checkpoint not used: {why}; {}", kept_note()));
             }
             let mut fields = match FieldWriter::new(dir) {
                 Ok(f) => f,

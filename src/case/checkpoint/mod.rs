@@ -27,6 +27,17 @@ use std::path::{Path, PathBuf};
 /// The checkpoint's file name in a case's folder.
 pub const FILE: &str = "checkpoint.bin";
 
+/// Where a checkpoint that was refused on resuming is kept, so that a run started over
+/// does not destroy it.
+pub const REFUSED_FILE: &str = "checkpoint.refused.bin";
+
+/// The fewest bytes a [`Sample`] takes: four numbers, two option tags and the monitors'
+/// count (a case without monitors).
+const SAMPLE_MIN_LEN: usize = 4 * 8 + 2 + 8;
+
+/// The fewest bytes a [`MonitorValue`] takes: three numbers and two option tags.
+const MONITOR_MIN_LEN: usize = 3 * 8 + 2;
+
 const MAGIC: [u8; 8] = *b"BFRCCKPT";
 
 /// Raised whenever the payload's layout or meaning changes.
@@ -129,6 +140,11 @@ pub fn remove(dir: &Path) -> io::Result<()> {
         Err(e) if e.kind() != io::ErrorKind::NotFound => Err(e),
         _ => Ok(()),
     }
+}
+
+/// Renames `dir/checkpoint.bin` to [`REFUSED_FILE`] (replacing an older one).
+pub fn set_aside(dir: &Path) -> io::Result<()> {
+    std::fs::rename(dir.join(FILE), dir.join(REFUSED_FILE))
 }
 
 /// A [`CheckpointError`] before it knows its file.
@@ -355,7 +371,7 @@ fn put_record(e: &mut Encoder, r: &Record) {
 
 fn get_record(d: &mut Decoder) -> Result<Record, DecodeError> {
     Ok(Record {
-        samples: d.seq(48, get_sample)?,
+        samples: d.seq(SAMPLE_MIN_LEN, get_sample)?,
         profile_rows: d.seq(8, |d| d.seq(8, Decoder::string))?,
         next_field: d.usize()?,
         steps: d.usize()?,
@@ -412,7 +428,7 @@ fn get_sample(d: &mut Decoder) -> Result<Sample, DecodeError> {
         fracture_length,
         pg_inj: d.opt_f64()?,
         pi_inj: d.opt_f64()?,
-        monitors: d.seq(26, |d| {
+        monitors: d.seq(MONITOR_MIN_LEN, |d| {
             Ok(MonitorValue {
                 pw: d.f64()?,
                 uy: d.f64()?,
@@ -553,6 +569,27 @@ mod tests {
         assert_eq!(c.written_by, this_program());
         remove(&dir).unwrap();
         assert!(read(&dir, 42).unwrap().is_none(), "none without a file");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A long record of a case without monitors or gas (each sample at its fewest bytes)
+    /// reads back: the decoder's bound on a sequence's length must not exceed what such a
+    /// payload holds.
+    #[test]
+    fn a_long_record_of_smallest_samples_reads_back() {
+        let dir = scratch("smallest");
+        let (carried, mut record) = example();
+        let s = Sample {
+            monitors: vec![],
+            pg_inj: None,
+            pi_inj: None,
+            ..record.samples[0].clone()
+        };
+        record.samples = vec![s; 200];
+        record.profile_rows.clear();
+        record.inventories = None;
+        save(&dir, &carried, &record);
+        assert_eq!(read(&dir, 42).unwrap().unwrap().record, record);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
