@@ -2,8 +2,9 @@
 //! older than its last step, and then resumed writes byte for byte what the same case
 //! run in one go writes (`timeseries.csv`, `final_state.csv`, `profiles.csv`) and ends
 //! with the same outcome (the summary row's source) apart from wall time; for a water
-//! case whose fracture grows and for a two-phase gas injection. A checkpoint that is
-//! corrupt or of another case file is refused and the case starts from t = 0.
+//! case whose fracture grows (under both schemes) and for a two-phase gas injection. A
+//! checkpoint that is corrupt or of another case file is refused, kept aside, and the
+//! case starts from t = 0.
 //! Run: `cargo test --release --test checkpoint`.
 
 mod common;
@@ -94,8 +95,8 @@ fn run(spec: &CaseSpec, fp: u64, dir: &Path, resume: bool, before_step: impl Fn(
 fn comparable(mut o: CaseOutcome) -> CaseOutcome {
     o.wall_s = 0.0;
     let t = &mut o.timings;
-    (t.hm_newton_s, t.pf_total_s, t.driving_force_s) = (0.0, 0.0, 0.0);
-    for s in [&mut t.hm_solver, &mut t.pf_solver] {
+    (t.hm_newton_s, t.pf_total_s, t.driving_force_s, t.monolithic_s) = (0.0, 0.0, 0.0, 0.0);
+    for s in [&mut t.hm_solver, &mut t.pf_solver, &mut t.monolithic_solver] {
         (s.symbolic_s, s.numeric_s, s.solve_s, s.n_symbolic) = (0.0, 0.0, 0.0, 0);
     }
     o
@@ -168,6 +169,27 @@ fn a_water_case_stopped_between_steps_and_resumed_is_bit_identical() {
 #[test]
 fn a_water_case_killed_after_an_older_checkpoint_and_resumed_is_bit_identical() {
     stop_and_resume("water-kill", WATER, 40, Some(33));
+}
+
+/// The monolithic scheme resumes as it runs: its coupled LU's numbers are dropped at
+/// step boundaries like the HM one's, and its counters come back with the checkpoint.
+#[test]
+fn a_monolithic_water_case_stopped_between_steps_and_resumed_is_bit_identical() {
+    let once = stop_and_resume(
+        "water-mono",
+        &(WATER.to_string() + "solver: { scheme: monolithic }\n"),
+        30,
+        None,
+    );
+    assert!(once.timings.monolithic_iterations > 0, "coupled Newton was used");
+    let (at_stop, end) = (
+        once.samples[30].fracture_length,
+        once.samples.last().unwrap().fracture_length,
+    );
+    assert!(
+        0.0 < at_stop && at_stop < end,
+        "the fracture grows across the stop: {at_stop} → {end} m"
+    );
 }
 
 #[test]
