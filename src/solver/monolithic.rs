@@ -177,8 +177,12 @@ impl Simulation {
         let mut corrections = 0;
         let mut trace = String::new();
         for it in 1.. {
+            // After a correction the solve is not redone with plain Newton: on the ci
+            // profiles of `water_isotropic_rfc` and `water_75_rate_x10` no such redo
+            // converged (13 of 13 failed, 50 factorisations each), and the step is then
+            // solved staggered anyway.
             let report = self
-                .solve_hm(dt, it == 1)
+                .solve_hm(dt, it == 1, it == 1)
                 .map_err(|e| format!("coupled iteration {it}: HM solve: {e}; {trace}"))?;
             newton_iterations += report.iterations;
             if last_dd <= s.d_tol {

@@ -688,8 +688,15 @@ impl Simulation {
 
     /// Newton on the HM unknowns of the step of `dt` at the trial d, from the trial x. The
     /// extrapolated start of a step's `first` solve can lie where Newton does not converge
-    /// (an opening fracture's cubic law); the accepted state is then the safe start.
-    pub(super) fn solve_hm(&mut self, dt: f64, first: bool) -> Result<newton::NewtonReport, newton::NewtonError> {
+    /// (an opening fracture's cubic law); the accepted state is then the safe start. With
+    /// `retry`, a solve whose chord steps fail is redone with plain Newton
+    /// ([`newton::solve_or_plain`]).
+    pub(super) fn solve_hm(
+        &mut self,
+        dt: f64,
+        first: bool,
+        retry: bool,
+    ) -> Result<newton::NewtonReport, newton::NewtonError> {
         let step = self
             .hm
             .step(&self.state.x, &self.d_trial, self.state.t + dt, dt)
@@ -697,15 +704,27 @@ impl Simulation {
         let t = Instant::now();
         let mut safe_start = !(first && self.have_rate);
         let report = loop {
-            let (r, redone) = newton::solve_or_plain(
-                &step,
-                &mut self.x_trial,
-                &mut self.x_start,
-                &mut self.hm_solver,
-                &mut self.hm_sys,
-                &mut self.dx,
-                &self.settings.newton,
-            );
+            let (r, redone) = if retry {
+                newton::solve_or_plain(
+                    &step,
+                    &mut self.x_trial,
+                    &mut self.x_start,
+                    &mut self.hm_solver,
+                    &mut self.hm_sys,
+                    &mut self.dx,
+                    &self.settings.newton,
+                )
+            } else {
+                let r = newton::solve(
+                    &step,
+                    &mut self.x_trial,
+                    &mut self.hm_solver,
+                    &mut self.hm_sys,
+                    &mut self.dx,
+                    &self.settings.newton,
+                );
+                (r, false)
+            };
             self.times.plain_newton_retries += usize::from(redone);
             if r.is_ok() || safe_start {
                 break r;

@@ -66,7 +66,7 @@ impl Simulation {
         while another_pass(it, cap, last_dd, prev_dd, s.d_tol) {
             it += 1;
             let report = self
-                .solve_hm(dt, it == 1)
+                .solve_hm(dt, it == 1, true)
                 .map_err(|e| format!("staggered iteration {it}: {e}"))?;
             newton_iterations += report.iterations;
             self.times.staggered_iterations += 1;
