@@ -153,17 +153,22 @@ fn stop_and_resume(name: &str, yaml: &str, stop_at: usize, older: Option<usize>)
     once
 }
 
-#[test]
-fn a_water_case_stopped_between_steps_and_resumed_is_bit_identical() {
-    let once = stop_and_resume("water-stop", WATER, 30, None);
+/// The fracture of `once` exists at step `stop` and is longer at the end.
+fn assert_grows_across(once: &CaseOutcome, stop: usize) {
     let (at_stop, end) = (
-        once.samples[30].fracture_length,
+        once.samples[stop].fracture_length,
         once.samples.last().unwrap().fracture_length,
     );
     assert!(
         0.0 < at_stop && at_stop < end,
         "the fracture grows across the stop: {at_stop} → {end} m"
     );
+}
+
+#[test]
+fn a_water_case_stopped_between_steps_and_resumed_is_bit_identical() {
+    let once = stop_and_resume("water-stop", WATER, 30, None);
+    assert_grows_across(&once, 30);
 }
 
 #[test]
@@ -182,14 +187,7 @@ fn a_monolithic_water_case_stopped_between_steps_and_resumed_is_bit_identical() 
         None,
     );
     assert!(once.timings.monolithic_iterations > 0, "coupled Newton was used");
-    let (at_stop, end) = (
-        once.samples[30].fracture_length,
-        once.samples.last().unwrap().fracture_length,
-    );
-    assert!(
-        0.0 < at_stop && at_stop < end,
-        "the fracture grows across the stop: {at_stop} → {end} m"
-    );
+    assert_grows_across(&once, 30);
 }
 
 #[test]

@@ -164,8 +164,8 @@ fn kept_note() -> String {
 
 /// Where a run starts.
 pub enum Start {
-    /// From t = 0 (any checkpoint in the folder is removed); `refused` says why the
-    /// folder's checkpoint was not used, for the log.
+    /// From t = 0; `refused` says why the folder's checkpoint was not used, for the log.
+    /// A refused checkpoint is kept as [`checkpoint::REFUSED_FILE`], any other removed.
     Fresh { refused: Option<String> },
     /// From a checkpoint of this very case.
     Resume(Box<Checkpoint>),
