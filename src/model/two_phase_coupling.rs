@@ -13,8 +13,7 @@ use super::kernel::{hydraulic_point, modified_strain, point_porosity, real_strai
 use super::two_phase::{pore_laws, retention_pair, PoreLaws, SaturationStorage, TwoPhaseParams, OFF_PG, OFF_PW};
 use crate::fem::ElementGeometry;
 use crate::material::hydraulics::{blend, transition, transition_derivative};
-use crate::material::retention::RetentionBlend;
-use crate::material::retention::Saturation;
+use crate::material::retention::{RetentionBlend, Saturation};
 use crate::material::split::{degradation_derivative, degraded_part};
 
 /// Derivatives in the transition value Z of the point properties of
