@@ -1,8 +1,8 @@
 # Bundled (issue #37): the ci profile passes every check (28; the second-peak slope is
 # skipped at ci, 1.29 on the 1 mm mesh against 1.05 and 1.13 at paper resolution, MODEL.md).
-# The committed paper-resolution results predate the exact two-phase storage (README,
-# gas-driven studies) and are being rerun. `--profile chain_rule` runs the paper's
-# saturation storage at paper resolution.
+# The committed paper-resolution results are the exact two-phase storage's (README,
+# gas-driven studies). `--profile chain_rule` runs the paper's saturation storage at
+# paper resolution.
 # Sect. 6.2.1: helium injected into saturated bentonite under isotropic initial stress
 # σ0 = 4.8, 5.8, 6.8 MPa, constant confining pressure (k_n = 0), GFC (MODEL.md case 5).
 # Two-phase flow (water + gas): the injection zone (3 × 0.25 mm) has an entry value of
