@@ -33,6 +33,7 @@ fn settings(dt: f64) -> SolverSettings {
         d_tol: 1e-8,
         stall_factor: 0.0,
         anderson_depth: 0,
+        extrapolation: false,
         monotone_history: false,
         time: TimeStepping {
             dt0: dt,

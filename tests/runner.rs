@@ -249,6 +249,18 @@ fn bad_input_is_rejected_naming_the_key() {
         e.contains("solver.chord_within_solve") && e.contains("reuse_factorisation"),
         "{e}"
     );
+    // Extrapolated passes with a history that keeps every pass's force, or beside
+    // Anderson acceleration.
+    for (with, other) in [
+        ("monotone_history: true", "monotone_history"),
+        ("anderson_depth: 2", "anderson_depth: 2"),
+    ] {
+        let e = load_err(&STUDY.replace(
+            "solver: { rtol: 1e-8 }",
+            &format!("solver: {{ rtol: 1e-8, extrapolation: true, {with} }}"),
+        ));
+        assert!(e.contains("solver.extrapolation") && e.contains(other), "{e}");
+    }
     // An unknown word, with a suggestion.
     let e = load_err(&STUDY.replace("flow: water", "flow: watr"));
     assert!(e.contains("flow") && e.contains("did you mean `water`"), "{e}");
@@ -1690,6 +1702,84 @@ fn assert_schemes_agree(found: &[Vec<SchemeCase>; 2], peak_tol: f64) {
         2 * coupled > moving,
         "{coupled} of {moving} steps in which d moved were solved by coupled Newton: {found:?}"
     );
+}
+
+/// Staggered passes in all of a case's log ("N staggered iterations in all").
+fn staggered_passes(log: &Path) -> usize {
+    let text = std::fs::read_to_string(log).unwrap();
+    let head = text.split(" staggered iterations in all").next().unwrap();
+    head.rsplit(' ').next().unwrap().parse().unwrap()
+}
+
+/// `solver.extrapolation` (`solver::extrapolate`) on `water_zeta`'s (5,7) cases, ci
+/// profile, against the plain staggered passes and the monolithic scheme. There the plain
+/// passes crawl (ρ 0.9–0.98) into the 50-pass cap and the steps are cut; extrapolated,
+/// the passes reach the fixed point, and the run follows the monolithic scheme's, an
+/// independent solver of the same equations. Measured: 699 → 258 and 963 → 296 passes;
+/// peaks and the end pressure within 3e-5 MPa of the monolithic run's (33 / 3 and 32 / 3
+/// steps in both), where the plain run's differ by 0.014 and 0.031 MPa (42 / 6 and 49 / 7).
+#[test]
+fn extrapolated_passes_reach_the_monolithic_results_where_plain_passes_crawl() {
+    let full = bundled_study("water_zeta.yaml");
+    let text = full[..full.find("\nchecks:\n").unwrap() + 1].replace(
+        "    - { label: \"3-5\", set: { initial.sigma_v: \"3 MPa\", initial.sigma_h: \"5 MPa\" } }\n",
+        "",
+    );
+    let with = |solver: &str| text.replace("\n  outputs:\n", &format!("\n  solver: {solver}\n  outputs:\n"));
+    let variants = [
+        ("plain", text.clone()),
+        ("extrapolated", with("{ extrapolation: true }")),
+        ("monolithic", with("{ scheme: monolithic }")),
+    ];
+    assert!(variants.iter().skip(1).all(|(_, v)| *v != text));
+    let dir = tmp("extrapolation");
+    let keys = ["peak1_mpa", "peak2_mpa", "p_inj_mpa_end"];
+    let found = variants.map(|(name, study)| {
+        let sub = dir.join(name);
+        std::fs::create_dir_all(&sub).unwrap();
+        let study = run::load(&write_study(&sub, &study), Some("ci")).unwrap();
+        let out = sub.join("out");
+        let rows = run::run(&study, &opts(&out, 2)).unwrap();
+        assert_eq!(rows.len(), 2, "{name}");
+        rows.iter()
+            .map(|row| {
+                assert_eq!(row.status, "ok", "{name} {}: {}", row.case, row.message);
+                // (5,7) at ζ = 0.1 has no second peak.
+                let values = keys.map(|key| match row.metrics.iter().find(|(k, _)| k == key) {
+                    Some((_, summary::Cell::Num(v))) => Some(*v),
+                    Some((_, summary::Cell::Empty)) if key == "peak2_mpa" => None,
+                    other => panic!("{name} {}: {key}: {other:?}", row.case),
+                });
+                let log = out.join(&row.case).join("log.txt");
+                let extrapolated = std::fs::read_to_string(&log)
+                    .unwrap()
+                    .matches(" extrapolated), ")
+                    .count();
+                (row.case.clone(), values, staggered_passes(&log), extrapolated)
+            })
+            .collect::<Vec<_>>()
+    });
+    let [plain, extra, mono] = &found;
+    for ((p, e), m) in plain.iter().zip(extra).zip(mono) {
+        assert_eq!((&p.0, &e.0), (&m.0, &m.0));
+        assert_eq!(p.3, 0, "plain passes are never extrapolated: {p:?}");
+        assert!(e.3 > 0, "{}: no step was extrapolated", e.0);
+        assert!(
+            4 * e.2 <= 3 * p.2,
+            "{}: {} passes extrapolated against {} plain",
+            e.0,
+            e.2,
+            p.2
+        );
+        assert!(e.1[0].is_some() && e.1[2].is_some(), "{e:?}");
+        for ((a, b), key) in e.1.iter().zip(&m.1).zip(keys) {
+            let agree = match (a, b) {
+                (Some(a), Some(b)) => (a - b).abs() <= 1e-3,
+                (a, b) => a == b,
+            };
+            assert!(agree, "{}: {key} {a:?} extrapolated against {b:?} monolithic", e.0);
+        }
+    }
 }
 
 fn bundled_study(name: &str) -> String {

@@ -80,7 +80,10 @@ impl CaseLog {
         let how = if step.monolithic {
             "monolithic".to_string()
         } else {
-            format!("{} staggered", step.staggered_iterations)
+            match step.extrapolations {
+                0 => format!("{} staggered", step.staggered_iterations),
+                k => format!("{} staggered ({k} extrapolated)", step.staggered_iterations),
+            }
         };
         self.line(format_args!(
             "step t = {:.6e} s, dt = {:.3e} s, {how}, {} Newton, max|dd| = {:.3e}{}",

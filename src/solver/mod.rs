@@ -4,6 +4,7 @@
 //! growth.
 
 pub mod anderson;
+pub mod extrapolate;
 pub mod monolithic;
 pub mod newton;
 pub mod simulation;

@@ -15,6 +15,7 @@ use crate::linsolve::{DirectSolver, Method, SolveStats};
 use crate::model::hm::HmProblem;
 use crate::model::phase_field::PhaseFieldProblem;
 use crate::solver::anderson::Anderson;
+use crate::solver::extrapolate::ModeExtrapolation;
 use crate::solver::monolithic::Monolithic;
 use crate::solver::newton::{self, LinearSolver, NewtonSettings};
 use std::fmt;
@@ -90,6 +91,9 @@ pub struct SolverSettings {
     /// Anderson acceleration of the phase-field update: how many previous iterates are
     /// mixed (0: plain staggered iteration).
     pub anderson_depth: usize,
+    /// Extrapolate the staggered passes of d to their limit where they converge linearly
+    /// with one dominant mode ([`crate::solver::extrapolate`]).
+    pub extrapolation: bool,
     pub time: TimeStepping,
 }
 
@@ -106,6 +110,7 @@ impl Default for SolverSettings {
             stall_factor: 10.0,
             monotone_history: false,
             anderson_depth: 0,
+            extrapolation: false,
             time: TimeStepping {
                 dt0: 1.0,
                 dt_min: 1e-3,
@@ -183,6 +188,8 @@ pub struct StepLog {
     pub monolithic: bool,
     /// Attempts whose coupled Newton failed and that were solved staggered instead.
     pub fallbacks: Vec<Rejection>,
+    /// Extrapolations of the accepted attempt's staggered passes (`solver.extrapolation`).
+    pub extrapolations: usize,
 }
 
 /// A case that cannot continue; the simulation state is the last accepted one.
@@ -268,6 +275,7 @@ pub struct Simulation {
     pub(super) d_new: Vec<f64>,
     pub(super) d_mixed: Vec<f64>,
     pub(super) anderson: Anderson,
+    pub(super) extrapolation: ModeExtrapolation,
     pub(super) force: Vec<[f64; 4]>,
     pub(super) h_trial: Vec<[f64; 4]>,
     pub(super) times: Timings,
@@ -361,6 +369,7 @@ impl Simulation {
             d_new: d.clone(),
             d_mixed: d,
             anderson: Anderson::new(settings.anderson_depth),
+            extrapolation: ModeExtrapolation::default(),
             force: vec![[0.0; 4]; n_elems],
             h_trial: vec![[0.0; 4]; n_elems],
             clean_step_boundaries: false,
@@ -628,6 +637,7 @@ impl Simulation {
             note,
             monolithic: a.monolithic,
             fallbacks: std::mem::take(&mut self.fallbacks),
+            extrapolations: self.extrapolation.taken,
         }
     }
 
@@ -684,6 +694,7 @@ impl Simulation {
             }
         }
         self.h_trial.copy_from_slice(&self.state.history);
+        self.extrapolation.reset();
     }
 
     /// Newton on the HM unknowns of the step of `dt` at the trial d, from the trial x. The

@@ -14,6 +14,11 @@
 //! `studies/drafts/breakthrough_rfc3.yaml` did not converge through its last ligament to
 //! the drained side in 300 iterations (max|Δd| stayed about 0.1).
 //!
+//! With `solver.extrapolation` (opt-in; not with `monotone_history`) the passes of d jump
+//! to their limit once they converge linearly with one dominant mode
+//! ([`crate::solver::extrapolate`]); the convergence test then assumes at least the
+//! ratio that jump used.
+//!
 //! The first HM iterate of a step extrapolates the last accepted step's rate (from the
 //! accepted state when Newton fails from there), and Newton asks GMRES only for the
 //! accuracy its next correction needs (`newton::FORCING`); both shorten the path to the
@@ -63,14 +68,24 @@ impl Simulation {
         let mut last_dd = f64::INFINITY;
         let mut prev_dd = f64::INFINITY;
         let mut it = 0;
-        while another_pass(it, cap, last_dd, prev_dd, s.d_tol) {
+        while another_pass(
+            it,
+            cap,
+            last_dd,
+            least_prev(last_dd, prev_dd, self.extrapolation.used_ratio),
+            s.d_tol,
+        ) {
             it += 1;
             let report = self
                 .solve_hm(dt, it == 1, true)
                 .map_err(|e| format!("staggered iteration {it}: {e}"))?;
             newton_iterations += report.iterations;
             self.times.staggered_iterations += 1;
-            if fixed_point_converged(last_dd, prev_dd, s.d_tol) {
+            if fixed_point_converged(
+                last_dd,
+                least_prev(last_dd, prev_dd, self.extrapolation.used_ratio),
+                s.d_tol,
+            ) {
                 return Ok(Attempt {
                     iterations: it - 1,
                     newton_iterations,
@@ -105,8 +120,17 @@ impl Simulation {
             for v in self.d_mixed.iter_mut() {
                 *v = v.clamp(0.0, 1.0);
             }
+            if s.extrapolation && !monotone {
+                self.extrapolation.next(&self.d_trial, &mut self.d_mixed);
+            }
             std::mem::swap(&mut self.d_mixed, &mut self.d_trial);
-            if crawl_ends(&s, it, cap, last_dd) && !fixed_point_converged(last_dd, prev_dd, s.d_tol) {
+            if crawl_ends(&s, it, cap, last_dd)
+                && !fixed_point_converged(
+                    last_dd,
+                    least_prev(last_dd, prev_dd, self.extrapolation.used_ratio),
+                    s.d_tol,
+                )
+            {
                 cap = it;
                 break;
             }
@@ -120,6 +144,14 @@ impl Simulation {
             newton_iterations,
         })
     }
+}
+
+/// The increment before `dd` that the convergence test assumes: the measured one, or
+/// `dd / ρ` if that is smaller, ρ being the ratio of the attempt's last extrapolation (a
+/// jump to the limit makes the next increment small without the iteration contracting
+/// faster).
+fn least_prev(dd: f64, prev: f64, used_ratio: Option<f64>) -> f64 {
+    used_ratio.map_or(prev, |r| prev.min(dd / r))
 }
 
 /// Whether a staggered attempt of at most `cap` passes takes pass `it + 1`: below the
@@ -139,7 +171,7 @@ fn crawl_ends(s: &SolverSettings, it: usize, cap: usize, dd: f64) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::{another_pass, crawl_ends, fixed_point_converged};
+    use super::{another_pass, crawl_ends, fixed_point_converged, least_prev};
     use crate::solver::simulation::SolverSettings;
 
     #[test]
@@ -160,6 +192,16 @@ mod tests {
         assert!(!crawl_ends(&s, cap + 3, 6 * cap, 2e-3), "not a crawl");
         assert!(!crawl_ends(&s, cap - 1, 6 * cap, 5e-4), "within the ordinary cap");
         assert!(!crawl_ends(&s, cap, cap, 5e-4), "the ordinary cap ends the loop itself");
+    }
+
+    #[test]
+    fn after_an_extrapolation_convergence_assumes_its_ratio() {
+        // A jump to the limit leaves 5e-6 after 1e-3: that ratio is not the iteration's.
+        assert!(fixed_point_converged(5e-6, 1e-3, 1e-4));
+        let prev = least_prev(5e-6, 1e-3, Some(0.98));
+        assert!(!fixed_point_converged(5e-6, prev, 1e-4), "ρ = 0.98 leaves 2.5e-4");
+        assert!(fixed_point_converged(5e-6, least_prev(5e-6, 1e-3, Some(0.7)), 1e-4));
+        assert_eq!(least_prev(5e-6, 1e-3, None), 1e-3);
     }
 
     #[test]

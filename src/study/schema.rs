@@ -560,6 +560,11 @@ pub struct SolverConfig {
     /// ci meshes it cost more steps and time, and on the water RFC cases it was slower.
     #[serde(default = "anderson_depth")]
     pub anderson_depth: usize,
+    /// Extrapolate the staggered passes of d to their limit once they converge linearly
+    /// with one dominant mode (`solver::extrapolate`). Off by default; not with
+    /// `anderson_depth` > 0.
+    #[serde(default)]
+    pub extrapolation: bool,
     /// Keep the history monotone over every staggered iteration of a step, not only at
     /// the minimum step (see `SolverSettings::monotone_history`). Off by default.
     #[serde(default)]
@@ -613,6 +618,7 @@ impl Default for SolverConfig {
             d_tol: d_tol(),
             stall_factor: stall_factor(),
             anderson_depth: anderson_depth(),
+            extrapolation: false,
             monotone_history: false,
             stabilisation: StabilisationWord::default(),
             scheme: SchemeWord::default(),

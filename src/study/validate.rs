@@ -789,6 +789,23 @@ fn solver_settings(ck: &mut Checker, t: &TimeConfig, s: &SolverConfig) -> (Solve
             "reuse_factorisation: true reuses LUs across solves, which includes within one; drop one of the two",
         );
     }
+    if s.extrapolation && s.monotone_history {
+        ck.fail(
+            "solver.extrapolation",
+            "true",
+            "with monotone_history: true an extrapolated iterate's overshoot would stay in the history; use one of the two",
+        );
+    }
+    if s.extrapolation && s.anderson_depth > 0 {
+        ck.fail(
+            "solver.extrapolation",
+            "true",
+            format!(
+                "extrapolation and Anderson acceleration (anderson_depth: {}) both rewrite the next d; use one of the two",
+                s.anderson_depth
+            ),
+        );
+    }
     let settings = SolverSettings {
         newton: NewtonSettings {
             rtol: ck.number_in("solver.rtol", s.rtol, 0.0, 1.0, "in (0, 1)"),
@@ -808,6 +825,7 @@ fn solver_settings(ck: &mut Checker, t: &TimeConfig, s: &SolverConfig) -> (Solve
         max_iterations: s.max_staggered,
         d_tol: ck.number_in("solver.d_tol", s.d_tol, 0.0, 1.0, "in (0, 1)"),
         anderson_depth: s.anderson_depth,
+        extrapolation: s.extrapolation,
         monotone_history: s.monotone_history,
         scheme: match s.scheme {
             SchemeWord::Staggered => Scheme::Staggered,
