@@ -42,6 +42,14 @@ impl ModeExtrapolation {
         self.taken = 0;
     }
 
+    /// The increment before `dd` that the convergence test assumes: the measured `prev`,
+    /// or `dd / ρ` if that is smaller, ρ being the ratio of the attempt's last
+    /// extrapolation (a jump to the limit makes the next increment small without the
+    /// iteration contracting faster).
+    pub fn assumed_prev(&self, dd: f64, prev: f64) -> f64 {
+        self.used_ratio.map_or(prev, |r| prev.min(dd / r))
+    }
+
     /// Given the iterate `x` and its image `g` = D(x), replaces `g` by the extrapolated
     /// limit when the increments show one dominant mode; returns the ratio used.
     pub fn next(&mut self, x: &[f64], g: &mut [f64]) -> Option<f64> {

@@ -72,7 +72,7 @@ impl Simulation {
             it,
             cap,
             last_dd,
-            least_prev(last_dd, prev_dd, self.extrapolation.used_ratio),
+            self.extrapolation.assumed_prev(last_dd, prev_dd),
             s.d_tol,
         ) {
             it += 1;
@@ -81,11 +81,7 @@ impl Simulation {
                 .map_err(|e| format!("staggered iteration {it}: {e}"))?;
             newton_iterations += report.iterations;
             self.times.staggered_iterations += 1;
-            if fixed_point_converged(
-                last_dd,
-                least_prev(last_dd, prev_dd, self.extrapolation.used_ratio),
-                s.d_tol,
-            ) {
+            if fixed_point_converged(last_dd, self.extrapolation.assumed_prev(last_dd, prev_dd), s.d_tol) {
                 return Ok(Attempt {
                     iterations: it - 1,
                     newton_iterations,
@@ -125,11 +121,7 @@ impl Simulation {
             }
             std::mem::swap(&mut self.d_mixed, &mut self.d_trial);
             if crawl_ends(&s, it, cap, last_dd)
-                && !fixed_point_converged(
-                    last_dd,
-                    least_prev(last_dd, prev_dd, self.extrapolation.used_ratio),
-                    s.d_tol,
-                )
+                && !fixed_point_converged(last_dd, self.extrapolation.assumed_prev(last_dd, prev_dd), s.d_tol)
             {
                 cap = it;
                 break;
@@ -144,14 +136,6 @@ impl Simulation {
             newton_iterations,
         })
     }
-}
-
-/// The increment before `dd` that the convergence test assumes: the measured one, or
-/// `dd / ρ` if that is smaller, ρ being the ratio of the attempt's last extrapolation (a
-/// jump to the limit makes the next increment small without the iteration contracting
-/// faster).
-fn least_prev(dd: f64, prev: f64, used_ratio: Option<f64>) -> f64 {
-    used_ratio.map_or(prev, |r| prev.min(dd / r))
 }
 
 /// Whether a staggered attempt of at most `cap` passes takes pass `it + 1`: below the
@@ -171,7 +155,8 @@ fn crawl_ends(s: &SolverSettings, it: usize, cap: usize, dd: f64) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::{another_pass, crawl_ends, fixed_point_converged, least_prev};
+    use super::{another_pass, crawl_ends, fixed_point_converged};
+    use crate::solver::extrapolate::ModeExtrapolation;
     use crate::solver::simulation::SolverSettings;
 
     #[test]
@@ -198,10 +183,19 @@ mod tests {
     fn after_an_extrapolation_convergence_assumes_its_ratio() {
         // A jump to the limit leaves 5e-6 after 1e-3: that ratio is not the iteration's.
         assert!(fixed_point_converged(5e-6, 1e-3, 1e-4));
-        let prev = least_prev(5e-6, 1e-3, Some(0.98));
+        let with = |r| {
+            let mut ex = ModeExtrapolation::default();
+            ex.used_ratio = r;
+            ex
+        };
+        let prev = with(Some(0.98)).assumed_prev(5e-6, 1e-3);
         assert!(!fixed_point_converged(5e-6, prev, 1e-4), "ρ = 0.98 leaves 2.5e-4");
-        assert!(fixed_point_converged(5e-6, least_prev(5e-6, 1e-3, Some(0.7)), 1e-4));
-        assert_eq!(least_prev(5e-6, 1e-3, None), 1e-3);
+        assert!(fixed_point_converged(
+            5e-6,
+            with(Some(0.7)).assumed_prev(5e-6, 1e-3),
+            1e-4
+        ));
+        assert_eq!(with(None).assumed_prev(5e-6, 1e-3), 1e-3);
     }
 
     #[test]
