@@ -1364,6 +1364,24 @@ fn every_profile_is_validated_when_the_study_loads() {
     assert!(run::load(&fixed, Some("ci")).is_ok());
 }
 
+/// The draft studies (not run by CI) still load: a key renamed since they were written
+/// would otherwise only show when someone runs one.
+#[test]
+fn every_draft_study_loads() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies").join("drafts");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|x| x == "yaml") {
+            if let Err(e) = run::load(&path, None) {
+                panic!("{}", Chain(&e));
+            }
+            n += 1;
+        }
+    }
+    assert!(n >= 4, "{n} drafts in {}", dir.display());
+}
+
 /// Every results folder says what made it: version, commit, study hash, profile and
 /// command line; `compare` prints both sides' and warns when the studies differ.
 #[test]
