@@ -249,18 +249,15 @@ fn bad_input_is_rejected_naming_the_key() {
         e.contains("solver.chord_within_solve") && e.contains("reuse_factorisation"),
         "{e}"
     );
-    // Extrapolated passes with a history that keeps every pass's force, or beside
-    // Anderson acceleration.
-    for (with, other) in [
-        ("monotone_history: true", "monotone_history"),
-        ("anderson_depth: 2", "anderson_depth: 2"),
-    ] {
-        let e = load_err(&STUDY.replace(
-            "solver: { rtol: 1e-8 }",
-            &format!("solver: {{ rtol: 1e-8, extrapolation: true, {with} }}"),
-        ));
-        assert!(e.contains("solver.extrapolation") && e.contains(other), "{e}");
-    }
+    // Extrapolated passes beside Anderson acceleration.
+    let e = load_err(&STUDY.replace(
+        "solver: { rtol: 1e-8 }",
+        "solver: { rtol: 1e-8, extrapolation: true, anderson_depth: 2 }",
+    ));
+    assert!(
+        e.contains("solver.extrapolation") && e.contains("anderson_depth: 2"),
+        "{e}"
+    );
     // An unknown word, with a suggestion.
     let e = load_err(&STUDY.replace("flow: water", "flow: watr"));
     assert!(e.contains("flow") && e.contains("did you mean `water`"), "{e}");
@@ -1729,6 +1726,80 @@ fn staggered_passes(log: &Path) -> usize {
     head.rsplit(' ').next().unwrap().parse().unwrap()
 }
 
+/// How many accepted steps of a case log were extrapolated.
+fn extrapolated_steps(log: &Path) -> usize {
+    std::fs::read_to_string(log)
+        .unwrap()
+        .matches(" extrapolated), ")
+        .count()
+}
+
+/// Runs study text `study` under its ci profile in `dir/name/out`: that folder and the rows.
+fn run_ci_variant(dir: &Path, name: &str, study: &str, jobs: usize) -> (PathBuf, Vec<summary::CaseRow>) {
+    let sub = dir.join(name);
+    std::fs::create_dir_all(&sub).unwrap();
+    let study = run::load(&write_study(&sub, study), Some("ci")).unwrap();
+    let out = sub.join("out");
+    let rows = run::run(&study, &opts(&out, jobs)).unwrap();
+    (out, rows)
+}
+
+/// `solver.extrapolation` with `monotone_history` (jumps of `MONOTONE_REACH` passes) on
+/// `water_isotropic_gfc` σ0 = 3 MPa, ci mesh, with the paper profile's resolved steps
+/// (`max_pressure_turn`), against the plain passes. Measured: failure 4.8988 against
+/// 4.8906 MPa, the propagation peak 4.7297 against 4.7287 MPa, 8.5 mm in both, 1 104
+/// passes against 1 586. (On the ci profile's sampled steps the two runs part at
+/// 138 s: converged, the 18.75 s step from there is a crack jump; plain, it reaches the
+/// cap and is cut, and the failure comes 0.24 MPa higher at 155 s.)
+#[test]
+fn extrapolated_passes_under_a_monotone_history_follow_the_plain_ones_on_resolved_steps() {
+    let full = bundled_study("water_isotropic_gfc.yaml");
+    let text = full[..full.find("\nchecks:\n").unwrap() + 1]
+        .replace("[\"3 MPa\", \"5 MPa\", \"7 MPa\"]", "[\"3 MPa\"]")
+        .replace("    time.max_pressure_turn: null\n", "")
+        .replace("    time.min_turn_step: null\n", "");
+    let monotone = "  solver: { monotone_history: true }\n";
+    assert!(text.contains(monotone) && text.contains("max_pressure_turn"));
+    let variants = [
+        ("plain", text.clone()),
+        (
+            "extrapolated",
+            text.replace(monotone, "  solver: { monotone_history: true, extrapolation: true }\n"),
+        ),
+    ];
+    let dir = tmp("extrapolation-monotone");
+    let keys = ["p_fail_mpa", "p_prop_mpa", "fracture_length_mm_at_1000s"];
+    let found = variants.map(|(name, study)| {
+        let (out, rows) = run_ci_variant(&dir, name, &study, 1);
+        assert_eq!(rows.len(), 1, "{name}");
+        let row = &rows[0];
+        assert_eq!(row.status, "ok", "{name}: {}", row.message);
+        let values = keys.map(|key| match row.metrics.iter().find(|(k, _)| k == key) {
+            Some((_, summary::Cell::Num(v))) => *v,
+            other => panic!("{name}: {key}: {other:?}"),
+        });
+        let log = out.join(&row.case).join("log.txt");
+        (values, staggered_passes(&log), extrapolated_steps(&log))
+    });
+    let [(plain, plain_passes, none), (extra, passes, some)] = found;
+    assert_eq!(none, 0);
+    assert!(some > 0, "no step was extrapolated");
+    assert!(
+        5 * passes <= 4 * plain_passes,
+        "{passes} passes extrapolated against {plain_passes} plain"
+    );
+    // #34's bound on peaks (0.02 MPa), and the length within an element (1 mm).
+    for (i, bound) in [0.02, 0.02, 1.0].into_iter().enumerate() {
+        assert!(
+            (extra[i] - plain[i]).abs() <= bound,
+            "{}: {} extrapolated against {} plain",
+            keys[i],
+            extra[i],
+            plain[i]
+        );
+    }
+}
+
 /// `solver.extrapolation` (`solver::extrapolate`) on `water_zeta`'s (5,7) cases, ci
 /// profile, against the plain staggered passes and the monolithic scheme. There the plain
 /// passes crawl (ρ 0.9–0.98) into the 50-pass cap and the steps are cut; extrapolated,
@@ -1753,11 +1824,7 @@ fn extrapolated_passes_reach_the_monolithic_results_where_plain_passes_crawl() {
     let dir = tmp("extrapolation");
     let keys = ["peak1_mpa", "peak2_mpa", "p_inj_mpa_end"];
     let found = variants.map(|(name, study)| {
-        let sub = dir.join(name);
-        std::fs::create_dir_all(&sub).unwrap();
-        let study = run::load(&write_study(&sub, &study), Some("ci")).unwrap();
-        let out = sub.join("out");
-        let rows = run::run(&study, &opts(&out, 2)).unwrap();
+        let (out, rows) = run_ci_variant(&dir, name, &study, 2);
         assert_eq!(rows.len(), 2, "{name}");
         rows.iter()
             .map(|row| {
@@ -1769,11 +1836,12 @@ fn extrapolated_passes_reach_the_monolithic_results_where_plain_passes_crawl() {
                     other => panic!("{name} {}: {key}: {other:?}", row.case),
                 });
                 let log = out.join(&row.case).join("log.txt");
-                let extrapolated = std::fs::read_to_string(&log)
-                    .unwrap()
-                    .matches(" extrapolated), ")
-                    .count();
-                (row.case.clone(), values, staggered_passes(&log), extrapolated)
+                (
+                    row.case.clone(),
+                    values,
+                    staggered_passes(&log),
+                    extrapolated_steps(&log),
+                )
             })
             .collect::<Vec<_>>()
     });

@@ -21,6 +21,23 @@ const MODE_AGREEMENT: f64 = 0.1;
 /// on its own, above it a crawl's extrapolation would be amplified 1/(1 − ρ) times.
 const RATIO_RANGE: (f64, f64) = (0.2, 0.95);
 
+/// How far an extrapolation jumps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Reach {
+    /// To the mode's limit.
+    Limit,
+    /// To where this many more passes of the mode would take the iterate. With a monotone
+    /// history every iterate's force stays in the history; the plain passes approach the
+    /// limit along the mode, so a jump no further than they would go adds no force to the
+    /// history that they would not add too (to the accuracy of the one-mode picture).
+    Passes(i32),
+}
+
+/// The reach of an extrapolation under a monotone history (`solver.monotone_history`).
+/// On `water_isotropic_gfc` σ0 = 3 MPa (ci mesh, resolved steps) 5 passes and the limit
+/// gave the same peaks to 3e-3 MPa (1 104 and 1 043 passes, against 1 586 plain).
+pub const MONOTONE_REACH: Reach = Reach::Passes(5);
+
 /// The state of one attempt's extrapolation.
 #[derive(Debug, Default)]
 pub struct ModeExtrapolation {
@@ -51,8 +68,9 @@ impl ModeExtrapolation {
     }
 
     /// Given the iterate `x` and its image `g` = D(x), replaces `g` by the extrapolated
-    /// limit when the increments show one dominant mode; returns the ratio used.
-    pub fn next(&mut self, x: &[f64], g: &mut [f64]) -> Option<f64> {
+    /// iterate (its limit, or `n` passes on: [`Reach`]) when the increments show one
+    /// dominant mode; returns the ratio used.
+    pub fn next(&mut self, x: &[f64], g: &mut [f64], reach: Reach) -> Option<f64> {
         if self.last.len() != x.len() {
             self.last = vec![0.0; x.len()];
             self.have_last = false;
@@ -86,7 +104,11 @@ impl ModeExtrapolation {
         self.have_last = true;
         self.last_ratio = ratio;
         let r = taken?;
-        let w = r / (1.0 - r);
+        // The increments after g are ρ f, ρ² f, …: their sum to the limit, or of the first n.
+        let w = match reach {
+            Reach::Limit => r / (1.0 - r),
+            Reach::Passes(n) => r * (1.0 - r.powi(n)) / (1.0 - r),
+        };
         for (gv, lv) in g.iter_mut().zip(&self.last) {
             *gv = (*gv + w * lv).clamp(0.0, 1.0);
         }
@@ -114,7 +136,7 @@ mod tests {
         let mut jumps = Vec::new();
         for k in 0..4 {
             let mut g: Vec<f64> = x.iter().zip(&limit).map(|(x, l)| l + rho * (x - l)).collect();
-            if let Some(r) = ex.next(&x, &mut g) {
+            if let Some(r) = ex.next(&x, &mut g, Reach::Limit) {
                 jumps.push((k, r));
             }
             x = g;
@@ -125,6 +147,31 @@ mod tests {
         for (a, b) in x.iter().zip(&limit) {
             assert!((a - b).abs() < 1e-12, "{x:?}");
         }
+    }
+
+    /// A jump of reach n lands where n more plain passes of a linear iteration would be.
+    #[test]
+    fn a_bounded_jump_lands_on_a_later_plain_iterate() {
+        let (limit, rho, n) = ([0.3, 0.5, 0.1], 0.9, 5);
+        let pass = |x: &[f64]| -> Vec<f64> { x.iter().zip(&limit).map(|(x, l)| l + rho * (x - l)).collect() };
+        let mut plain = vec![vec![0.0; 3]];
+        for _ in 0..3 + n as usize {
+            let next = pass(plain.last().unwrap());
+            plain.push(next);
+        }
+        let mut ex = ModeExtrapolation::default();
+        let mut x = plain[0].clone();
+        for k in 0..3 {
+            let mut g = pass(&x);
+            let r = ex.next(&x, &mut g, Reach::Passes(n));
+            assert_eq!(r.is_some(), k == 2, "pass {k}");
+            x = g;
+        }
+        // The jump came at the third image, plain[3]; it lands on plain[3 + n].
+        for (a, b) in x.iter().zip(&plain[3 + n as usize]) {
+            assert!((a - b).abs() < 1e-12, "{x:?} against {:?}", plain[3 + n as usize]);
+        }
+        assert!(x.iter().zip(&limit).all(|(a, l)| a < l), "short of the limit: {x:?}");
     }
 
     /// Increments that turn from pass to pass (two modes of comparable size) are left alone.
@@ -139,7 +186,7 @@ mod tests {
             let (a, b) = ((e[0] + e[1]) / 2.0, (e[0] - e[1]) / 2.0);
             e = [0.7 * a - 0.6 * b, 0.7 * a + 0.6 * b];
             let mut g: Vec<f64> = limit.iter().zip(&e).map(|(l, e)| l + e).collect();
-            assert_eq!(ex.next(&x, &mut g), None);
+            assert_eq!(ex.next(&x, &mut g, Reach::Limit), None);
         }
         assert_eq!(ex.taken, 0);
     }

@@ -15,7 +15,7 @@ use crate::linsolve::{DirectSolver, Method, SolveStats};
 use crate::model::hm::HmProblem;
 use crate::model::phase_field::PhaseFieldProblem;
 use crate::solver::anderson::Anderson;
-use crate::solver::extrapolate::ModeExtrapolation;
+use crate::solver::extrapolate::{ModeExtrapolation, Reach, MONOTONE_REACH};
 use crate::solver::monolithic::Monolithic;
 use crate::solver::newton::{self, LinearSolver, NewtonSettings};
 use std::fmt;
@@ -91,8 +91,10 @@ pub struct SolverSettings {
     /// Anderson acceleration of the phase-field update: how many previous iterates are
     /// mixed (0: plain staggered iteration).
     pub anderson_depth: usize,
-    /// Extrapolate the staggered passes of d to their limit where they converge linearly
-    /// with one dominant mode ([`crate::solver::extrapolate`]).
+    /// Extrapolate the staggered passes of d where they converge linearly with one
+    /// dominant mode ([`crate::solver::extrapolate`]): to their limit, or with
+    /// `monotone_history` only as far as `MONOTONE_REACH` more passes would go. Not at the
+    /// minimum step.
     pub extrapolation: bool,
     pub time: TimeStepping,
 }
@@ -680,7 +682,10 @@ impl Simulation {
                 }
             }
         }
-        self.attempt(dt, cap, at_min || monotone)
+        // Attempts at the minimum step, the last resort, keep the plain passes.
+        let reach =
+            (self.settings.extrapolation && !at_min).then_some(if monotone { MONOTONE_REACH } else { Reach::Limit });
+        self.attempt(dt, cap, at_min || monotone, reach)
     }
 
     /// Starts an attempt of `dt`: the trial x extrapolated along the last accepted step's

@@ -14,10 +14,10 @@
 //! `studies/drafts/breakthrough_rfc3.yaml` did not converge through its last ligament to
 //! the drained side in 300 iterations (max|Δd| stayed about 0.1).
 //!
-//! With `solver.extrapolation` (opt-in; not with `monotone_history`) the passes of d jump
-//! to their limit once they converge linearly with one dominant mode
-//! ([`crate::solver::extrapolate`]); the convergence test then assumes at least the
-//! ratio that jump used.
+//! With `solver.extrapolation` (opt-in) the passes of d jump to their limit once they
+//! converge linearly with one dominant mode, or with `monotone_history` only as far as a
+//! few more passes would go ([`crate::solver::extrapolate`]); the convergence test then
+//! assumes at least the ratio that jump used.
 //!
 //! The first HM iterate of a step extrapolates the last accepted step's rate (from the
 //! accepted state when Newton fails from there), and Newton asks GMRES only for the
@@ -34,6 +34,7 @@
 //!   6.78 against 6.61 MPa).
 
 use crate::model::phase_field::PhaseFieldInput;
+use crate::solver::extrapolate::Reach;
 use crate::solver::simulation::{max_change, update_history, Attempt, AttemptError, Simulation, SolverSettings};
 use std::time::Instant;
 
@@ -60,7 +61,14 @@ impl Simulation {
     /// One staggered solve over `dt` into the trial buffers, of at most `cap` iterations.
     /// With `monotone` the history keeps the largest driving force of all iterations
     /// (otherwise that of the latest one), so that d cannot fall back between iterations.
-    pub(super) fn attempt(&mut self, dt: f64, mut cap: usize, monotone: bool) -> Result<Attempt, AttemptError> {
+    /// With `reach` the passes are extrapolated ([`crate::solver::extrapolate`]).
+    pub(super) fn attempt(
+        &mut self,
+        dt: f64,
+        mut cap: usize,
+        monotone: bool,
+        reach: Option<Reach>,
+    ) -> Result<Attempt, AttemptError> {
         let s = self.settings;
         self.start_trial(dt);
         self.anderson.reset();
@@ -116,8 +124,8 @@ impl Simulation {
             for v in self.d_mixed.iter_mut() {
                 *v = v.clamp(0.0, 1.0);
             }
-            if s.extrapolation && !monotone {
-                self.extrapolation.next(&self.d_trial, &mut self.d_mixed);
+            if let Some(reach) = reach {
+                self.extrapolation.next(&self.d_trial, &mut self.d_mixed, reach);
             }
             std::mem::swap(&mut self.d_mixed, &mut self.d_trial);
             if crawl_ends(&s, it, cap, last_dd)

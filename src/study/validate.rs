@@ -789,13 +789,6 @@ fn solver_settings(ck: &mut Checker, t: &TimeConfig, s: &SolverConfig) -> (Solve
             "reuse_factorisation: true reuses LUs across solves, which includes within one; drop one of the two",
         );
     }
-    if s.extrapolation && s.monotone_history {
-        ck.fail(
-            "solver.extrapolation",
-            "true",
-            "with monotone_history: true an extrapolated iterate's overshoot would stay in the history; use one of the two",
-        );
-    }
     if s.extrapolation && s.anderson_depth > 0 {
         ck.fail(
             "solver.extrapolation",
