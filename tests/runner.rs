@@ -1747,7 +1747,7 @@ fn run_ci_variant(dir: &Path, name: &str, study: &str, jobs: usize) -> (PathBuf,
 /// `solver.extrapolation` with `monotone_history` (jumps of `MONOTONE_REACH` passes) on
 /// `water_isotropic_gfc` σ0 = 3 MPa, ci mesh, with the paper profile's resolved steps
 /// (`max_pressure_turn`), against the plain passes. Measured: failure 4.8988 against
-/// 4.8906 MPa, the propagation peak 4.7297 against 4.7287 MPa, 8.5 mm in both, 1 104
+/// 4.8906 MPa, the propagation peak 4.7297 against 4.7287 MPa, 6.5 mm at 1 000 s in both, 1 104
 /// passes against 1 586. (On the ci profile's sampled steps the two runs part at
 /// 138 s: converged, the 18.75 s step from there is a crack jump; plain, it reaches the
 /// cap and is cut, and the failure comes 0.24 MPa higher at 155 s.)
