@@ -1635,11 +1635,7 @@ struct SchemeCase {
 fn run_both_schemes(tag: &str, staggered: &str, monolithic: &str, peaks: [&str; 2]) -> [Vec<SchemeCase>; 2] {
     let dir = tmp(tag);
     [("staggered", staggered), ("monolithic", monolithic)].map(|(name, text)| {
-        let sub = dir.join(name);
-        std::fs::create_dir_all(&sub).unwrap();
-        let study = run::load(&write_study(&sub, text), Some("ci")).unwrap();
-        let out = sub.join("out");
-        let rows = run::run(&study, &opts(&out, 2)).unwrap();
+        let (out, rows) = run_ci_variant(&dir, name, text, 2);
         rows.iter()
             .map(|row| {
                 assert_eq!(row.status, "ok", "{name} {}: {}", row.case, row.message);
