@@ -1,13 +1,13 @@
 version: 0.1.0
-commit: fcb369862f1908419ecff358db111830c3a061ca
+commit: 377ff7d45f2ae97f73a3076e23349617d552b8db
 study: studies/water_isotropic_rfc.yaml
-study_hash: fnv1a64:8913687aef1e1d3f
+study_hash: fnv1a64:0ff7bed3b6de5ff5
 profile: null
 command:
-- /tmp/h/bf2
+- /work/paper/bf-1c80e2a
 - run
 - studies/water_isotropic_rfc.yaml
 - --jobs
-- '1'
+- '2'
 - --out
-- /tmp/paper/wir_t04
+- /work/exp/s49/wir/out
