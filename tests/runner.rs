@@ -436,7 +436,7 @@ fn collect_rebuilds_the_time_series_metrics_and_keeps_the_rest() {
     }
     std::fs::write(result(&old.case), serde_yaml::to_string(&old).unwrap()).unwrap();
     let again = run::collect_rows(&study, &out);
-    let get = |r: &summary::CaseRow, key: &str| r.metrics.iter().find(|(k, _)| k == key).map(|(_, c)| c.clone());
+    let get = |r: &summary::CaseRow, key: &str| cell(r, key).cloned();
     for key in ["bottom_uy_mm_at_0p1s", "bottom_pw_mpa_at_2s"] {
         assert!(get(&again[0], key).is_some(), "{key}");
         assert_eq!(get(&again[0], key), get(&rows[0], key), "{key}");
@@ -729,13 +729,8 @@ fn the_water_balance_closes_on_an_injection_case() {
     let out = dir.join("out");
     let rows = run::run(&study, &opts(&out, 1)).unwrap();
     assert_eq!(rows[0].status, "ok", "{}", rows[0].message);
-    let error = rows[0]
-        .metrics
-        .iter()
-        .find(|(k, _)| k == "mass_error_max_water")
-        .map(|(_, c)| c.clone());
-    match error {
-        Some(summary::Cell::Num(e)) => assert!(e < 1e-6, "largest relative water-balance error {e}"),
+    match cell(&rows[0], "mass_error_max_water") {
+        Some(summary::Cell::Num(e)) => assert!(*e < 1e-6, "largest relative water-balance error {e}"),
         other => panic!("no mass_error_max_water: {other:?}"),
     }
     let log = std::fs::read_to_string(out.join(&study.cases[0].expanded.id).join("log.txt")).unwrap();
@@ -1639,8 +1634,7 @@ fn run_both_schemes(tag: &str, staggered: &str, monolithic: &str, peaks: [&str; 
         rows.iter()
             .map(|row| {
                 assert_eq!(row.status, "ok", "{name} {}: {}", row.case, row.message);
-                let cell = |key: &str| row.metrics.iter().find(|(k, _)| k == key).map(|(_, c)| c);
-                let num = |key: &str| match cell(key) {
+                let num = |key: &str| match cell(row, key) {
                     Some(summary::Cell::Num(v)) => *v,
                     other => panic!("{name} {}: {key}: {other:?}", row.case),
                 };
@@ -1665,7 +1659,7 @@ fn run_both_schemes(tag: &str, staggered: &str, monolithic: &str, peaks: [&str; 
                     case: row.case.clone(),
                     peaks: peaks.map(num),
                     length: num("fracture_length_mm"),
-                    orientation: format!("{:?}", cell("orientation")),
+                    orientation: format!("{:?}", cell(row, "orientation")),
                     moving: moving.len(),
                     coupled: moving.iter().filter(|l| l.contains(", monolithic, ")).count(),
                 }
@@ -1730,6 +1724,11 @@ fn extrapolated_steps(log: &Path) -> usize {
         .count()
 }
 
+/// The summary cell `key` of `row`.
+fn cell<'a>(row: &'a summary::CaseRow, key: &str) -> Option<&'a summary::Cell> {
+    row.metrics.iter().find(|(k, _)| k == key).map(|(_, c)| c)
+}
+
 /// Runs study text `study` under its ci profile in `dir/name/out`: that folder and the rows.
 fn run_ci_variant(dir: &Path, name: &str, study: &str, jobs: usize) -> (PathBuf, Vec<summary::CaseRow>) {
     let sub = dir.join(name);
@@ -1770,8 +1769,8 @@ fn extrapolated_passes_under_a_monotone_history_follow_the_plain_ones_on_resolve
         assert_eq!(rows.len(), 1, "{name}");
         let row = &rows[0];
         assert_eq!(row.status, "ok", "{name}: {}", row.message);
-        let values = keys.map(|key| match row.metrics.iter().find(|(k, _)| k == key) {
-            Some((_, summary::Cell::Num(v))) => *v,
+        let values = keys.map(|key| match cell(row, key) {
+            Some(summary::Cell::Num(v)) => *v,
             other => panic!("{name}: {key}: {other:?}"),
         });
         let log = out.join(&row.case).join("log.txt");
@@ -1826,9 +1825,9 @@ fn extrapolated_passes_reach_the_monolithic_results_where_plain_passes_crawl() {
             .map(|row| {
                 assert_eq!(row.status, "ok", "{name} {}: {}", row.case, row.message);
                 // (5,7) at ζ = 0.1 has no second peak.
-                let values = keys.map(|key| match row.metrics.iter().find(|(k, _)| k == key) {
-                    Some((_, summary::Cell::Num(v))) => Some(*v),
-                    Some((_, summary::Cell::Empty)) if key == "peak2_mpa" => None,
+                let values = keys.map(|key| match cell(row, key) {
+                    Some(summary::Cell::Num(v)) => Some(*v),
+                    Some(summary::Cell::Empty) if key == "peak2_mpa" => None,
                     other => panic!("{name} {}: {key}: {other:?}", row.case),
                 });
                 let log = out.join(&row.case).join("log.txt");
